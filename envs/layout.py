@@ -1,0 +1,299 @@
+"""Maze layouts as data: load a YAML file, validate it, refuse a bad one by name.
+
+A layout is the walls (closed polygons), the start pose, the target rectangle and the
+per-maze settings of MAZES.md. The three mazes of the paper ship as ``envs/layouts/*.yaml``;
+a user's own file goes through the same loader and the same checks, so a typo in a
+coordinate fails at load time with the file and the problem named, not as a robot that
+silently drives through a wall.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+LAYOUT_DIR = Path(__file__).parent / "layouts"
+ROBOT_RADIUS = 10.0  # MAZES.md "Robot": a disk of radius 10.
+
+
+class LayoutError(ValueError):
+    """A layout file that cannot describe a drivable maze."""
+
+
+@dataclasses.dataclass(frozen=True)
+class MazeSettings:
+    """Per-maze rewards and limits (MAZES.md "Rewards and limits")."""
+
+    step_reward: float
+    collision_reward: float
+    success_divisor: float  # success reward = -steps / success_divisor
+    max_steps: int
+    v0: float  # default speed, units/s
+    pose_in_obs: bool  # append x, y, theta, v to the 25 readings
+
+    def replace(self, **overrides) -> MazeSettings:
+        unknown = set(overrides) - {f.name for f in dataclasses.fields(self)}
+        if unknown:
+            allowed = ", ".join(f.name for f in dataclasses.fields(self))
+            raise TypeError(f"unknown maze setting(s) {sorted(unknown)}; allowed: {allowed}")
+        new = dataclasses.replace(self, **overrides)
+        _check_settings(new, "overrides")
+        return new
+
+
+@dataclasses.dataclass(frozen=True)
+class MazeLayout:
+    name: str
+    source: str  # the file it came from, for error messages and provenance
+    walls: tuple[np.ndarray, ...]  # closed rings, each (n + 1, 2) with last == first
+    start: tuple[float, float, float]  # x, y, heading in degrees
+    target: tuple[float, float, float, float]  # x_min, y_min, x_max, y_max
+    settings: MazeSettings
+    world_size: float = 500.0
+
+    @property
+    def segments(self) -> np.ndarray:
+        """All wall edges as an (S, 4) array of (ax, ay, bx, by)."""
+        return np.concatenate([np.hstack([ring[:-1], ring[1:]]) for ring in self.walls])
+
+
+def available_mazes() -> list[str]:
+    return sorted(p.stem for p in LAYOUT_DIR.glob("*.yaml"))
+
+
+def load_layout(maze: str | Path) -> MazeLayout:
+    """Load a maze by name (``"maze1"``) or by path to a YAML layout file."""
+    path = Path(maze)
+    if path.suffix not in (".yaml", ".yml"):
+        path = LAYOUT_DIR / f"{maze}.yaml"
+        if not path.exists():
+            raise LayoutError(
+                f"unknown maze {str(maze)!r}: expected one of {available_mazes()} "
+                "or the path to a .yaml layout file"
+            )
+    path = path.resolve()
+    if not path.exists():
+        raise LayoutError(f"layout file {str(path)!r} does not exist")
+    return _load_cached(str(path), path.stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=32)
+def _load_cached(path: str, _mtime_ns: int) -> MazeLayout:
+    # Validation grids the free space (~0.1 s): cache per file version.
+    try:
+        raw = yaml.safe_load(Path(path).read_text())
+    except yaml.YAMLError as err:
+        raise LayoutError(f"{path}: not valid YAML: {err}") from err
+    try:
+        return parse_layout(raw, source=path)
+    except LayoutError as err:
+        raise LayoutError(f"{path}: {err}") from None
+
+
+def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
+    """Build and validate a layout from the parsed YAML mapping."""
+    if not isinstance(raw, dict):
+        raise LayoutError("a layout must be a mapping with walls, start, target, settings")
+    missing = {"walls", "start", "target", "settings"} - set(raw)
+    if missing:
+        raise LayoutError(f"missing key(s) {sorted(missing)}")
+    walls_raw = raw["walls"]
+    if not isinstance(walls_raw, list) or not walls_raw:
+        raise LayoutError("'walls' must be a non-empty list of polygons")
+    walls = tuple(_ring(poly, f"walls[{i}]") for i, poly in enumerate(walls_raw))
+    start = tuple(_numbers(raw["start"], "start", 3))
+    target = tuple(_numbers(raw["target"], "target", 4))
+    if not (target[0] < target[2] and target[1] < target[3]):
+        raise LayoutError(f"target {list(target)} must be (x_min, y_min, x_max, y_max), min < max")
+    settings_raw = raw["settings"]
+    if not isinstance(settings_raw, dict):
+        raise LayoutError("'settings' must be a mapping")
+    fields = {f.name for f in dataclasses.fields(MazeSettings)}
+    if set(settings_raw) != fields:
+        raise LayoutError(
+            f"settings must have exactly {sorted(fields)}; "
+            f"missing {sorted(fields - set(settings_raw))}, "
+            f"unknown {sorted(set(settings_raw) - fields)}"
+        )
+    settings = MazeSettings(
+        step_reward=_number(settings_raw["step_reward"], "settings.step_reward"),
+        collision_reward=_number(settings_raw["collision_reward"], "settings.collision_reward"),
+        success_divisor=_number(settings_raw["success_divisor"], "settings.success_divisor"),
+        max_steps=settings_raw["max_steps"],
+        v0=_number(settings_raw["v0"], "settings.v0"),
+        pose_in_obs=settings_raw["pose_in_obs"],
+    )
+    _check_settings(settings, "settings")
+    world_size = _number(raw.get("world_size", 500.0), "world_size")
+    layout = MazeLayout(
+        name=str(raw.get("name", Path(source).stem)),
+        source=source,
+        walls=walls,
+        start=start,
+        target=target,
+        settings=settings,
+        world_size=world_size,
+    )
+    _check_crossings(layout)
+    _check_start(layout)
+    _check_reachable(layout)
+    return layout
+
+
+def _number(value: object, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise LayoutError(f"{what} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise LayoutError(f"{what} is not finite: {value!r}")
+    return float(value)
+
+
+def _numbers(value: object, what: str, n: int) -> list[float]:
+    if not isinstance(value, (list, tuple)) or len(value) != n:
+        raise LayoutError(f"{what} must be a list of {n} numbers, got {value!r}")
+    return [_number(v, f"{what}[{i}]") for i, v in enumerate(value)]
+
+
+def _ring(poly: object, what: str) -> np.ndarray:
+    if not isinstance(poly, list) or len(poly) < 4:
+        raise LayoutError(
+            f"{what} must list at least 4 vertices (a triangle closed back to its start)"
+        )
+    ring = np.array([_numbers(v, f"{what}[{j}]", 2) for j, v in enumerate(poly)], dtype=np.float64)
+    if not np.array_equal(ring[0], ring[-1]):
+        raise LayoutError(
+            f"{what} is an open polygon: last vertex {ring[-1].tolist()} must repeat the first "
+            f"{ring[0].tolist()}"
+        )
+    lengths = np.linalg.norm(np.diff(ring, axis=0), axis=1)
+    if (lengths == 0).any():
+        j = int(np.argmax(lengths == 0))
+        raise LayoutError(f"{what} repeats vertex {j} ({ring[j].tolist()}): a zero-length edge")
+    return ring
+
+
+def _check_settings(s: MazeSettings, what: str) -> None:
+    for name in ("step_reward", "collision_reward", "success_divisor", "v0"):
+        value = getattr(s, name)
+        if (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float))
+            or not math.isfinite(value)
+        ):
+            raise LayoutError(f"{what}.{name} must be a finite number, got {value!r}")
+    if s.v0 <= 0:
+        raise LayoutError(f"{what}.v0 must be > 0, got {s.v0}")
+    if s.success_divisor <= 0:
+        raise LayoutError(f"{what}.success_divisor must be > 0, got {s.success_divisor}")
+    if isinstance(s.max_steps, bool) or not isinstance(s.max_steps, int) or s.max_steps < 1:
+        raise LayoutError(f"{what}.max_steps must be a positive integer, got {s.max_steps!r}")
+    if not isinstance(s.pose_in_obs, bool):
+        raise LayoutError(f"{what}.pose_in_obs must be true or false, got {s.pose_in_obs!r}")
+
+
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+def _segments_touch(p, q) -> np.ndarray:
+    """(n, m) matrix: does edge i of p intersect or touch edge j of q (both (k, 4) arrays)?"""
+    a, b = p[:, None, :2], p[:, None, 2:]
+    c, d = q[None, :, :2], q[None, :, 2:]
+
+    def orient(o, u, v):
+        return _cross(
+            u[..., 0] - o[..., 0],
+            u[..., 1] - o[..., 1],
+            v[..., 0] - o[..., 0],
+            v[..., 1] - o[..., 1],
+        )
+
+    def on_segment(o, u, v):  # v collinear with o-u: is it within the bounding box of o-u?
+        lo, hi = np.minimum(o, u), np.maximum(o, u)
+        return ((v >= lo) & (v <= hi)).all(-1)
+
+    d1, d2 = orient(c, d, a), orient(c, d, b)
+    d3, d4 = orient(a, b, c), orient(a, b, d)
+    proper = (d1 * d2 < 0) & (d3 * d4 < 0)
+    touch = (
+        ((d1 == 0) & on_segment(c, d, np.broadcast_to(a, d1.shape + (2,))))
+        | ((d2 == 0) & on_segment(c, d, np.broadcast_to(b, d1.shape + (2,))))
+        | ((d3 == 0) & on_segment(a, b, np.broadcast_to(c, d1.shape + (2,))))
+        | ((d4 == 0) & on_segment(a, b, np.broadcast_to(d, d1.shape + (2,))))
+    )
+    return proper | touch
+
+
+def _check_crossings(layout: MazeLayout) -> None:
+    edges = [np.hstack([r[:-1], r[1:]]) for r in layout.walls]
+    for i, e in enumerate(edges):
+        hits = _segments_touch(e, e)
+        n = len(e)
+        idx = np.arange(n)
+        # Neighbouring edges share a vertex by construction; anything else touching is a crossing.
+        adjacent = (np.abs(idx[:, None] - idx[None, :]) <= 1) | (
+            np.abs(idx[:, None] - idx[None, :]) == n - 1
+        )
+        bad = np.argwhere(hits & ~adjacent)
+        if len(bad):
+            j, k = bad[0]
+            raise LayoutError(f"walls[{i}] is self-crossing: edge {j} meets edge {k}")
+        for m in range(i + 1, len(edges)):
+            bad = np.argwhere(_segments_touch(e, edges[m]))
+            if len(bad):
+                raise LayoutError(
+                    f"walls[{i}] edge {bad[0][0]} crosses walls[{m}] edge {bad[0][1]}"
+                )
+
+
+def wall_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Distance from each point (n, 2) to the nearest wall segment (s, 4), float64."""
+    best = np.full(len(points), np.inf)
+    for ax, ay, bx, by in segments:
+        ex, ey = bx - ax, by - ay
+        t = ((points[:, 0] - ax) * ex + (points[:, 1] - ay) * ey) / (ex * ex + ey * ey)
+        t = np.clip(t, 0.0, 1.0)
+        dist = np.hypot(points[:, 0] - (ax + t * ex), points[:, 1] - (ay + t * ey))
+        np.minimum(best, dist, out=best)
+    return best
+
+
+def _check_start(layout: MazeLayout) -> None:
+    x, y, _ = layout.start
+    dist = wall_distance(np.array([[x, y]]), layout.segments)[0]
+    if dist < ROBOT_RADIUS:
+        raise LayoutError(
+            f"start ({x}, {y}) is {dist:.3g} from a wall, "
+            f"closer than the robot radius {ROBOT_RADIUS}"
+        )
+
+
+def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
+    """Flood-fill the robot's free space on a grid from the start; the target must be in it."""
+    from scipy import ndimage  # deferred: only loading pays for it
+
+    segs = layout.segments
+    x0, y0, _ = layout.start
+    pts = np.vstack([segs.reshape(-1, 2), [[x0, y0]]])
+    lo, hi = pts.min(0) - step, pts.max(0) + step
+    # Grid aligned on the start so the start is a node.
+    xs = x0 + step * np.arange(np.floor((lo[0] - x0) / step), np.ceil((hi[0] - x0) / step) + 1)
+    ys = y0 + step * np.arange(np.floor((lo[1] - y0) / step), np.ceil((hi[1] - y0) / step) + 1)
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    free = wall_distance(np.column_stack([gx.ravel(), gy.ravel()]), segs) >= ROBOT_RADIUS
+    labels, _ = ndimage.label(free.reshape(gx.shape))
+    i0, j0 = int(np.argmin(np.abs(xs - x0))), int(np.argmin(np.abs(ys - y0)))
+    tx0, ty0, tx1, ty1 = layout.target
+    in_target = (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)
+    start_label = labels[i0, j0]  # > 0: _check_start put the start in free space
+    if not (labels[in_target] == start_label).any():
+        raise LayoutError(
+            f"target {list(layout.target)} cannot be reached "
+            f"from the start {list(layout.start[:2])} "
+            f"by a disk of radius {ROBOT_RADIUS}"
+        )

@@ -1,0 +1,220 @@
+"""``MazeEnv``: the maze world as a native, batched TorchRL environment.
+
+B robots live in one env and are stepped by one call of ``MazePhysics``. The env keeps the
+robots' state in a single tensor (``EnvBase`` is an ``nn.Module``: assigning tensors as
+attributes on every step would go through ``Module.__setattr__``), and writes it out as
+readable keys so a caller never has to reach inside.
+
+Action keys (each of shape ``(*B, 1)``):
+
+- ``steer`` in [-1, 1]: always.
+- ``speed_cmd`` in [-1, 1] and ``speed_on`` (bool): only with ``speed_control=True``.
+  Where ``speed_on`` is False the speed command is ignored and the speed is held: this is
+  how MDAC's hierarchical actor writes "the speed worker did not act this step".
+
+Observation keys: ``observation`` (the normalized readings, plus the pose where the maze
+observes it, in [0, 1]); ``pose`` (x, y, theta); ``speed``; ``success`` and ``collision``
+flags. The episode step count is in ``env.state`` (TorchRL's ``StepCounter`` transform
+adds it as a key where a pipeline wants one).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Binary, Bounded, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from envs.layout import MazeLayout, load_layout
+from envs.physics import STATE_DIM, THETA, MazePhysics, V, X
+
+log = logging.getLogger(__name__)
+
+
+class MazeEnv(EnvBase):
+    """The maze world of MAZES.md for a batch of robots.
+
+    Args:
+        maze: a maze name (``"maze1"``, ``"maze2"``, ``"maze3"``), a layout file path, or a
+            loaded ``MazeLayout``.
+        batch_size: ``[B]`` for B robots, ``[]`` for a single unbatched robot.
+        speed: the default speed v0 (None: the maze's own).
+        speed_control: add the ``speed_cmd``/``speed_on`` actions; off, the speed stays v0.
+        device: where the state and the physics live.
+        compile_physics: ``torch.compile`` the physics step (much faster at every B once
+            warm; the first step pays the compile). Falls back to eager if compiling fails.
+            TorchRL's own ``compile=`` (``EnvBase.compile``: the whole
+            ``step_and_maybe_reset``) can be combined with it.
+        validate_actions: check action shapes and finiteness on each step (a host sync
+            per step on GPU; switch off for maximum throughput once a pipeline is trusted).
+        **overrides: any ``MazeSettings`` field (step_reward, collision_reward,
+            success_divisor, max_steps, v0, pose_in_obs).
+    """
+
+    batch_locked = True
+
+    def __init__(
+        self,
+        maze: str | Path | MazeLayout = "maze1",
+        batch_size: torch.Size | list[int] | tuple[int, ...] = (),
+        speed: float | None = None,
+        speed_control: bool = False,
+        device: torch.device | str | None = None,
+        compile_physics: bool = False,
+        validate_actions: bool = True,
+        **overrides,
+    ):
+        super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
+        layout = maze if isinstance(maze, MazeLayout) else load_layout(maze)
+        if speed is not None:
+            overrides["v0"] = speed
+        settings = layout.settings.replace(**overrides) if overrides else layout.settings
+        self.layout = MazeLayout(**{**layout.__dict__, "settings": settings})
+        self.speed_control = bool(speed_control)
+        self.validate_actions = bool(validate_actions)
+        self.n_robots = self.batch_size.numel()
+        self._flat_batch = len(self.batch_size) == 1
+        self.physics = MazePhysics(self.layout).to(self.device)
+        # A plain callable, not a submodule attribute (nn.Module would register it).
+        self._step_fn = _CompiledOrEager(self.physics) if compile_physics else self.physics.forward
+        start = self.physics.start_state.expand(self.n_robots, STATE_DIM)
+        self.register_buffer("_state", start.clone())
+        self.register_buffer("_start_obs", self.physics.observe(start[:1]).clone())
+        self.register_buffer("_obs", self._start_obs.expand(self.n_robots, -1).clone())
+        self._make_specs()
+
+    # -- specs --------------------------------------------------------------------------
+    def _make_specs(self) -> None:
+        b, d = self.batch_size, self.device
+        flag = dict(n=1, shape=(*b, 1), dtype=torch.bool, device=d)
+        self.observation_spec = Composite(
+            observation=Bounded(0.0, 1.0, shape=(*b, self.physics.obs_dim), device=d),
+            pose=Unbounded(shape=(*b, 3), device=d),
+            speed=Unbounded(shape=(*b, 1), device=d),
+            success=Binary(**flag),
+            collision=Binary(**flag),
+            shape=b,
+            device=d,
+        )
+        actions = {"steer": Bounded(-1.0, 1.0, shape=(*b, 1), device=d)}
+        if self.speed_control:
+            actions["speed_cmd"] = Bounded(-1.0, 1.0, shape=(*b, 1), device=d)
+            actions["speed_on"] = Binary(**flag)
+        self.action_spec = Composite(actions, shape=b, device=d)
+        self.reward_spec = Unbounded(shape=(*b, 1), device=d)
+        self.done_spec = Composite(
+            done=Binary(**flag),
+            terminated=Binary(**flag),
+            truncated=Binary(**flag),
+            shape=b,
+            device=d,
+        )
+
+    # -- readable state -----------------------------------------------------------------
+    @property
+    def state(self) -> torch.Tensor:
+        """The robots' state as ``(*B, 5)``: x, y, theta, v, steps (a copy)."""
+        return self._state.reshape(*self.batch_size, STATE_DIM).clone()
+
+    def _shaped(self, values: dict[str, torch.Tensor]) -> TensorDict:
+        """Per-robot (N, k) tensors -> a TensorDict of batch ``batch_size``."""
+        if self._flat_batch:  # batch_size == [N]: already the right shapes
+            # _new_unsafe skips TensorDict's per-key checks; shapes are right by construction.
+            return TensorDict._new_unsafe(values, batch_size=self.batch_size, device=self.device)
+        values = {k: v.reshape(*self.batch_size, v.shape[-1]) for k, v in values.items()}
+        return TensorDict(values, batch_size=self.batch_size, device=self.device)
+
+    # -- EnvBase hooks ------------------------------------------------------------------
+    def _action(self, td: TensorDictBase, key: str) -> torch.Tensor:
+        value = td.get(key, None)
+        if value is None:
+            raise KeyError(
+                f"MazeEnv(speed_control={self.speed_control}) needs action {key!r}; "
+                f"got keys {sorted(td.keys())}"
+            )
+        if self.validate_actions:
+            expected = (*self.batch_size, 1)
+            if value.shape != expected:
+                raise ValueError(
+                    f"action {key!r} has shape {tuple(value.shape)}, expected {expected}"
+                )
+            if value.dtype != torch.bool and not torch.isfinite(value).all():
+                bad = (~torch.isfinite(value)).reshape(-1).nonzero().flatten().tolist()
+                raise ValueError(f"action {key!r} is not finite for robot(s) {bad[:10]}")
+        return value.reshape(self.n_robots)  # a view: free
+
+    def _step(self, td: TensorDictBase) -> TensorDictBase:
+        steer = self._action(td, "steer")
+        speed_cmd = speed_on = None
+        if self.speed_control:
+            speed_cmd = self._action(td, "speed_cmd")
+            speed_on = self._action(td, "speed_on").to(torch.bool)
+        out = self._step_fn(self._state, steer, speed_cmd, speed_on)
+        self._state.copy_(out.state)
+        self._obs.copy_(out.observation)
+        values = out._asdict()
+        del values["state"]
+        return self._shaped(values)
+
+    def _reset(self, td: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        mask = None if td is None else td.get("_reset", None)
+        if mask is None:
+            self._state.copy_(self.physics.start_state.expand_as(self._state))
+            self._obs.copy_(self._start_obs.expand_as(self._obs))
+        else:
+            # torch.where, not index_put with nonzero: shapes stay static for compilers.
+            rows = mask.reshape(self.n_robots, 1)
+            self._state.copy_(torch.where(rows, self.physics.start_state, self._state))
+            self._obs.copy_(torch.where(rows, self._start_obs, self._obs))
+        no = torch.zeros(self.n_robots, 1, dtype=torch.bool, device=self.device)
+        return self._shaped(
+            {
+                "observation": self._obs.clone(),
+                "pose": self._state[:, X : THETA + 1].clone(),
+                "speed": self._state[:, V : V + 1].clone(),
+                "success": no,
+                "collision": no,
+                "terminated": no,
+                "truncated": no,
+                "done": no,
+            }
+        )
+
+    def _set_seed(self, seed: int | None) -> None:
+        # The world is deterministic: a seed changes nothing here (randomness lives in policies).
+        return None
+
+    # -- rendering ----------------------------------------------------------------------
+    def render(self, index: int = 0, size: int = 500):
+        """RGB frame (H, W, 3) of robot ``index``: walls, target, robot, heading, rays."""
+        from envs.rendering import render_frame
+
+        state = self._state[index].detach().cpu().numpy()
+        readings = self._obs[index, :25].detach().cpu().numpy()
+        return render_frame(self.layout, state, readings, size=size)
+
+
+class _CompiledOrEager:
+    """Run the compiled physics; if compiling fails (no C++ toolchain, unsupported
+    platform...), warn once and step eagerly from then on. Compilation happens on the
+    first call, so that is where the fallback has to live."""
+
+    def __init__(self, physics: MazePhysics):
+        self.eager = physics.forward
+        # Compiling the bound forward, not the module: measured ~15x faster at B=4096 here.
+        self.fn = torch.compile(physics.forward, dynamic=False)
+
+    def __call__(self, *args):
+        if self.fn is self.eager:
+            return self.eager(*args)
+        try:
+            return self.fn(*args)
+        except Exception as err:  # noqa: BLE001 - any compiler failure means "use eager"
+            log.warning(
+                "torch.compile failed (%s: %s); stepping the maze eagerly", type(err).__name__, err
+            )
+            self.fn = self.eager
+            return self.eager(*args)

@@ -1,0 +1,194 @@
+"""The maze physics of MAZES.md, in one place: ray sensors, the swept-disk move, rewards.
+
+Everything is batched tensor math over N robots, with no Python loop over robots, rays or
+walls, so the same code steps 1 robot or 4096 and can be handed to ``torch.compile`` whole.
+``MazeEnv`` (TorchRL) and ``MazeGymEnv`` (Gymnasium) both call ``MazePhysics`` and only
+translate its tensors, so the two faces cannot drift apart.
+
+State is one ``(N, 5)`` float tensor ``(x, y, theta, v, steps)``: a single tensor is cheap
+to update in place and to mask on partial resets.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import torch
+from torch import nn
+
+from envs.layout import ROBOT_RADIUS, MazeLayout
+
+N_RAYS = 25
+RAY_RANGE = 50.0
+RAY_FAN = math.pi / 2  # rays at theta + linspace(-90deg, +90deg, 25)
+DT = 0.1
+MAX_TURN = math.radians(6.0)  # per step, at |steer| = 1
+SPEED_RATE_MIN = 0.4  # u = -1 -> 0.4 v0; u = +1 -> 1.4 v0
+SPEED_RATE_SPAN = 1.0
+SPEED_RATE_MAX = SPEED_RATE_MIN + SPEED_RATE_SPAN
+POSE_DIM = 4  # x, y, theta, v appended to the readings when pose is observed
+X, Y, THETA, V, STEPS = range(5)
+STATE_DIM = 5
+TWO_PI = 2 * math.pi
+
+
+def wrap_angle(theta: torch.Tensor) -> torch.Tensor:
+    """Into [0, 2pi): float remainder of a tiny negative angle can round up to 2pi itself."""
+    theta = torch.remainder(theta, TWO_PI)
+    return torch.where(theta >= TWO_PI, theta - TWO_PI, theta)
+
+
+class StepOutput(NamedTuple):
+    """Per-robot results, each (N, k): shaped for the env's keys inside the (compiled) step,
+    so the env does no per-key reshaping on the hot path."""
+
+    state: torch.Tensor  # (N, 5)
+    observation: torch.Tensor  # (N, obs_dim)
+    pose: torch.Tensor  # (N, 3) x, y, theta
+    speed: torch.Tensor  # (N, 1)
+    reward: torch.Tensor  # (N, 1)
+    terminated: torch.Tensor  # (N, 1) bool
+    truncated: torch.Tensor  # (N, 1) bool
+    done: torch.Tensor  # (N, 1) bool
+    success: torch.Tensor  # (N, 1) bool
+    collision: torch.Tensor  # (N, 1) bool
+
+
+class MazePhysics(nn.Module):
+    """The world of one layout: walls as buffers, the step as ``forward``."""
+
+    def __init__(self, layout: MazeLayout, dtype: torch.dtype = torch.float32):
+        super().__init__()
+        s = layout.settings
+        self.v0 = float(s.v0)
+        self.step_reward = float(s.step_reward)
+        self.collision_reward = float(s.collision_reward)
+        self.success_divisor = float(s.success_divisor)
+        self.max_steps = int(s.max_steps)
+        self.pose_in_obs = bool(s.pose_in_obs)
+        self.world_size = float(layout.world_size)
+        self.obs_dim = N_RAYS + (POSE_DIM if self.pose_in_obs else 0)
+        segs = torch.as_tensor(layout.segments, dtype=dtype)
+        self.register_buffer("wall_a", segs[:, :2].contiguous())  # (S, 2) segment starts
+        self.register_buffer("wall_e", (segs[:, 2:] - segs[:, :2]).contiguous())  # (S, 2) edges
+        self.register_buffer("target", torch.as_tensor(layout.target, dtype=dtype))
+        self.register_buffer(
+            "ray_offsets", torch.linspace(-RAY_FAN, RAY_FAN, N_RAYS, dtype=torch.float64).to(dtype)
+        )
+        x, y, heading = layout.start
+        start = torch.tensor([x, y, math.radians(heading) % TWO_PI, s.v0, 0.0], dtype=dtype)
+        self.register_buffer("start_state", start)
+
+    def speed_from_command(self, u: torch.Tensor) -> torch.Tensor:
+        """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0)."""
+        return self.v0 * (SPEED_RATE_MIN + 0.5 * SPEED_RATE_SPAN * (u.clamp(-1, 1) + 1))
+
+    def readings(self, xy: torch.Tensor, theta: torch.Tensor) -> torch.Tensor:
+        """Normalized ray distances (N, 25): first wall crossing, clipped to the range."""
+        angles = theta[:, None] + self.ray_offsets  # (N, R)
+        dx, dy = torch.cos(angles)[..., None], torch.sin(angles)[..., None]  # (N, R, 1)
+        ex, ey = self.wall_e[:, 0], self.wall_e[:, 1]  # (S,)
+        wx = (self.wall_a[:, 0] - xy[:, 0:1])[:, None, :]  # (N, 1, S): wall start - robot
+        wy = (self.wall_a[:, 1] - xy[:, 1:2])[:, None, :]
+        # Solve p + t d = a + s e:  t = (w x e) / (d x e),  s = (w x d) / (d x e).
+        denom = dx * ey - dy * ex  # (N, R, S)
+        t = (wx * ey - wy * ex) / denom
+        s = (wx * dy - wy * dx) / denom
+        hit = (denom != 0) & (t >= 0) & (s >= 0) & (s <= 1)
+        dist = torch.where(hit, t, RAY_RANGE).amin(-1)
+        return dist.clamp(max=RAY_RANGE) / RAY_RANGE
+
+    def swept_clearance2(self, p0: torch.Tensor, p1: torch.Tensor) -> torch.Tensor:
+        """Squared distance (N,) between each move p0 -> p1 and the nearest wall segment.
+
+        Segment-to-segment distance: zero if they cross, else the least of the four
+        endpoint-to-segment distances. Testing the whole swept segment, not p1 alone, is
+        what rules out tunnelling through a wall at high speed.
+        """
+        a, e = self.wall_a, self.wall_e  # (S, 2)
+        m = p1 - p0  # (N, 2) the move
+        p0_ = p0[:, None, :]  # (N, 1, 2)
+        m_ = m[:, None, :]
+
+        def point_to_segment2(q, origin, edge):  # all broadcast to (N, S, 2)
+            t = ((q - origin) * edge).sum(-1) / (edge * edge).sum(-1).clamp_min(1e-12)
+            closest = origin + t.clamp(0, 1)[..., None] * edge
+            return ((q - closest) ** 2).sum(-1)
+
+        d2 = torch.minimum(
+            torch.minimum(point_to_segment2(p0_, a, e), point_to_segment2(p1[:, None, :], a, e)),
+            torch.minimum(point_to_segment2(a, p0_, m_), point_to_segment2(a + e, p0_, m_)),
+        )
+
+        def cross(u, v):
+            return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+        # Proper crossing: each segment's endpoints lie strictly on both sides of the other.
+        o1, o2 = cross(e, p0_ - a), cross(e, p1[:, None, :] - a)
+        o3, o4 = cross(m_, a - p0_), cross(m_, a + e - p0_)
+        crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
+        return torch.where(crossing, 0.0, d2).amin(-1)
+
+    def observe(self, state: torch.Tensor) -> torch.Tensor:
+        obs = self.readings(state[:, X:THETA], state[:, THETA])
+        if self.pose_in_obs:
+            pose = torch.stack(
+                [
+                    state[:, X] / self.world_size,
+                    state[:, Y] / self.world_size,
+                    state[:, THETA] / TWO_PI,
+                    state[:, V] / (SPEED_RATE_MAX * self.v0),
+                ],
+                dim=-1,
+            )
+            obs = torch.cat([obs, pose.clamp(0, 1)], dim=-1)
+        return obs
+
+    def forward(
+        self,
+        state: torch.Tensor,
+        steer: torch.Tensor,
+        speed_cmd: torch.Tensor | None = None,
+        speed_on: torch.Tensor | None = None,
+    ) -> StepOutput:
+        """One step of MAZES.md "One step" for every robot.
+
+        ``steer``, ``speed_cmd`` are (N,) in any range (clipped here); ``speed_on`` (N,) bool
+        says where the speed command applies. With no speed command the speed is held.
+        """
+        x, y, theta, v, steps = state.unbind(-1)
+        if speed_cmd is not None:
+            new_v = self.speed_from_command(speed_cmd)
+            v = new_v if speed_on is None else torch.where(speed_on, new_v, v)
+        theta = wrap_angle(theta + steer.clamp(-1, 1) * MAX_TURN)
+        step = v * DT
+        p0 = torch.stack([x, y], dim=-1)
+        p1 = p0 + torch.stack([step * torch.cos(theta), step * torch.sin(theta)], dim=-1)
+        collision = self.swept_clearance2(p0, p1) < ROBOT_RADIUS**2
+        p = torch.where(collision[:, None], p0, p1)
+        steps = steps + 1
+        tx0, ty0, tx1, ty1 = self.target.unbind()
+        success = (
+            ~collision & (p[:, 0] >= tx0) & (p[:, 0] <= tx1) & (p[:, 1] >= ty0) & (p[:, 1] <= ty1)
+        )
+        reward = torch.where(
+            collision,
+            self.collision_reward,
+            torch.where(success, -steps / self.success_divisor, self.step_reward),
+        )
+        terminated = collision | success
+        truncated = ~terminated & (steps >= self.max_steps)
+        new_state = torch.stack([p[:, 0], p[:, 1], theta, v, steps], dim=-1)
+        return StepOutput(
+            state=new_state,
+            observation=self.observe(new_state),
+            pose=new_state[:, X : THETA + 1],
+            speed=new_state[:, V : V + 1],
+            reward=reward[:, None],
+            terminated=terminated[:, None],
+            truncated=truncated[:, None],
+            done=(terminated | truncated)[:, None],
+            success=success[:, None],
+            collision=collision[:, None],
+        )

@@ -1,0 +1,146 @@
+"""Layouts are data: the shipped files match the spec, user files load, bad files are refused."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from envs import LayoutError, MazeEnv, available_mazes, load_layout
+from envs.reference import LAYOUTS
+
+
+@pytest.mark.parametrize("maze", ["maze1", "maze2", "maze3"])
+def test_shipped_layout_files_match_the_spec(maze):
+    layout, spec = load_layout(maze), LAYOUTS[maze]
+    assert len(layout.walls) == 1
+    np.testing.assert_array_equal(layout.walls[0][:-1], np.asarray(spec["walls"][0], float))
+    assert layout.start == spec["start"] and layout.target == spec["target"]
+    s = layout.settings
+    got = (s.step_reward, s.collision_reward, s.success_divisor, s.max_steps, s.v0, s.pose_in_obs)
+    want = tuple(
+        spec[k]
+        for k in (
+            "step_reward",
+            "collision_reward",
+            "success_divisor",
+            "max_steps",
+            "v0",
+            "pose_in_obs",
+        )
+    )
+    assert got == want
+
+
+def test_available_mazes_lists_the_three_paper_mazes():
+    assert available_mazes() == ["maze1", "maze2", "maze3"]
+
+
+def test_a_user_layout_file_builds_an_env(write_layout):
+    path = write_layout(
+        settings="{step_reward: 0.5, collision_reward: -2, success_divisor: 10, "
+        "max_steps: 50, v0: 30, pose_in_obs: true}"
+    )
+    env = MazeEnv(path, batch_size=[2])
+    assert env.layout.settings.max_steps == 50
+    assert env.reset()["observation"].shape == (2, 29)
+
+
+def test_unknown_maze_name_lists_the_known_ones():
+    with pytest.raises(LayoutError, match=r"unknown maze 'maze9'.*maze1"):
+        load_layout("maze9")
+
+
+def test_missing_layout_file_is_named(tmp_path):
+    with pytest.raises(LayoutError, match="does not exist"):
+        load_layout(tmp_path / "nope.yaml")
+
+
+BAD_LAYOUTS = {
+    "open polygon": (
+        {"walls": "[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200]]]"},
+        r"walls\[0\] is an open polygon",
+    ),
+    "self-crossing polygon": (
+        # A bow tie: edges (20,20)-(300,200) and (300,20)-(20,200) cross.
+        {"walls": "[[[20, 20], [300, 200], [300, 20], [20, 200], [20, 20]]]"},
+        r"walls\[0\] is self-crossing",
+    ),
+    "NaN coordinate": (
+        {
+            "walls": "[[[20, 20], [60, 20], [60, .nan], [300, 160], [300, 200], [20, 200], [20, 20]]]"
+        },
+        r"walls\[0\]\[2\]\[1\] is not finite",
+    ),
+    "infinite setting": (
+        {
+            "settings": "{step_reward: .inf, collision_reward: -1, success_divisor: "
+            "700, max_steps: 1000, v0: 40, pose_in_obs: false}"
+        },
+        r"settings.step_reward is not finite",
+    ),
+    "start on a wall": ({"start": "[55, 40, 90]"}, r"start \(55.0, 40.0\) is 5 from a wall"),
+    "start outside the maze": ({"start": "[400, 400, 0]"}, r"cannot be reached"),
+    "unreachable target": (
+        # A wall across the road (as a second polygon, a thin box) blocks the way.
+        {
+            "walls": "[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200], [20, 20]],"
+            " [[150, 161], [152, 161], [152, 199], [150, 199], [150, 161]]]"
+        },
+        r"target \[260.0, 160.0, 300.0, 200.0\] cannot be reached",
+    ),
+    "target too narrow for the disk": ({"target": "[20, 20, 25, 25]"}, r"cannot be reached"),
+    "inverted target": ({"target": "[300, 160, 260, 200]"}, r"min < max"),
+    "missing key": ({"target": None}, r"missing key\(s\) \['target'\]"),
+    "negative v0": (
+        {
+            "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
+            "max_steps: 1000, v0: -4, pose_in_obs: false}"
+        },
+        r"settings.v0 must be > 0",
+    ),
+    "unknown setting": (
+        {
+            "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
+            "max_steps: 1000, v0: 4, pose_in_obs: false, gravity: 9}"
+        },
+        r"unknown \['gravity'\]",
+    ),
+    "too few vertices": ({"walls": "[[[0, 0], [10, 0], [0, 0]]]"}, r"at least 4 vertices"),
+    "not YAML": ({"start": "[40, 40"}, r"not valid YAML"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_LAYOUTS))
+def test_bad_layout_is_refused_naming_file_and_problem(write_layout, case):
+    fields, message = BAD_LAYOUTS[case]
+    path = write_layout(name=case.replace(" ", "_"), **fields)
+    with pytest.raises(LayoutError, match=message) as err:
+        load_layout(path)
+    assert path in str(err.value)
+
+
+def test_walls_of_two_polygons_crossing_are_refused(write_layout):
+    path = write_layout(
+        walls="[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200],"
+        " [20, 20]], [[100, 150], [120, 150], [120, 170], [100, 170], [100, 150]]]"
+    )
+    with pytest.raises(LayoutError, match=r"walls\[0\] edge \d+ crosses walls\[1\]"):
+        load_layout(path)
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ({"v0": 0.0}, "v0 must be > 0"),
+        ({"max_steps": 0}, "max_steps must be a positive integer"),
+        ({"step_reward": float("nan")}, "step_reward must be a finite number"),
+    ],
+)
+def test_bad_keyword_overrides_are_refused(override, message):
+    with pytest.raises(LayoutError, match=message):
+        MazeEnv("maze1", **override)
+
+
+def test_unknown_keyword_override_names_the_allowed_ones():
+    with pytest.raises(TypeError, match=r"unknown maze setting\(s\) \['gravity'\].*max_steps"):
+        MazeEnv("maze1", gravity=9.8)

@@ -1,0 +1,299 @@
+"""MazeEnv against the contract of MAZES.md, the float64 oracle, and itself batched."""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import pytest
+import torch
+from drivers import reactive_steer
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from matplotlib.path import Path as PolygonPath
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from envs import MazeEnv, load_layout
+from envs.layout import wall_distance
+from envs.reference import ReferenceMaze
+
+MAZES = ["maze1", "maze2", "maze3"]
+
+
+def actions(env: MazeEnv, steer, speed_cmd=None, speed_on=None) -> TensorDict:
+    shape = (*env.batch_size, 1)
+    td = {"steer": torch.as_tensor(steer, dtype=torch.float32).reshape(shape)}
+    if env.speed_control:
+        td["speed_cmd"] = torch.as_tensor(speed_cmd, dtype=torch.float32).reshape(shape)
+        td["speed_on"] = torch.as_tensor(speed_on, dtype=torch.bool).reshape(shape)
+    return TensorDict(td, batch_size=env.batch_size)
+
+
+def step(env, **kw):
+    return env.step(actions(env, **kw))["next"]
+
+
+@pytest.mark.parametrize("maze", MAZES)
+@pytest.mark.parametrize("batch_size", [[], [1], [7]])
+@pytest.mark.parametrize("speed_control", [False, True])
+def test_specs_pass_torchrl_check(maze, batch_size, speed_control):
+    check_env_specs(MazeEnv(maze, batch_size=batch_size, speed_control=speed_control), seed=0)
+
+
+def test_maze1_start_readings_match_the_spec():
+    expected = (
+        "20.0 20.2 20.7 21.6 23.1 25.2 28.3 32.9 40.0 50.0 50.0 50.0 50.0 50.0 50.0 50.0 "
+        "40.0 32.9 28.3 25.2 23.1 21.6 20.7 20.2 20.0"
+    )
+    obs = MazeEnv("maze1").reset()["observation"]
+    assert " ".join(f"{v:.1f}" for v in (obs * 50).tolist()) == expected
+
+
+@pytest.mark.parametrize("maze", MAZES)
+def test_observation_size_follows_pose_in_obs(maze):
+    obs = MazeEnv(maze, batch_size=[2]).reset()["observation"]
+    assert obs.shape == (2, 29 if maze == "maze3" else 25)
+
+
+@pytest.mark.parametrize("maze", MAZES)
+def test_every_step_agrees_with_the_float64_reference(maze):
+    """Per step, from the same state: readings within 1e-4, rewards and ends exact."""
+    rng = np.random.default_rng(0)
+    n = 16
+    env = MazeEnv(maze, batch_size=[n], speed_control=True)
+    refs = [ReferenceMaze.from_name(maze, speed_control=True) for _ in range(n)]
+    td = env.reset()
+    np.testing.assert_allclose(td["observation"].numpy()[0], refs[0].reset(), atol=1e-4)
+    checked_ends = 0
+    for _ in range(150):
+        state = env.state.numpy().astype(np.float64)
+        steer = rng.uniform(-1.3, 1.3, n)  # a little outside [-1, 1]: clipping is checked too
+        cmd = rng.uniform(-1.2, 1.2, n)
+        on = rng.random(n) < 0.5
+        out = step(env, steer=steer, speed_cmd=cmd, speed_on=on)
+        for i, ref in enumerate(refs):
+            ref.x, ref.y, ref.theta, ref.speed, ref.steps = *state[i, :4], int(state[i, 4])
+            obs, reward, terminated, truncated, info = ref.step(steer[i], cmd[i] if on[i] else None)
+            np.testing.assert_allclose(out["observation"][i].numpy(), obs, atol=1e-4, rtol=0)
+            assert out["reward"][i].item() == np.float32(reward)
+            assert out["terminated"][i].item() == terminated
+            assert out["truncated"][i].item() == truncated
+            assert out["success"][i].item() == info["success"]
+            assert out["collision"][i].item() == info["collision"]
+            np.testing.assert_allclose(out["speed"][i].item(), info["speed"], rtol=1e-6)
+            checked_ends += terminated
+        done = out["done"]
+        if done.any():
+            env.reset(TensorDict({"_reset": done}, batch_size=[n]))
+    assert checked_ends > 20  # collisions (and ends) were really compared, not just steps
+
+
+@pytest.mark.parametrize("maze", MAZES)
+def test_reactive_driver_reaches_the_target_at_speed_20(maze):
+    env = MazeEnv(maze, speed=20.0)
+    obs = env.reset()["observation"]
+    for _ in range(env.layout.settings.max_steps):
+        out = step(env, steer=reactive_steer(obs.numpy()))
+        obs = out["observation"]
+        if out["done"].item():
+            break
+    steps = int(env.state[4])
+    assert out["success"].item(), f"stopped at {out['pose'].tolist()} after {steps} steps"
+    assert out["reward"].item() == np.float32(-steps / env.physics.success_divisor)
+
+
+@pytest.mark.parametrize("maze", MAZES)
+@pytest.mark.parametrize("v0", [20.0, 40.0, 60.0])
+def test_random_batched_rollouts_never_touch_or_cross_a_wall(maze, v0):
+    torch.manual_seed(0)
+    layout = load_layout(maze)
+    inside = PolygonPath(layout.walls[0])
+    env = MazeEnv(maze, batch_size=[128], speed=v0, speed_control=True)
+    env.reset()
+    for _ in range(200):
+        td = env.rand_action()
+        td["steer"] = (td["steer"] * 0.3).clamp(-1, 1)  # mostly ahead: long runs into corners
+        out = env.step(td)["next"]
+        xy = out["pose"][:, :2].double().numpy()
+        assert wall_distance(xy, layout.segments).min() >= 10.0 - 1e-3
+        assert inside.contains_points(xy).all()
+        if out["done"].any():
+            env.reset(TensorDict({"_reset": out["done"]}, batch_size=[128]))
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    x=st.floats(25, 295),
+    y=st.floats(25, 195),
+    heading=st.floats(-4 * math.pi, 4 * math.pi),
+    speed=st.floats(1.0, 2000.0),
+)
+def test_swept_disk_collision_matches_the_exact_segment_distance(x, y, heading, speed):
+    """Any speed, any pose in maze1's box: collision iff the float64 swept distance < 10."""
+    ref = ReferenceMaze.from_name("maze1")
+    if ref.wall_distance(x, y) < 10.0:
+        return  # not a legal pose
+    env = MazeEnv("maze1", speed=speed)
+    env._state.copy_(torch.tensor([[x, y, heading, speed, 0.0]]))
+    theta = heading  # steer 0: the heading is kept (up to wrapping)
+    x1, y1 = x + speed * 0.1 * math.cos(theta), y + speed * 0.1 * math.sin(theta)
+    exact = ref._sweep_distance(x, y, x1, y1)
+    if abs(exact - 10.0) < 1e-2:
+        return  # float32 cannot decide a graze this close
+    out = step(env, steer=0.0)
+    assert out["collision"].item() == (exact < 10.0)
+    if exact < 10.0:
+        assert out["pose"][:2].tolist() == pytest.approx([x, y], abs=1e-3)
+
+
+def test_a_fast_robot_does_not_tunnel_through_a_wall():
+    env = MazeEnv("maze1", speed=3000.0)  # 300 units per step: past the far wall
+    out = step(env, steer=0.0)
+    assert out["collision"].item() and out["reward"].item() == -1.0
+    assert out["pose"][:2].tolist() == pytest.approx([40.0, 40.0])
+
+
+def test_batched_robots_match_separate_single_robot_envs():
+    n, rng = 5, np.random.default_rng(1)
+    batched = MazeEnv("maze3", batch_size=[n], speed_control=True)
+    singles = [MazeEnv("maze3", speed_control=True) for _ in range(n)]
+    batched.reset()
+    for env in singles:
+        env.reset()
+    for _ in range(120):
+        steer, cmd, on = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), rng.random(n) < 0.5
+        out = step(batched, steer=steer, speed_cmd=cmd, speed_on=on)
+        for i, env in enumerate(singles):
+            single = step(env, steer=steer[i], speed_cmd=cmd[i], speed_on=on[i])
+            for key in ("observation", "reward", "terminated", "truncated", "pose", "speed"):
+                torch.testing.assert_close(out[key][i], single[key], rtol=0, atol=0)
+            if single["done"].item():
+                env.reset()
+        if out["done"].any():
+            batched.reset(TensorDict({"_reset": out["done"]}, batch_size=[n]))
+
+
+def test_partial_reset_resets_only_the_masked_robots():
+    env = MazeEnv("maze2", batch_size=[4])
+    start = env.reset()
+    for _ in range(5):
+        moved = step(env, steer=[0.3, -0.2, 0.1, 0.0])
+    before = env.state
+    mask = torch.tensor([[True], [False], [True], [False]])
+    # As a collector does: the reset input carries the current data and the mask.
+    td = env.reset(moved.exclude("reward", "done", "terminated", "truncated").set("_reset", mask))
+    after = env.state
+    torch.testing.assert_close(after[[1, 3]], before[[1, 3]])
+    torch.testing.assert_close(
+        after[[0, 2]], start["pose"].new_tensor([[45.0, 45.0, 0.0, 50.0, 0.0]] * 2)
+    )
+    torch.testing.assert_close(td["observation"][[0, 2]], start["observation"][[0, 2]])
+    torch.testing.assert_close(td["observation"][[1, 3]], moved["observation"][[1, 3]])
+
+
+def test_speed_command_sets_rate_and_speed_on_false_holds_it():
+    env = MazeEnv("maze1", speed_control=True)  # v0 = 40
+    env.reset()
+    assert step(env, steer=0, speed_cmd=0.2, speed_on=True)["speed"].item() == pytest.approx(40.0)
+    assert step(env, steer=0, speed_cmd=-1.0, speed_on=True)["speed"].item() == pytest.approx(16.0)
+    assert step(env, steer=0, speed_cmd=1.0, speed_on=False)["speed"].item() == pytest.approx(16.0)
+    assert step(env, steer=0, speed_cmd=9.0, speed_on=True)["speed"].item() == pytest.approx(56.0)
+
+
+def test_without_speed_control_the_speed_stays_v0():
+    env = MazeEnv("maze1", speed=25.0, batch_size=[3])
+    assert set(env.action_keys) == {"steer"}
+    env.reset()
+    for _ in range(20):
+        out = step(env, steer=[1.0, -1.0, 0.0])
+    assert out["speed"].flatten().tolist() == [25.0, 25.0, 25.0]
+
+
+def test_out_of_range_steer_is_clipped():
+    a, b = MazeEnv("maze1"), MazeEnv("maze1")
+    a.reset(), b.reset()
+    torch.testing.assert_close(step(a, steer=7.0)["pose"], step(b, steer=1.0)["pose"])
+
+
+def test_truncation_at_max_steps_and_step_reward():
+    env = MazeEnv("maze1", speed=10.0, max_steps=3)
+    env.reset()
+    outs = [step(env, steer=0.0) for _ in range(3)]
+    assert [o["truncated"].item() for o in outs] == [False, False, True]
+    assert not any(o["terminated"].item() for o in outs)
+    assert outs[0]["reward"].item() == np.float32(0.001)
+
+
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (
+            lambda td: td.set("steer", torch.zeros(3, 2)),
+            r"'steer' has shape \(3, 2\), expected \(3, 1\)",
+        ),
+        (
+            lambda td: td.set("steer", torch.tensor([[0.0], [math.nan], [0.0]])),
+            r"'steer' is not finite for robot\(s\) \[1\]",
+        ),
+        (
+            lambda td: td.set("speed_cmd", torch.tensor([[0.0], [0.0], [math.inf]])),
+            r"'speed_cmd' is not finite for robot\(s\) \[2\]",
+        ),
+    ],
+)
+def test_bad_actions_raise_naming_the_problem(bad, message):
+    env = MazeEnv("maze1", batch_size=[3], speed_control=True)
+    env.reset()
+    td = env.rand_action()
+    bad(td)
+    with pytest.raises(ValueError, match=message):
+        env.step(td)
+
+
+def test_missing_speed_action_is_named():
+    env = MazeEnv("maze1", speed_control=True)
+    env.reset()
+    with pytest.raises(KeyError, match="needs action 'speed_cmd'"):
+        env.step(TensorDict({"steer": torch.zeros(1)}, batch_size=[]))
+
+
+def test_compiled_physics_falls_back_to_eager_when_compiling_fails(monkeypatch, caplog):
+    def broken_compile(fn, **kwargs):
+        def fail(*args):
+            raise RuntimeError("no C++ compiler")
+
+        return fail
+
+    monkeypatch.setattr(torch, "compile", broken_compile)
+    env, eager = MazeEnv("maze1", compile_physics=True), MazeEnv("maze1")
+    env.reset(), eager.reset()
+    with caplog.at_level(logging.WARNING):
+        out = step(env, steer=0.5)
+    assert "torch.compile failed" in caplog.text
+    torch.testing.assert_close(out["observation"], step(eager, steer=0.5)["observation"])
+
+
+def test_compiled_physics_matches_eager():
+    rng = np.random.default_rng(2)
+    compiled = MazeEnv("maze3", batch_size=[8], speed_control=True, compile_physics=True)
+    eager = MazeEnv("maze3", batch_size=[8], speed_control=True)
+    compiled.reset(), eager.reset()
+    for _ in range(30):
+        kw = dict(
+            steer=rng.uniform(-1, 1, 8),
+            speed_cmd=rng.uniform(-1, 1, 8),
+            speed_on=rng.random(8) < 0.5,
+        )
+        a, b = step(compiled, **kw), step(eager, **kw)
+        torch.testing.assert_close(a["observation"], b["observation"], atol=1e-5, rtol=0)
+        assert torch.equal(a["done"], b["done"])
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="needs a CUDA device")
+def test_runs_on_cuda():
+    env = MazeEnv("maze3", batch_size=[64], device="cuda", speed_control=True)
+    td = env.rollout(20)
+    assert td.device.type == "cuda"
+    check_env_specs(env)
