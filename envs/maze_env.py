@@ -141,10 +141,13 @@ class MazeEnv(EnvBase):
                 raise ValueError(
                     f"action {key!r} has shape {tuple(value.shape)}, expected {expected}"
                 )
-            if value.dtype != torch.bool and not torch.isfinite(value).all():
-                bad = (~torch.isfinite(value)).reshape(-1).nonzero().flatten().tolist()
-                raise ValueError(f"action {key!r} is not finite for robot(s) {bad[:10]}")
         return value.reshape(self.n_robots)  # a view: free
+
+    def _raise_not_finite(self, actions: dict[str, torch.Tensor]) -> None:
+        for key, value in actions.items():
+            bad = (~torch.isfinite(value)).nonzero().flatten().tolist()
+            if bad:
+                raise ValueError(f"action {key!r} is not finite for robot(s) {bad[:10]}")
 
     def _step(self, td: TensorDictBase) -> TensorDictBase:
         steer = self._action(td, "steer")
@@ -153,10 +156,14 @@ class MazeEnv(EnvBase):
             speed_cmd = self._action(td, "speed_cmd")
             speed_on = self._action(td, "speed_on").to(torch.bool)
         out = self._step_fn(self._state, steer, speed_cmd, speed_on)
+        if self.validate_actions and not out.actions_finite:  # before any state changes
+            self._raise_not_finite(
+                {"steer": steer, "speed_cmd": speed_cmd} if self.speed_control else {"steer": steer}
+            )
         self._state.copy_(out.state)
         self._obs.copy_(out.observation)
         values = out._asdict()
-        del values["state"]
+        del values["state"], values["actions_finite"]
         return self._shaped(values)
 
     def _reset(self, td: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -203,6 +210,11 @@ class _CompiledOrEager:
     first call, so that is where the fallback has to live."""
 
     def __init__(self, physics: MazePhysics):
+        # Dynamo caches graphs per code object, so every MazeEnv (a new layout, batch size or
+        # v0) is one more entry for MazePhysics.forward; at the default limit (8) the ninth
+        # env of a process would silently run eager. Raise the limit, never lower it.
+        dynamo_config = torch._dynamo.config
+        dynamo_config.recompile_limit = max(dynamo_config.recompile_limit, 64)
         self.eager = physics.forward
         # Compiling the bound forward, not the module: measured ~15x faster at B=4096 here.
         self.fn = torch.compile(physics.forward, dynamic=False)

@@ -53,6 +53,7 @@ class StepOutput(NamedTuple):
     done: torch.Tensor  # (N, 1) bool
     success: torch.Tensor  # (N, 1) bool
     collision: torch.Tensor  # (N, 1) bool
+    actions_finite: torch.Tensor  # () bool: False if any steer or speed command was NaN/inf
 
 
 class MazePhysics(nn.Module):
@@ -158,7 +159,10 @@ class MazePhysics(nn.Module):
         says where the speed command applies. With no speed command the speed is held.
         """
         x, y, theta, v, steps = state.unbind(-1)
+        # Checked here, inside the (compiled) step, so validation costs one flag, not a pass.
+        actions_finite = torch.isfinite(steer).all()
         if speed_cmd is not None:
+            actions_finite = actions_finite & torch.isfinite(speed_cmd).all()
             new_v = self.speed_from_command(speed_cmd)
             v = new_v if speed_on is None else torch.where(speed_on, new_v, v)
         theta = wrap_angle(theta + steer.clamp(-1, 1) * MAX_TURN)
@@ -191,4 +195,5 @@ class MazePhysics(nn.Module):
             done=(terminated | truncated)[:, None],
             success=success[:, None],
             collision=collision[:, None],
+            actions_finite=actions_finite,
         )

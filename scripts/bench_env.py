@@ -75,11 +75,18 @@ def bench_collector(maze: str, batch: int, seconds: float, mode: str, device: st
         batch_size=[batch],
         device=device,
         compile_physics=mode != "eager",
-        validate_actions=mode != "compiled-novalidate",
     )
     policy = TensorDictModule(UniformSteer(), in_keys=["observation"], out_keys=["steer"])
     frames = batch * max(1, 2000 // batch)
-    collector = Collector(env, policy, frames_per_batch=frames, total_frames=-1, device=device)
+    collector = Collector(
+        env,
+        policy,
+        frames_per_batch=frames,
+        total_frames=-1,
+        trust_policy=True,  # the policy has no parameters: nothing to place on a device
+        auto_register_policy_transforms=False,
+        track_traj_ids=False,  # per-step trajectory-id bookkeeping: ~15% at B=1, unused here
+    )
     batches = iter(collector)
     t0 = time.perf_counter()
     next(batches)  # compile + warm-up

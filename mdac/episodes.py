@@ -1,0 +1,95 @@
+"""Per-episode accounting of a batch of robots, and the CSV files a run writes.
+
+The CSVs are the run's record: one row per finished episode, one per evaluation. They are
+appended and flushed row by row, and cut back to the last checkpoint on resume, so a run
+killed at any moment and resumed has each episode exactly once.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import torch
+from tensordict import TensorDictBase
+
+from mdac.hierarchy import GATE_KEY
+
+EPISODE_FIELDS = [
+    "episode", "frames", "return", "steps", "success", "collision", "mean_speed",
+    "speed_worker_fraction", "noise_scale",
+]  # fmt: skip
+EVAL_FIELDS = ["episode", "frames", "success_rate", "mean_steps", "mean_return", "mean_speed"]
+
+
+class EpisodeTracker:
+    """Running sums per robot; a row per robot whose episode ended."""
+
+    def __init__(self, n_robots: int, device: torch.device | str = "cpu"):
+        zeros = lambda: torch.zeros(n_robots, dtype=torch.float64, device=device)
+        self.ret, self.steps, self.speed, self.acted = zeros(), zeros(), zeros(), zeros()
+
+    def add(self, steps: TensorDictBase) -> list[dict]:
+        """``steps``: one env step of every robot, flat ``[n_robots]``."""
+        nxt = steps.get("next")
+        self.ret += nxt.get("reward").reshape(-1).double()
+        self.steps += 1
+        self.speed += nxt.get("speed").reshape(-1).double()
+        if GATE_KEY in steps.keys():
+            self.acted += steps.get(GATE_KEY).reshape(-1).double()
+        done = nxt.get("done").reshape(-1)
+        if not done.any():
+            return []
+        rows = []
+        success, collision = nxt.get("success").reshape(-1), nxt.get("collision").reshape(-1)
+        for i in done.nonzero().flatten().tolist():
+            n = self.steps[i].item()
+            rows.append({
+                "return": self.ret[i].item(),
+                "steps": int(n),
+                "success": int(success[i]),
+                "collision": int(collision[i]),
+                "mean_speed": self.speed[i].item() / n,
+                "speed_worker_fraction": self.acted[i].item() / n,
+            })  # fmt: skip
+            self.ret[i] = self.steps[i] = self.speed[i] = self.acted[i] = 0.0
+        return rows
+
+
+class CsvLog:
+    """An append-only CSV with a header, flushed per row."""
+
+    def __init__(self, path: Path, fields: list[str]):
+        self.path, self.fields = Path(path), fields
+        new = not self.path.exists() or self.path.stat().st_size == 0
+        self._file = self.path.open("a", newline="")
+        self._writer = csv.DictWriter(self._file, fieldnames=fields)
+        if new:
+            self._writer.writeheader()
+            self._file.flush()
+
+    def write(self, row: dict) -> None:
+        self._writer.writerow({k: row[k] for k in self.fields})
+        self._file.flush()
+
+    def close(self) -> None:
+        self._file.close()
+
+
+def read_csv(path: Path) -> list[dict]:
+    with Path(path).open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def truncate_csv(path: Path, max_episode: int) -> None:
+    """Keep only the rows with ``episode <= max_episode`` (rows written after a checkpoint)."""
+    path = Path(path)
+    if not path.exists():
+        return
+    with path.open(newline="") as f:
+        reader = csv.DictReader(f)
+        fields, rows = reader.fieldnames, [r for r in reader if int(r["episode"]) <= max_episode]
+    with path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields)
+        writer.writeheader()
+        writer.writerows(rows)

@@ -1,0 +1,126 @@
+"""The hierarchical actor: manager M0, steering worker M1 and speed worker M2 as
+``TensorDictModule``s in one ``TensorDictSequential``.
+
+The three methods of the paper are one machinery with a different set of modules and a
+different *speed gate*, the module that writes the env's ``speed_on`` action:
+
+- ``ddpg``: steering only; the env has no speed actions at all (speed fixed at v0).
+- ``double_ddpg``: steering and speed both act on every step (gate always open).
+- ``mdac``: the manager's output m opens the gate where m > 0; elsewhere the env holds the
+  speed, i.e. the speed worker's output is masked out before it reaches the env.
+
+Each module's action is noised *before* the gate reads it, so the manager explores too.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import torch
+from tensordict.nn import TensorDictModule, TensorDictSequential
+from torch import nn
+from torchrl.data import Bounded
+from torchrl.modules import AdditiveGaussianModule
+
+from mdac.modules import make_actor, make_critic
+
+# The paper's module names, and the tensordict key each one writes.
+ACTION_KEYS = {"manager": "manager", "steer": "steer", "speed": "speed_cmd"}
+GATE_KEY = "speed_on"
+
+
+@dataclasses.dataclass(frozen=True)
+class Method:
+    """What acts and what is stored (MAZES.md, "The three methods")."""
+
+    name: str
+    modules: tuple[str, ...]
+    speed_control: bool  # does the env get speed actions
+    gate: str  # "none" (no speed actions), "always", or "manager"
+
+
+METHODS = {
+    "ddpg": Method("ddpg", ("steer",), speed_control=False, gate="none"),
+    "double_ddpg": Method("double_ddpg", ("steer", "speed"), speed_control=True, gate="always"),
+    "mdac": Method("mdac", ("manager", "steer", "speed"), speed_control=True, gate="manager"),
+}
+
+
+def get_method(name: str) -> Method:
+    if name not in METHODS:
+        raise ValueError(f"method={name!r}: expected one of {sorted(METHODS)}")
+    return METHODS[name]
+
+
+class _ManagerGate(nn.Module):
+    """speed_on = m > 0: the speed worker acts only where the manager enables it."""
+
+    def forward(self, manager: torch.Tensor) -> torch.Tensor:
+        return manager > 0
+
+
+class _OpenGate(nn.Module):
+    def forward(self, steer: torch.Tensor) -> torch.Tensor:
+        return torch.ones_like(steer, dtype=torch.bool)
+
+
+def make_gate(method: Method) -> TensorDictModule | None:
+    if method.gate == "manager":
+        return TensorDictModule(_ManagerGate(), in_keys=["manager"], out_keys=[GATE_KEY])
+    if method.gate == "always":
+        return TensorDictModule(_OpenGate(), in_keys=["steer"], out_keys=[GATE_KEY])
+    return None
+
+
+def make_actors(
+    method: Method, obs_dim: int, hidden: Sequence[int], device: torch.device | str = "cpu"
+) -> dict[str, TensorDictModule]:
+    return {m: make_actor(obs_dim, ACTION_KEYS[m], hidden).to(device) for m in method.modules}
+
+
+def make_critics(
+    method: Method, obs_dim: int, hidden: Sequence[int], device: torch.device | str = "cpu"
+) -> dict[str, TensorDictModule]:
+    return {m: make_critic(obs_dim, ACTION_KEYS[m], hidden).to(device) for m in method.modules}
+
+
+def make_noise(
+    method: Method,
+    sigma_init: float,
+    sigma_end: float,
+    anneal_steps: int,
+    device: torch.device | str = "cpu",
+) -> dict[str, AdditiveGaussianModule]:
+    """Gaussian noise per module, annealed linearly over ``anneal_steps`` calls of ``step``."""
+    return {
+        m: AdditiveGaussianModule(
+            spec=Bounded(-1.0, 1.0, shape=(1,), device=device),
+            sigma_init=float(sigma_init),
+            sigma_end=float(sigma_end),
+            annealing_num_steps=max(1, int(anneal_steps)),
+            action_key=ACTION_KEYS[m],
+            device=device,
+        )
+        for m in method.modules
+    }
+
+
+def make_policy(
+    method: Method,
+    actors: dict[str, TensorDictModule],
+    noise: dict[str, AdditiveGaussianModule] | None = None,
+) -> TensorDictSequential:
+    """Manager, then workers (each followed by its noise), then the speed gate.
+
+    With ``noise=None`` this is the greedy policy used for evaluation.
+    """
+    steps: list[nn.Module] = []
+    for m in method.modules:  # manager first: the gate reads its (noisy) decision
+        steps.append(actors[m])
+        if noise is not None:
+            steps.append(noise[m])
+    gate = make_gate(method)
+    if gate is not None:
+        steps.append(gate)
+    return TensorDictSequential(*steps)

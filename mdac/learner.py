@@ -1,0 +1,117 @@
+"""Per-module learning: each DDPG module owns a replay memory, a ``DDPGLoss``, target
+networks with soft updates and its optimizers.
+
+What a module stores is the paper's rule: every acting module stores the transition with
+its own action, under the shared reward; the speed worker of MDAC stores only the steps on
+which it acted (``speed_on``), as (s_t, a2_t, r_t, s_t+1, done).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule
+from torchrl.data import LazyTensorStorage, ReplayBuffer
+from torchrl.data.replay_buffers import RandomSampler
+from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
+
+from mdac.hierarchy import ACTION_KEYS, GATE_KEY
+
+
+@dataclasses.dataclass(frozen=True)
+class LearnerConfig:
+    buffer_size: int = 1000  # replay memory per module (transitions)
+    batch_size: int = 16  # transitions per gradient step
+    gamma: float = 0.9  # discount
+    tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
+    lr_actor: float = 1e-4
+    lr_critic: float = 1e-4
+
+
+class ModuleLearner:
+    """One module (manager, steer or speed): memory, loss, targets, optimizers."""
+
+    def __init__(
+        self,
+        name: str,
+        actor: TensorDictModule,
+        critic: TensorDictModule,
+        config: LearnerConfig,
+        device: torch.device | str = "cpu",
+        gated: bool = False,
+    ):
+        self.name = name
+        self.action_key = ACTION_KEYS[name]
+        self.gated = gated  # store only the steps where the speed gate was open
+        self.config = config
+        self.keys = [
+            "observation",
+            self.action_key,
+            ("next", "observation"),
+            ("next", "reward"),
+            ("next", "done"),
+            ("next", "terminated"),
+        ]
+        self.buffer = ReplayBuffer(
+            storage=LazyTensorStorage(config.buffer_size, device=device),
+            sampler=RandomSampler(),
+            batch_size=config.batch_size,
+        )
+        # Standard DDPG: target copies of both actor and critic, soft-updated.
+        self.loss = DDPGLoss(actor, critic, delay_actor=True, delay_value=True)
+        self.loss.make_value_estimator(ValueEstimators.TD0, gamma=config.gamma)
+        self.target_update = SoftUpdate(self.loss, tau=config.tau)
+        self.actor_optim = torch.optim.Adam(
+            self.loss.actor_network_params.values(True, True), lr=config.lr_actor
+        )
+        self.critic_optim = torch.optim.Adam(
+            self.loss.value_network_params.values(True, True), lr=config.lr_critic
+        )
+        self.updates = 0
+
+    def store(self, steps: TensorDictBase) -> int:
+        """Add the transitions this module must remember from a flat batch of steps."""
+        data = steps.select(*self.keys)
+        if self.gated:
+            data = data[steps.get(GATE_KEY).reshape(-1)]
+        if data.numel() == 0:  # never extend with zero rows (storage would init wrongly)
+            return 0
+        self.buffer.extend(data)
+        return data.numel()
+
+    def ready(self) -> bool:
+        return len(self.buffer) >= self.config.batch_size
+
+    def update(self) -> dict[str, float]:
+        """One gradient step on actor and critic from a sampled batch, then soft targets."""
+        batch = self.buffer.sample()
+        losses = self.loss(batch)
+        self.critic_optim.zero_grad(set_to_none=True)
+        self.actor_optim.zero_grad(set_to_none=True)
+        (losses["loss_value"] + losses["loss_actor"]).backward()
+        self.critic_optim.step()
+        self.actor_optim.step()
+        self.target_update.step()
+        self.updates += 1
+        return {
+            "loss_actor": losses["loss_actor"].item(),
+            "loss_value": losses["loss_value"].item(),
+        }
+
+    def state_dict(self) -> dict:
+        return {
+            "loss": self.loss.state_dict(),
+            "actor_optim": self.actor_optim.state_dict(),
+            "critic_optim": self.critic_optim.state_dict(),
+            "buffer": self.buffer.state_dict(),
+            "updates": self.updates,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        self.loss.load_state_dict(state["loss"])
+        self.actor_optim.load_state_dict(state["actor_optim"])
+        self.critic_optim.load_state_dict(state["critic_optim"])
+        self.buffer.load_state_dict(state["buffer"])
+        self.updates = state["updates"]
