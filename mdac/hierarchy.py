@@ -30,27 +30,56 @@ ACTION_KEYS = {"manager": "manager", "steer": "steer", "speed": "speed_cmd"}
 GATE_KEY = "speed_on"
 
 
+GATES = ("none", "always", "manager")
+
+
 @dataclasses.dataclass(frozen=True)
 class Method:
     """What acts and what is stored (MAZES.md, "The three methods")."""
 
     name: str
-    modules: tuple[str, ...]
-    speed_control: bool  # does the env get speed actions
-    gate: str  # "none" (no speed actions), "always", or "manager"
+    modules: tuple[str, ...]  # among manager, steer, speed; in acting order
+    gate: str  # "none" (no speed actions), "always", or "manager" (m > 0)
+
+    def __post_init__(self):
+        object.__setattr__(self, "modules", tuple(self.modules))
+        unknown = set(self.modules) - set(ACTION_KEYS)
+        if unknown or "steer" not in self.modules or len(set(self.modules)) != len(self.modules):
+            raise ValueError(
+                f"method {self.name!r}: modules {list(self.modules)} must include 'steer', "
+                f"once each, from {list(ACTION_KEYS)}"
+            )
+        if self.gate not in GATES:
+            raise ValueError(f"method {self.name!r}: gate={self.gate!r}, expected one of {GATES}")
+        needs = {"none": set(), "always": {"speed"}, "manager": {"manager", "speed"}}[self.gate]
+        if needs != set(self.modules) - {"steer"}:
+            raise ValueError(
+                f"method {self.name!r}: gate {self.gate!r} goes with modules "
+                f"{sorted(needs | {'steer'})}, got {list(self.modules)}"
+            )
+
+    @property
+    def speed_control(self) -> bool:
+        """Does the env get speed actions at all (ddpg: no, the speed stays v0)."""
+        return self.gate != "none"
 
 
 METHODS = {
-    "ddpg": Method("ddpg", ("steer",), speed_control=False, gate="none"),
-    "double_ddpg": Method("double_ddpg", ("steer", "speed"), speed_control=True, gate="always"),
-    "mdac": Method("mdac", ("manager", "steer", "speed"), speed_control=True, gate="manager"),
+    "ddpg": Method("ddpg", ("steer",), gate="none"),
+    "double_ddpg": Method("double_ddpg", ("steer", "speed"), gate="always"),
+    "mdac": Method("mdac", ("manager", "steer", "speed"), gate="manager"),
 }
 
 
-def get_method(name: str) -> Method:
-    if name not in METHODS:
-        raise ValueError(f"method={name!r}: expected one of {sorted(METHODS)}")
-    return METHODS[name]
+def get_method(method: str | dict | Method) -> Method:
+    """A built-in method by name, or one described as ``{name, modules, gate}``."""
+    if isinstance(method, Method):
+        return method
+    if isinstance(method, dict):
+        return Method(**method)
+    if method not in METHODS:
+        raise ValueError(f"method={method!r}: expected one of {sorted(METHODS)}")
+    return METHODS[method]
 
 
 class _ManagerGate(nn.Module):

@@ -76,10 +76,11 @@ class ModuleLearner:
         data = steps.select(*self.keys)
         if self.gated:
             data = data[steps.get(GATE_KEY).reshape(-1)]
-        if data.numel() == 0:  # never extend with zero rows (storage would init wrongly)
+        rows = data.batch_size[0]  # not numel(): a TensorDict reports at least 1
+        if rows == 0:  # never extend with zero rows (storage would init wrongly)
             return 0
         self.buffer.extend(data)
-        return data.numel()
+        return rows
 
     def ready(self) -> bool:
         return len(self.buffer) >= self.config.batch_size

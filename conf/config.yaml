@@ -1,0 +1,51 @@
+# python train.py [maze=maze1|maze2|maze3] [method=mdac|ddpg|double_ddpg] [speed=40] [seed=0]
+defaults:
+  - maze: maze1
+  - method: mdac
+  - logger: csv
+  - _self_
+
+seed: 0          # seeds torch, numpy and python's random
+speed: null      # default speed v0; null keeps the maze's own (maze1 40, maze2 50, maze3 40)
+device: cpu      # torch device for the env, networks and replay buffers (e.g. cuda)
+resume: false    # continue from the checkpoint in the run directory (same command + resume=true)
+
+train:
+  episodes: ${maze.episodes}  # episode budget; the paper's: 1000 (mazes 1, 2), 3000 (maze 3)
+  frames: null                # optional cap on env steps x robots; whichever budget ends first
+  num_envs: 1                 # robots collecting in parallel for the one agent (paper: 1)
+  updates_per_step: 1         # gradient steps per module per env step (update-to-data ratio)
+  compile_physics: false      # torch.compile the maze step (pays off on long or batched runs)
+  progress: true              # tqdm progress bar
+
+learner:           # one set for every module (manager, steer worker, speed worker)
+  buffer_size: 1000  # replay memory per module, in transitions
+  batch_size: 16     # transitions per gradient step
+  gamma: 0.9         # discount
+  tau: 0.1           # soft target update rate
+  lr_actor: 1.0e-4   # Adam learning rate of the actors
+  lr_critic: 1.0e-4  # Adam learning rate of the critics
+
+network:
+  hidden: [100, 20]  # hidden widths of every actor and critic (ReLU; actor output tanh)
+
+noise:               # Gaussian exploration noise on every module's action
+  sigma_init: 0.5    # standard deviation at the start
+  sigma_end: 0.0     # ... decaying linearly to this
+  anneal_episodes: ${maze.noise_anneal_episodes}  # over this many episodes
+
+eval:
+  interval: 10       # greedy evaluation every this many episodes (0: never)
+  episodes: 1        # greedy episodes per evaluation (world and policy are deterministic)
+
+checkpoint:
+  interval: 50       # episodes between checkpoints; one is always written at the end
+
+hydra:
+  run:
+    dir: outputs/${maze.name}/${method.name}/v0_${speed_tag:${speed}}/seed${seed}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${maze.name}/${method.name}/v0_${speed_tag:${speed}}/seed${seed}
+  job:
+    chdir: false     # never change the working directory: outputs go to the run dir

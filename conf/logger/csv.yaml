@@ -1,0 +1,1 @@
+backend: csv         # TorchRL CSVLogger under <run dir>/logs

@@ -1,0 +1,1 @@
+backend: tensorboard  # TorchRL TensorboardLogger under <run dir>/logs (needs `pip install tensorboard`)

@@ -1,0 +1,10 @@
+name: maze1
+layout: maze1            # a shipped layout name or the path to a layout .yaml file
+episodes: 1000            # the paper's episode budget for this maze
+noise_anneal_episodes: 800  # exploration noise reaches sigma_end after this many episodes
+settings:                 # overrides of the layout's settings; null keeps the layout's value
+  step_reward: null       # reward of an ordinary step
+  collision_reward: null  # reward of a collision (terminates)
+  success_divisor: null   # success reward is -steps / success_divisor (terminates)
+  max_steps: null         # truncation limit
+  pose_in_obs: null       # append x, y, theta, v to the 25 readings

@@ -1,0 +1,3 @@
+name: double_ddpg
+modules: [steer, speed]           # steering and speed modules
+gate: always                      # both act and store on every step

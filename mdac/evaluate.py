@@ -1,0 +1,132 @@
+"""Evaluate a trained run: greedy success rate and steps, and the paper's pictures.
+
+    python -m mdac.evaluate outputs/maze1/mdac/v0_default/seed0 --episodes 5 --video gif
+
+The architecture and the world come from the run's own checkpoint (its saved settings),
+not from today's defaults, so an old run evaluates as it was trained. Writes into
+``<run>/eval/``: ``route.png`` (the greedy route drawn on the maze), ``speed.png`` (speed per
+step), optionally ``episode.gif`` / ``episode.mp4``, and ``report.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from mdac.training import CHECKPOINT, Agent, evaluate, make_env, settings_from_dict
+
+log = logging.getLogger(__name__)
+
+
+def load_run(run_dir: str | Path, device: str | None = None):
+    """(settings, agent, env) of a run, rebuilt from its checkpoint."""
+    path = Path(run_dir) / CHECKPOINT
+    if not path.exists():
+        raise FileNotFoundError(f"no {CHECKPOINT} in {run_dir}: is it a training run directory?")
+    state = torch.load(path, weights_only=False, map_location=device)
+    raw = dict(state["settings"])
+    if device is not None:
+        raw["device"] = device
+    raw["compile_physics"] = False
+    settings = settings_from_dict(raw)
+    env = make_env(settings, batch=1)
+    agent = Agent(settings, state["obs_dim"])
+    agent.load_state_dict(state["agent"])
+    return settings, agent, env, state["counters"]
+
+
+def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3), dpi=120)
+    ax.plot(np.arange(1, len(speeds) + 1), speeds, lw=1.5)
+    ax.axhline(v0, color="grey", lw=0.8, ls="--", label=f"v0 = {v0:g}")
+    ax.set(xlabel="step", ylabel="speed", title=title)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def episode_frames(agent: Agent, env, size: int = 400) -> list[np.ndarray]:
+    """Frames of one greedy episode, with the route so far."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from envs.rendering import render_frame
+
+    frames, route = [], []
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        td = env.reset()
+        for _ in range(env.layout.settings.max_steps):
+            state = env.state.reshape(-1, 5)[0].numpy()
+            route.append(state[:2].copy())
+            readings = td["observation"].reshape(-1)[:25].numpy()
+            frames.append(render_frame(env.layout, state, readings, size=size, route=route))
+            td = env.step(agent.policy(td))
+            done = td["next", "done"].any().item()
+            td = td["next"]
+            if done:
+                break
+    return frames
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("run_dir", help="a training run directory (holds checkpoint.pt)")
+    parser.add_argument("--episodes", type=int, default=1, help="greedy episodes to run")
+    parser.add_argument("--video", choices=["gif", "mp4"], help="also save an episode video")
+    parser.add_argument("--device", default=None, help="override the run's device")
+    parser.add_argument("--out", default=None, help="output folder (default <run>/eval)")
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        parser.error(f"--episodes must be >= 1, got {args.episodes}")
+
+    settings, agent, env, counters = load_run(args.run_dir, args.device)
+    out = Path(args.out) if args.out else Path(args.run_dir) / "eval"
+    out.mkdir(parents=True, exist_ok=True)
+    result = evaluate(agent.policy, env, args.episodes)
+    first = result["episodes"][0]
+    name = f"{settings.method if isinstance(settings.method, str) else agent.method.name}"
+    title = f"{name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
+
+    from PIL import Image
+
+    from envs.rendering import render_frame
+
+    x, y = first["route"][-1]
+    route_img = render_frame(env.layout, (x, y, 0.0), None, size=500, route=first["route"])
+    Image.fromarray(route_img).save(out / "route.png")
+    plot_speed(first["speeds"], env.layout.settings.v0, out / "speed.png", title)
+    if args.video:
+        from envs.rendering import save_episode
+
+        save_episode(episode_frames(agent, env), out / f"episode.{args.video}")
+    report = {
+        "run_dir": str(args.run_dir),
+        "trained_episodes": counters["episodes"],
+        "settings": dataclasses.asdict(settings),
+        "success_rate": result["success_rate"],
+        "mean_steps": result["mean_steps"],
+        "mean_return": result["mean_return"],
+        "mean_speed": result["mean_speed"],
+    }
+    (out / "report.json").write_text(json.dumps(report, indent=2, default=str))
+    print(
+        f"{title}: greedy success rate {result['success_rate']:.2f} over {args.episodes} "
+        f"episode(s), mean steps {result['mean_steps']:.1f}, mean speed "
+        f"{result['mean_speed']:.1f}; pictures in {out}"
+    )
+    return report
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,60 @@
+"""Experiment loggers: TorchRL's CSV, Weights & Biases and TensorBoard loggers, built from
+plain arguments. wandb never prompts: offline unless asked otherwise."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from torchrl.record.loggers import CSVLogger, Logger
+
+BACKENDS = ("csv", "wandb", "tensorboard", "none")
+
+
+def make_logger(
+    backend: str,
+    run_dir: str | Path,
+    exp_name: str,
+    project: str = "mdac",
+    group: str | None = None,
+    mode: str = "offline",
+    config: dict | None = None,
+) -> Logger | None:
+    run_dir = Path(run_dir)
+    if backend == "none":
+        return None
+    if backend == "csv":
+        logger = CSVLogger(exp_name, log_dir=str(run_dir / "logs"))
+    elif backend == "wandb":
+        if mode not in ("offline", "online", "disabled"):
+            raise ValueError(f"logger.mode={mode!r}: expected offline, online or disabled")
+        from torchrl.record.loggers.wandb import WandbLogger
+
+        os.environ.setdefault("WANDB_SILENT", "true")
+        logger = WandbLogger(
+            exp_name,
+            offline=mode == "offline",
+            save_dir=str(run_dir),
+            project=project,
+            group=group,
+            mode=mode,
+            log_env_packages=False,
+        )
+    elif backend == "tensorboard":
+        from torchrl.record.loggers.tensorboard import TensorboardLogger
+
+        logger = TensorboardLogger(exp_name, log_dir=str(run_dir / "logs"))
+    else:
+        raise ValueError(f"logger.backend={backend!r}: expected one of {BACKENDS}")
+    if config is not None:
+        logger.log_hparams(config)
+    return logger
+
+
+def close_logger(logger: Logger | None) -> None:
+    """wandb runs must finish per job, or a multirun's jobs merge into one run."""
+    if logger is None:
+        return
+    experiment = getattr(logger, "experiment", None)
+    if hasattr(experiment, "finish"):
+        experiment.finish()

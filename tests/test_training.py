@@ -1,0 +1,135 @@
+"""Real training runs through train.py: outputs, checkpoints, resume, wandb, evaluation."""
+
+from __future__ import annotations
+
+import csv
+import glob
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run_train(run_dir, *overrides, check=True, timeout=600):
+    cmd = [
+        sys.executable,
+        "train.py",
+        f"hydra.run.dir={run_dir}",
+        "train.progress=false",
+        *overrides,
+    ]
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+    if check and out.returncode != 0:
+        raise AssertionError(f"train.py failed:\n{out.stdout[-3000:]}\n{out.stderr[-3000:]}")
+    return out
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize(
+    "method, modules",
+    [
+        ("ddpg", {"steer"}),
+        ("double_ddpg", {"steer", "speed"}),
+        ("mdac", {"manager", "steer", "speed"}),
+    ],
+)
+def test_each_method_trains_through_train_py(tmp_path, method, modules):
+    run_train(tmp_path, f"method={method}", "train.frames=2000", "eval.interval=5")
+    episodes = rows(tmp_path / "episodes.csv")
+    assert list(episodes[0]) == EPISODE_FIELDS
+    assert [int(r["episode"]) for r in episodes] == list(range(1, len(episodes) + 1))
+    assert int(episodes[-1]["frames"]) <= 2000 and len(episodes) >= 10
+    assert all(int(r["success"]) + int(r["collision"]) <= 1 for r in episodes)
+    fraction = [float(r["speed_worker_fraction"]) for r in episodes]
+    if method == "mdac":
+        assert 0 < sum(fraction) / len(fraction) < 1
+    else:
+        assert set(fraction) == ({1.0} if method == "double_ddpg" else {0.0})
+    noise = [float(r["noise_scale"]) for r in episodes]
+    assert noise[0] == 0.5 and noise[-1] < noise[0]  # annealing per episode
+    evals = rows(tmp_path / "eval.csv")
+    assert list(evals[0]) == EVAL_FIELDS and int(evals[0]["episode"]) == 5
+    ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
+    assert set(ckpt["agent"]["learners"]) == modules
+    assert ckpt["counters"]["frames"] >= 2000
+    assert ckpt["config"]["method"]["name"] == method
+    for state in ckpt["agent"]["learners"].values():
+        assert {"loss", "actor_optim", "critic_optim", "buffer", "updates"} <= set(state)
+        assert state["updates"] > 1500
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["episodes"] == len(episodes)
+    assert (tmp_path / "config.yaml").exists() and (tmp_path / "logs").is_dir()
+
+
+def test_a_second_run_in_the_same_directory_needs_resume(tmp_path):
+    run_train(tmp_path, "method=ddpg", "train.episodes=3")
+    out = run_train(tmp_path, "method=ddpg", "train.episodes=3", check=False)
+    assert out.returncode != 0 and "Pass resume=true" in out.stderr
+
+
+def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path):
+    args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5"]
+    run_train(tmp_path / "straight", *args)
+
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "train.py", f"hydra.run.dir={killed}", "train.progress=false", *args]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        path = killed / "episodes.csv"
+        if path.exists() and len(rows(path)) >= 25:  # past the checkpoint at 20, before 30
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.02)
+    assert proc.wait() == -signal.SIGKILL, "the run ended before it could be killed"
+    assert len(rows(killed / "episodes.csv")) < 40
+
+    run_train(killed, *args, "resume=true")
+    assert rows(killed / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
+    assert rows(killed / "eval.csv") == rows(tmp_path / "straight" / "eval.csv")
+
+
+def test_wandb_offline_run_records_the_metrics(tmp_path):
+    run_train(tmp_path, "method=mdac", "train.episodes=6", "eval.interval=3", "logger=wandb")
+    runs = glob.glob(str(tmp_path / "wandb" / "offline-run-*" / "run-*.wandb"))
+    assert len(runs) == 1
+    data = Path(runs[0]).read_bytes()
+    for key in (
+        b"train/return",
+        b"train/speed_worker_fraction",
+        b"eval/success_rate",
+        b"maze1-mdac-v0_default",
+    ):  # the last is the run's group
+        assert key in data, key
+
+
+def test_evaluate_command_reports_and_draws(tmp_path):
+    run_dir = tmp_path / "run"
+    run_train(run_dir, "method=mdac", "train.episodes=4", "network.hidden=[32,8]", "maze=maze3")
+    out = subprocess.run(
+        [sys.executable, "-m", "mdac.evaluate", str(run_dir), "--episodes", "2", "--video", "gif"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert "greedy success rate" in out.stdout
+    for name in ("route.png", "speed.png", "episode.gif", "report.json"):
+        assert (run_dir / "eval" / name).stat().st_size > 0
+    report = json.loads((run_dir / "eval" / "report.json").read_text())
+    # The saved architecture, not today's default (100, 20), was rebuilt.
+    assert report["settings"]["hidden"] == [32, 8] and report["settings"]["maze"] == "maze3"

@@ -1,0 +1,93 @@
+"""Train ddpg, double_ddpg or mdac on a maze.
+
+    python train.py                                   # mdac on maze1, the paper's settings
+    python train.py maze=maze2 method=double_ddpg speed=60 seed=3
+    python train.py train.episodes=50                 # a short run
+    python train.py ... resume=true                   # continue a stopped run (same command)
+    python train.py -m seed=0,1,2 method=ddpg,mdac    # a Hydra multirun sweep
+    python train.py logger=wandb                      # Weights & Biases, offline by default
+
+Outputs go to the run directory Hydra names (see conf/config.yaml, hydra.run.dir):
+episodes.csv, eval.csv, checkpoint.pt, summary.json, config.yaml, logs/.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from mdac.loggers import close_logger, make_logger
+from mdac.training import CHECKPOINT, TrainSettings, settings_from_dict, train
+
+log = logging.getLogger("train")
+
+OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else v, replace=True)
+
+
+def settings_from_config(cfg: DictConfig) -> TrainSettings:
+    """The config's pieces -> plain training settings (fails naming the bad key)."""
+    overrides = {
+        k: v for k, v in OmegaConf.to_container(cfg.maze.settings).items() if v is not None
+    }
+    hidden = list(cfg.network.hidden)
+    if not hidden or any(int(h) < 1 for h in hidden):
+        raise ValueError(f"network.hidden={hidden}: need a non-empty list of positive widths")
+    return settings_from_dict(
+        dict(
+            maze=cfg.maze.layout,
+            method=OmegaConf.to_container(cfg.method),
+            speed=cfg.speed,
+            seed=cfg.seed,
+            device=cfg.device,
+            episodes=cfg.train.episodes,
+            frames=cfg.train.frames,
+            num_envs=cfg.train.num_envs,
+            env_overrides=overrides,
+            compile_physics=cfg.train.compile_physics,
+            hidden=hidden,
+            learner=OmegaConf.to_container(cfg.learner),
+            updates_per_step=cfg.train.updates_per_step,
+            noise_sigma_init=cfg.noise.sigma_init,
+            noise_sigma_end=cfg.noise.sigma_end,
+            noise_anneal_episodes=cfg.noise.anneal_episodes,
+            eval_interval=cfg.eval.interval,
+            eval_episodes=cfg.eval.episodes,
+            checkpoint_interval=cfg.checkpoint.interval,
+            progress=cfg.train.progress,
+        )
+    )
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="config")
+def main(cfg: DictConfig) -> dict:
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    settings = settings_from_config(cfg)
+    settings.check()
+    if (run_dir / CHECKPOINT).exists() and not cfg.resume:
+        raise FileExistsError(
+            f"{run_dir} already holds a run (checkpoint.pt). Pass resume=true to continue it, "
+            "or choose another directory with hydra.run.dir=..."
+        )
+    resolved = OmegaConf.to_container(cfg, resolve=True)
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    # Build the env and agent before the logger, so a bad maze file fails before any wandb run.
+    name = f"{cfg.maze.name}-{cfg.method.name}-seed{cfg.seed}"
+    lg = cfg.logger
+    logger = make_logger(
+        lg.backend, run_dir, name, project=lg.get("project", "mdac"), group=lg.get("group"),
+        mode=lg.get("mode", "offline"), config=resolved,
+    )  # fmt: skip
+    try:
+        summary = train(settings, run_dir, logger=logger, resume=cfg.resume, config=resolved)
+    finally:
+        close_logger(logger)
+    log.info("run directory: %s", run_dir)
+    return summary
+
+
+if __name__ == "__main__":
+    main()
