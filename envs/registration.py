@@ -28,18 +28,24 @@ def register_envs() -> None:
 
 
 class _AfterGymnasiumImport(importlib.abc.MetaPathFinder):
-    """Finds nothing itself; wraps gymnasium's own loader to register once it has run."""
+    """Finds nothing itself; wraps gymnasium's own loader to register once it has run.
+
+    It stays in ``sys.meta_path`` until gymnasium is actually executed: availability probes
+    such as ``importlib.util.find_spec("gymnasium")`` (torchrl makes one) also come here.
+    """
 
     def find_spec(self, fullname, path=None, target=None):
         if fullname != "gymnasium":
             return None
-        sys.meta_path.remove(self)
         spec = importlib.machinery.PathFinder.find_spec(fullname, path)
         if spec is None or spec.loader is None:
             return spec
         exec_module = spec.loader.exec_module
+        finder = self
 
         def exec_then_register(module):
+            if finder in sys.meta_path:
+                sys.meta_path.remove(finder)
             exec_module(module)
             register_envs()
 

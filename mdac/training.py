@@ -19,6 +19,7 @@ import json
 import logging
 import os
 import random
+import time
 from collections import deque
 from pathlib import Path
 
@@ -264,6 +265,7 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
             s.frames is not None and counters["frames"] >= s.frames
         )
 
+    started, frames_at_start = time.perf_counter(), counters["frames"]
     try:
         for data in collector:
             steps = data.reshape(-1)
@@ -315,9 +317,12 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
         episodes_csv.close()
         eval_csv.close()
     checkpoint()
+    seconds = time.perf_counter() - started
     summary = {
         "episodes": counters["episodes"],
         "frames": counters["frames"],
+        "seconds": round(seconds, 2),  # this process's share, when resumed
+        "frames_per_second": round((counters["frames"] - frames_at_start) / max(seconds, 1e-9), 1),
         "first_greedy_success": counters["first_greedy_success"],
         "updates": {m: lrn.updates for m, lrn in agent.learners.items()},
     }

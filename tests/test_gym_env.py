@@ -29,6 +29,17 @@ def test_ids_are_registered_without_importing_the_package_first():
     assert out.stdout.strip() == "['mdac/Maze1-v0', 'mdac/Maze2-v0', 'mdac/Maze3-v0']"
 
 
+def test_registration_survives_an_availability_probe_before_the_import():
+    code = (
+        "import importlib.util\n"
+        "assert importlib.util.find_spec('gymnasium') is not None\n"  # as torchrl does
+        "import gymnasium\n"
+        "print('mdac/Maze3-v0' in gymnasium.registry)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "True"
+
+
 @pytest.mark.parametrize("env_id", IDS)
 @pytest.mark.parametrize("speed_control", [False, True])
 def test_each_maze_passes_the_gymnasium_checker(env_id, speed_control):

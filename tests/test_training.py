@@ -133,3 +133,31 @@ def test_evaluate_command_reports_and_draws(tmp_path):
     report = json.loads((run_dir / "eval" / "report.json").read_text())
     # The saved architecture, not today's default (100, 20), was rebuilt.
     assert report["settings"]["hidden"] == [32, 8] and report["settings"]["maze"] == "maze3"
+
+
+def test_ddpg_learns_maze1_at_speed_20(tmp_path):
+    """Can fail: greedy DDPG must reach the target within 4000 frames. Measured here: first
+    greedy success at 1540, 2001 and 1491 frames for seeds 0, 1, 2 (episodes 40, 70, 80)."""
+    run_train(tmp_path, "method=ddpg", "speed=20", "seed=0", "train.frames=4000", "eval.interval=5")
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["first_greedy_success"] is not None, summary
+    evals = rows(tmp_path / "eval.csv")
+    assert float(evals[-1]["success_rate"]) == 1.0
+    assert 150 < float(evals[-1]["mean_steps"]) < 250  # 174 steps to the target at speed 20
+
+
+def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
+    cmd = [
+        sys.executable,
+        "train.py",
+        "-m",
+        "seed=0,1",
+        "method=ddpg",
+        "train.episodes=2",
+        "train.progress=false",
+        f"hydra.sweep.dir={tmp_path}",
+    ]
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    done = sorted(p.parent.name for p in tmp_path.glob("maze1/ddpg/v0_default/*/summary.json"))
+    assert done == ["seed0", "seed1"]
