@@ -17,7 +17,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-from envs.layout import MazeLayout, load_layout
+from envs.layout import MazeLayout, resolve_layout
 from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
 
 
@@ -34,11 +34,7 @@ class MazeGymEnv(gym.Env):
         compile_physics: bool = False,
         **overrides,
     ):
-        layout = maze if isinstance(maze, MazeLayout) else load_layout(maze)
-        if speed is not None:
-            overrides["v0"] = speed
-        settings = layout.settings.replace(**overrides) if overrides else layout.settings
-        self.layout = MazeLayout(**{**layout.__dict__, "settings": settings})
+        self.layout = resolve_layout(maze, speed, **overrides)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(
                 f"render_mode={render_mode!r}: expected one of "

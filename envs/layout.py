@@ -62,6 +62,17 @@ class MazeLayout:
         return np.concatenate([np.hstack([ring[:-1], ring[1:]]) for ring in self.walls])
 
 
+def resolve_layout(maze: str | Path | MazeLayout, speed: float | None = None, **overrides):
+    """A layout with its settings overridden by keyword (``speed`` is v0), as both env faces
+    take them."""
+    layout = maze if isinstance(maze, MazeLayout) else load_layout(maze)
+    if speed is not None:
+        overrides["v0"] = speed
+    if not overrides:
+        return layout
+    return dataclasses.replace(layout, settings=layout.settings.replace(**overrides))
+
+
 def available_mazes() -> list[str]:
     return sorted(p.stem for p in LAYOUT_DIR.glob("*.yaml"))
 

@@ -28,7 +28,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Binary, Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from envs.layout import MazeLayout, load_layout
+from envs.layout import MazeLayout, resolve_layout
 from envs.physics import STATE_DIM, THETA, MazePhysics, V, X
 
 log = logging.getLogger(__name__)
@@ -68,11 +68,7 @@ class MazeEnv(EnvBase):
         **overrides,
     ):
         super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
-        layout = maze if isinstance(maze, MazeLayout) else load_layout(maze)
-        if speed is not None:
-            overrides["v0"] = speed
-        settings = layout.settings.replace(**overrides) if overrides else layout.settings
-        self.layout = MazeLayout(**{**layout.__dict__, "settings": settings})
+        self.layout = resolve_layout(maze, speed, **overrides)
         self.speed_control = bool(speed_control)
         self.validate_actions = bool(validate_actions)
         self.n_robots = self.batch_size.numel()
