@@ -41,6 +41,13 @@ def make_logger(
             log_env_packages=False,
         )
     elif backend == "tensorboard":
+        import importlib.util
+
+        if importlib.util.find_spec("tensorboard") is None:
+            raise ImportError(
+                "logger=tensorboard needs the tensorboard package: "
+                "pip install -e '.[tensorboard]' (or pip install tensorboard)"
+            )
         from torchrl.record.loggers.tensorboard import TensorboardLogger
 
         logger = TensorboardLogger(exp_name, log_dir=str(run_dir / "logs"))

@@ -161,3 +161,21 @@ def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
     assert out.returncode == 0, out.stderr[-2000:]
     done = sorted(p.parent.name for p in tmp_path.glob("maze1/ddpg/v0_default/*/summary.json"))
     assert done == ["seed0", "seed1"]
+
+
+def test_tensorboard_logger_without_the_package_says_how_to_get_it(tmp_path, monkeypatch):
+    import importlib.util
+
+    from mdac.loggers import make_logger
+
+    if importlib.util.find_spec("tensorboard") is not None:
+        pytest.skip("tensorboard is installed here")
+    with pytest.raises(ImportError, match=r"pip install -e '\.\[tensorboard\]'"):
+        make_logger("tensorboard", tmp_path, "x")
+
+
+def test_unknown_logger_backend_lists_the_choices(tmp_path):
+    from mdac.loggers import make_logger
+
+    with pytest.raises(ValueError, match=r"logger.backend='mlflow'.*csv"):
+        make_logger("mlflow", tmp_path, "x")
