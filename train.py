@@ -48,6 +48,8 @@ def settings_from_config(cfg: DictConfig) -> TrainSettings:
             num_envs=cfg.train.num_envs,
             env_overrides=overrides,
             compile_physics=cfg.train.compile_physics,
+            fused_update=cfg.train.fused_update,
+            compile_update=cfg.train.compile_update,
             hidden=hidden,
             learner=OmegaConf.to_container(cfg.learner),
             updates_per_step=cfg.train.updates_per_step,

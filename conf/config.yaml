@@ -16,6 +16,8 @@ train:
   num_envs: 1                 # robots collecting in parallel for the one agent (paper: 1)
   updates_per_step: 1         # gradient steps per module per env step (update-to-data ratio)
   compile_physics: false      # torch.compile the maze step (pays off on long or batched runs)
+  fused_update: true          # all modules' updates as one batched step (false: one DDPGLoss each)
+  compile_update: false       # torch.compile the fused update (first step pays the compile)
   progress: true              # tqdm progress bar
 
 learner:           # one set for every module (manager, steer worker, speed worker)

@@ -31,6 +31,7 @@ from tqdm.auto import tqdm
 
 from envs import MazeEnv
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS, CsvLog, EpisodeTracker, truncate_csv
+from mdac.fused import FusedLearners
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
 from mdac.learner import LearnerConfig, ModuleLearner
 
@@ -56,6 +57,8 @@ class TrainSettings:
     hidden: tuple[int, ...] = (100, 20)
     learner: LearnerConfig = LearnerConfig()
     updates_per_step: int = 1  # gradient steps per module per env step
+    fused_update: bool = True  # all modules in one batched update (mdac/fused.py); False: DDPGLoss
+    compile_update: bool = False  # torch.compile the fused update
     noise_sigma_init: float = 0.5
     noise_sigma_end: float = 0.0
     noise_anneal_episodes: int = 800  # episodes over which the noise decays to sigma_end
@@ -119,6 +122,19 @@ class Agent:
             )
             for m in self.method.modules
         }
+        # The fast path re-points the modules' parameters into stacked tensors; the
+        # DDPGLoss objects stay the reference path and the checkpoint format.
+        self.fused = (
+            FusedLearners(self.learners, s.learner, compile=s.compile_update)
+            if s.fused_update
+            else None
+        )
+
+    def update(self) -> dict[str, dict[str, float]]:
+        """One gradient step of every module whose memory holds a batch."""
+        if self.fused is not None:
+            return self.fused.update()
+        return {m: lrn.update() for m, lrn in self.learners.items() if lrn.ready()}
 
     @property
     def noise_scale(self) -> float:
@@ -132,6 +148,7 @@ class Agent:
         return {
             "learners": {m: lrn.state_dict() for m, lrn in self.learners.items()},
             "noise": {m: n.state_dict() for m, n in self.noise.items()},
+            "fused": None if self.fused is None else self.fused.state_dict(),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -139,6 +156,8 @@ class Agent:
             lrn.load_state_dict(state["learners"][m])
         for m, n in self.noise.items():
             n.load_state_dict(state["noise"][m])
+        if self.fused is not None and state.get("fused") is not None:
+            self.fused.load_state_dict(state["fused"])
 
 
 def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
@@ -274,9 +293,7 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
                 learner.store(steps)
             losses = {}
             for _ in range(s.updates_per_step):
-                for name, learner in agent.learners.items():
-                    if learner.ready():
-                        losses[name] = learner.update()
+                losses = agent.update()
             for row in tracker.add(steps):
                 counters["episodes"] += 1
                 episode = counters["episodes"]
