@@ -31,6 +31,28 @@ def run(settings: TrainSettings) -> float:
         return train(settings, tmp)["frames_per_second"]
 
 
+def sb3_ddpg_fps(maze: str, frames: int, warmup: int) -> float:
+    """The peer: Stable-Baselines3 DDPG on the same Gymnasium maze with the paper's settings."""
+    import time
+
+    import gymnasium as gym
+    import numpy as np
+    from stable_baselines3 import DDPG
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    env = gym.make(f"mdac/Maze{maze[-1]}-v0")
+    model = DDPG(
+        "MlpPolicy", env, learning_rate=1e-4, buffer_size=1000, learning_starts=16,
+        batch_size=16, tau=0.1, gamma=0.9, train_freq=1, gradient_steps=1,
+        action_noise=NormalActionNoise(np.zeros(1), 0.5 * np.ones(1)),
+        policy_kwargs={"net_arch": {"pi": [100, 20], "qf": [100, 20]}}, device="cpu", seed=0,
+    )  # fmt: skip
+    model.learn(total_timesteps=warmup)
+    start = time.perf_counter()
+    model.learn(total_timesteps=frames, reset_num_timesteps=False)
+    return frames / (time.perf_counter() - start)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -41,6 +63,11 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
     parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
+    parser.add_argument(
+        "--peer",
+        action="store_true",
+        help="also time Stable-Baselines3 DDPG (pip install stable-baselines3)",
+    )
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -48,6 +75,9 @@ def main() -> None:
     print(f"# {platform.machine()}, {torch.get_num_threads()} threads, torch {torch.__version__}")
     print(f"{'maze':6} {'method':12} {'path':15} {'frames/s':>9}")
     for maze in args.mazes:
+        peer = sb3_ddpg_fps(maze, args.frames, args.warmup) if args.peer else None
+        if peer:
+            print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
             for path in args.paths:
                 base = TrainSettings(
@@ -56,7 +86,8 @@ def main() -> None:
                 )  # fmt: skip
                 run(dataclasses.replace(base, frames=args.warmup))
                 fps = run(dataclasses.replace(base, frames=args.frames))
-                print(f"{maze:6} {method:12} {path:15} {fps:9.1f}", flush=True)
+                ratio = f"  ({fps / peer:.2f}x sb3)" if peer else ""
+                print(f"{maze:6} {method:12} {path:15} {fps:9.1f}{ratio}", flush=True)
 
 
 if __name__ == "__main__":
