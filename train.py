@@ -20,6 +20,7 @@ import hydra
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from envs.layout import resolve_layout
 from mdac.loggers import close_logger, make_logger
 from mdac.training import CHECKPOINT, TrainSettings, settings_from_dict, train
 
@@ -74,9 +75,11 @@ def main(cfg: DictConfig) -> dict:
             f"{run_dir} already holds a run (checkpoint.pt). Pass resume=true to continue it, "
             "or choose another directory with hydra.run.dir=..."
         )
+    # Load (and so validate) the layout before the logger: a bad maze file fails before any
+    # wandb run is created.
+    resolve_layout(settings.maze, settings.speed, **settings.env_overrides)
     resolved = OmegaConf.to_container(cfg, resolve=True)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    # Build the env and agent before the logger, so a bad maze file fails before any wandb run.
     name = f"{cfg.maze.name}-{cfg.method.name}-seed{cfg.seed}"
     lg = cfg.logger
     logger = make_logger(

@@ -18,7 +18,7 @@ import numpy as np
 import torch
 
 from envs.layout import MazeLayout, resolve_layout
-from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
+from envs.physics import N_RAYS, STEPS, THETA, CompiledOrEager, MazePhysics, V, X, Y
 
 
 class MazeGymEnv(gym.Env):
@@ -45,7 +45,7 @@ class MazeGymEnv(gym.Env):
         self.speed_control = bool(speed_control)
         self.physics = MazePhysics(self.layout)
         self._step_fn = (
-            torch.compile(self.physics.forward) if compile_physics else self.physics.forward
+            CompiledOrEager(self.physics.forward) if compile_physics else self.physics.forward
         )
         self.observation_space = gym.spaces.Box(0.0, 1.0, (self.physics.obs_dim,), np.float32)
         n_actions = 2 if self.speed_control else 1

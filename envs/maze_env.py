@@ -29,7 +29,7 @@ from torchrl.data import Binary, Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from envs.layout import MazeLayout, resolve_layout
-from envs.physics import STATE_DIM, THETA, MazePhysics, V, X
+from envs.physics import N_RAYS, STATE_DIM, THETA, CompiledOrEager, MazePhysics, V, X
 
 log = logging.getLogger(__name__)
 
@@ -75,7 +75,8 @@ class MazeEnv(EnvBase):
         self._flat_batch = len(self.batch_size) == 1
         self.physics = MazePhysics(self.layout).to(self.device)
         # A plain callable, not a submodule attribute (nn.Module would register it).
-        self._step_fn = _CompiledOrEager(self.physics) if compile_physics else self.physics.forward
+        forward = self.physics.forward
+        self._step_fn = CompiledOrEager(forward) if compile_physics else forward
         start = self.physics.start_state.expand(self.n_robots, STATE_DIM)
         self.register_buffer("_state", start.clone())
         self.register_buffer("_start_obs", self.physics.observe(start[:1]).clone())
@@ -196,33 +197,5 @@ class MazeEnv(EnvBase):
         from envs.rendering import render_frame
 
         state = self._state[index].detach().cpu().numpy()
-        readings = self._obs[index, :25].detach().cpu().numpy()
+        readings = self._obs[index, :N_RAYS].detach().cpu().numpy()
         return render_frame(self.layout, state, readings, size=size)
-
-
-class _CompiledOrEager:
-    """Run the compiled physics; if compiling fails (no C++ toolchain, unsupported
-    platform...), warn once and step eagerly from then on. Compilation happens on the
-    first call, so that is where the fallback has to live."""
-
-    def __init__(self, physics: MazePhysics):
-        # Dynamo caches graphs per code object, so every MazeEnv (a new layout, batch size or
-        # v0) is one more entry for MazePhysics.forward; at the default limit (8) the ninth
-        # env of a process would silently run eager. Raise the limit, never lower it.
-        dynamo_config = torch._dynamo.config
-        dynamo_config.recompile_limit = max(dynamo_config.recompile_limit, 64)
-        self.eager = physics.forward
-        # Compiling the bound forward, not the module: measured ~15x faster at B=4096 here.
-        self.fn = torch.compile(physics.forward, dynamic=False)
-
-    def __call__(self, *args):
-        if self.fn is self.eager:
-            return self.eager(*args)
-        try:
-            return self.fn(*args)
-        except Exception as err:  # noqa: BLE001 - any compiler failure means "use eager"
-            log.warning(
-                "torch.compile failed (%s: %s); stepping the maze eagerly", type(err).__name__, err
-            )
-            self.fn = self.eager
-            return self.eager(*args)

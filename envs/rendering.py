@@ -85,10 +85,10 @@ def render_frame(
 
 def render_layout(layout: MazeLayout, size: int = 500) -> np.ndarray:
     """The maze with the robot at its start pose and its start readings."""
-    from envs.physics import MazePhysics
+    from envs.physics import N_RAYS, MazePhysics
 
     physics = MazePhysics(layout)
-    readings = physics.observe(physics.start_state[None])[0, :25].numpy()
+    readings = physics.observe(physics.start_state[None])[0, :N_RAYS].numpy()
     x, y, heading = layout.start
     return render_frame(layout, (x, y, math.radians(heading)), readings, size=size)
 

@@ -1,1 +1,1 @@
-"""MDAC agents and training on TorchRL (see the issues for what is built so far)."""
+"""MDAC agents and training on TorchRL: modules, hierarchical actor, learners, loop."""

@@ -76,11 +76,6 @@ class CsvLog:
         self._file.close()
 
 
-def read_csv(path: Path) -> list[dict]:
-    with Path(path).open(newline="") as f:
-        return list(csv.DictReader(f))
-
-
 def truncate_csv(path: Path, max_episode: int) -> None:
     """Keep only the rows with ``episode <= max_episode`` (rows written after a checkpoint)."""
     path = Path(path)

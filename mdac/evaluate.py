@@ -19,17 +19,18 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from envs.physics import N_RAYS, STATE_DIM
 from mdac.training import CHECKPOINT, Agent, evaluate, make_env, settings_from_dict
 
 log = logging.getLogger(__name__)
 
 
 def load_run(run_dir: str | Path, device: str | None = None):
-    """(settings, agent, env) of a run, rebuilt from its checkpoint."""
+    """(settings, agent, env, counters) of a run, rebuilt from its checkpoint."""
     path = Path(run_dir) / CHECKPOINT
     if not path.exists():
         raise FileNotFoundError(f"no {CHECKPOINT} in {run_dir}: is it a training run directory?")
-    state = torch.load(path, weights_only=False, map_location=device)
+    state = torch.load(path, weights_only=False, map_location="cpu")  # copied to device below
     raw = dict(state["settings"])
     if device is not None:
         raw["device"] = device
@@ -67,9 +68,9 @@ def episode_frames(agent: Agent, env, size: int = 400) -> list[np.ndarray]:
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = env.reset()
         for _ in range(env.layout.settings.max_steps):
-            state = env.state.reshape(-1, 5)[0].numpy()
+            state = env.state.reshape(-1, STATE_DIM)[0].cpu().numpy()
             route.append(state[:2].copy())
-            readings = td["observation"].reshape(-1)[:25].numpy()
+            readings = td["observation"].reshape(-1)[:N_RAYS].cpu().numpy()
             frames.append(render_frame(env.layout, state, readings, size=size, route=route))
             td = env.step(agent.policy(td))
             done = td["next", "done"].any().item()
@@ -95,15 +96,15 @@ def main(argv: list[str] | None = None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     result = evaluate(agent.policy, env, args.episodes)
     first = result["episodes"][0]
-    name = f"{settings.method if isinstance(settings.method, str) else agent.method.name}"
-    title = f"{name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
+    title = (
+        f"{agent.method.name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
+    )
 
     from PIL import Image
 
     from envs.rendering import render_frame
 
-    x, y = first["route"][-1]
-    route_img = render_frame(env.layout, (x, y, 0.0), None, size=500, route=first["route"])
+    route_img = render_frame(env.layout, first["final_pose"], None, size=500, route=first["route"])
     Image.fromarray(route_img).save(out / "route.png")
     plot_speed(first["speeds"], env.layout.settings.v0, out / "speed.png", title)
     if args.video:

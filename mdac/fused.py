@@ -16,7 +16,9 @@ It keeps the design's semantics, and a test pins them to the reference path (per
 
 The module parameters stay the ``nn.Parameter`` objects the policy and the ``DDPGLoss``
 objects use: their storage is re-pointed into the stacked tensors, so the collector's policy
-acts with the updated weights and checkpoints are unchanged, with no copies per step.
+acts with the updated weights with no copies per step, and the checkpoint's parameters and
+target networks keep their format. The Adam moments of this path are saved beside them
+(``Agent.state_dict()["fused"]``); a run resumes on the path it was trained with.
 
 Adam is written out here (15 lines) rather than taken from ``torch.optim`` on purpose: the
 modules start learning at different steps (MDAC's speed worker stores fewer transitions),
@@ -130,6 +132,11 @@ class FusedLearners:
         self.names = list(learners)
         self.config = config
         losses = [lrn.loss for lrn in learners.values()]
+        if any(getattr(x, "_fused", False) for x in losses):
+            # A second stacking would re-point the parameters away from the first one.
+            raise RuntimeError("these learners are already driven by a FusedLearners")
+        for x in losses:
+            x._fused = True
         self.actor = _stack_into([_tensors(x.actor_network_params) for x in losses])
         self.critic = _stack_into([_tensors(x.value_network_params) for x in losses])
         self.target_actor = _stack_into([_tensors(x.target_actor_network_params) for x in losses])

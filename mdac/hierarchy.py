@@ -142,7 +142,8 @@ def make_policy(
 ) -> TensorDictSequential:
     """Manager, then workers (each followed by its noise), then the speed gate.
 
-    With ``noise=None`` this is the greedy policy used for evaluation.
+    Evaluation runs this same policy under ``ExplorationType.DETERMINISTIC``, which turns the
+    noise modules off; ``noise=None`` builds a policy with no noise modules at all.
     """
     steps: list[nn.Module] = []
     for m in method.modules:  # manager first: the gate reads its (noisy) decision

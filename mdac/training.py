@@ -69,8 +69,8 @@ class TrainSettings:
 
     def check(self) -> None:
         get_method(self.method)
-        for name in ("episodes", "num_envs", "updates_per_step", "eval_episodes"):
-            if getattr(self, name) < 1 and not (name == "updates_per_step"):
+        for name in ("episodes", "num_envs", "eval_episodes"):
+            if getattr(self, name) < 1:
                 raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")
         if self.updates_per_step < 0:
             raise ValueError(f"train.updates_per_step must be >= 0, got {self.updates_per_step}")
@@ -165,7 +165,6 @@ def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
     results = []
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         for _ in range(episodes):
-            env.reset()
             td = env.rollout(
                 env.layout.settings.max_steps, policy, break_when_any_done=True,
                 auto_reset=True,
@@ -177,6 +176,7 @@ def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
                 "return": nxt["reward"].sum().item(),
                 "mean_speed": nxt["speed"].mean().item(),
                 "route": nxt["pose"].reshape(-1, 3)[:, :2].cpu().numpy(),
+                "final_pose": nxt["pose"].reshape(-1, 3)[-1].cpu().numpy(),
                 "speeds": nxt["speed"].reshape(-1).cpu().numpy(),
             })  # fmt: skip
     return {
@@ -239,7 +239,9 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
     checkpoint_path = run_dir / CHECKPOINT
     restored = None
     if resume and checkpoint_path.exists():
-        restored = torch.load(checkpoint_path, weights_only=False)
+        # On the CPU: RNG states must be CPU tensors; load_state_dict copies to the device.
+        restored = torch.load(checkpoint_path, weights_only=False, map_location="cpu")
+        _check_same_run(restored["settings"], s)
         agent.load_state_dict(restored["agent"])
         counters = restored["counters"]
         log.info("resuming from %s at episode %d", checkpoint_path, counters["episodes"])
@@ -286,7 +288,7 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
 
     started, frames_at_start = time.perf_counter(), counters["frames"]
     try:
-        for data in collector:
+        for data in collector if not budget_spent() else ():  # a finished run stays finished
             steps = data.reshape(-1)
             counters["frames"] += steps.numel()
             for learner in agent.learners.values():
@@ -333,8 +335,8 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
         collector.shutdown()
         episodes_csv.close()
         eval_csv.close()
+    seconds = time.perf_counter() - started  # the loop's time; the final write is not in it
     checkpoint()
-    seconds = time.perf_counter() - started
     summary = {
         "episodes": counters["episodes"],
         "frames": counters["frames"],
@@ -346,6 +348,21 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     log.info("finished: %s", summary)
     return summary
+
+
+# What a resumed run must share with the run that wrote the checkpoint.
+RUN_IDENTITY = ("maze", "method", "speed", "seed", "num_envs", "env_overrides", "hidden",
+                "learner", "fused_update")  # fmt: skip
+
+
+def _check_same_run(saved: dict, s: TrainSettings) -> None:
+    now = dataclasses.asdict(s)
+    now["hidden"] = list(now["hidden"])
+    saved = {**saved, "hidden": list(saved["hidden"])}
+    changed = [k for k in RUN_IDENTITY if saved.get(k) != now[k]]
+    if changed:
+        detail = ", ".join(f"{k}: {saved.get(k)!r} -> {now[k]!r}" for k in changed)
+        raise ValueError(f"resume=true with settings that differ from the checkpoint's: {detail}")
 
 
 def settings_from_dict(raw: dict) -> TrainSettings:

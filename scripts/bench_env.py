@@ -106,7 +106,7 @@ def main() -> None:
         "--modes",
         nargs="+",
         default=["eager", "compiled"],
-        choices=["eager", "compiled", "compiled-novalidate"],
+        choices=["eager", "compiled"],
     )
     parser.add_argument("--seconds", type=float, default=3.0, help="timing window per figure")
     parser.add_argument("--device", default="cpu")

@@ -39,12 +39,12 @@ def all_params(agent: Agent) -> dict[str, torch.Tensor]:
 @pytest.mark.parametrize("method", ["mdac", "double_ddpg", "ddpg"])
 @pytest.mark.parametrize("compile", [False, pytest.param(True, marks=pytest.mark.slow)])
 def test_fused_update_equals_per_module_ddpg_loss(method, compile):
-    settings = TrainSettings(method=method, seed=0)
     torch.manual_seed(0)
-    reference = Agent(settings, obs_dim=25)
+    reference = Agent(TrainSettings(method=method, fused_update=False), obs_dim=25)
+    assert reference.fused is None
     torch.manual_seed(0)
-    fused_agent = Agent(settings, obs_dim=25)
-    fused = FusedLearners(fused_agent.learners, settings.learner, compile=compile)
+    fused_agent = Agent(TrainSettings(method=method, compile_update=compile), obs_dim=25)
+    assert fused_agent.fused is not None
     start = all_params(reference)
     assert all(torch.equal(start[k], v) for k, v in all_params(fused_agent).items())
 
@@ -59,7 +59,7 @@ def test_fused_update_equals_per_module_ddpg_loss(method, compile):
             if lrn.ready():
                 lrn.update()
         torch.manual_seed(100 + round_)
-        fused.update()
+        fused_agent.update()  # what the training loop calls
 
     got, want = all_params(fused_agent), all_params(reference)
     for key in want:
@@ -73,9 +73,7 @@ def test_fused_update_equals_per_module_ddpg_loss(method, compile):
 
 
 def test_policy_acts_with_the_fused_weights():
-    settings = TrainSettings(method="mdac")
-    agent = Agent(settings, obs_dim=25)
-    fused = FusedLearners(agent.learners, settings.learner)
+    agent = Agent(TrainSettings(method="mdac"), obs_dim=25)
     td = TensorDict({"observation": torch.rand(8, 25)}, batch_size=[8])
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
@@ -84,6 +82,12 @@ def test_policy_acts_with_the_fused_weights():
         for lrn in agent.learners.values():
             lrn.store(transitions(32, 25, 0.9, seed=1))
         for _ in range(5):
-            fused.update()
+            agent.update()
         after = agent.policy(td.clone())["steer"]
     assert not torch.allclose(before, after)
+
+
+def test_learners_cannot_be_stacked_twice():
+    agent = Agent(TrainSettings(method="mdac"), obs_dim=25)
+    with pytest.raises(RuntimeError, match="already driven"):
+        FusedLearners(agent.learners, agent.fused.config)

@@ -179,3 +179,25 @@ def test_unknown_logger_backend_lists_the_choices(tmp_path):
 
     with pytest.raises(ValueError, match=r"logger.backend='mlflow'.*csv"):
         make_logger("mlflow", tmp_path, "x")
+
+
+def test_resuming_with_other_settings_is_refused(tmp_path):
+    from mdac.training import TrainSettings, train
+
+    train(TrainSettings(method="ddpg", episodes=3, progress=False), tmp_path)
+    with pytest.raises(ValueError, match=r"differ from the checkpoint's: method: 'ddpg' -> "):
+        train(
+            TrainSettings(method="double_ddpg", episodes=3, progress=False), tmp_path, resume=True
+        )
+
+
+def test_resuming_a_finished_run_changes_nothing(tmp_path):
+    from mdac.training import TrainSettings, train
+
+    settings = TrainSettings(method="ddpg", episodes=4, progress=False)
+    first = train(settings, tmp_path)
+    before = rows(tmp_path / "episodes.csv")
+    again = train(settings, tmp_path, resume=True)
+    assert (again["episodes"], again["frames"]) == (first["episodes"], first["frames"])
+    assert again["updates"] == first["updates"]
+    assert rows(tmp_path / "episodes.csv") == before
