@@ -74,7 +74,8 @@ class MazeEnv(EnvBase):
         self.n_robots = self.batch_size.numel()
         self._flat_batch = len(self.batch_size) == 1
         self.physics = MazePhysics(self.layout).to(self.device)
-        # A plain callable, not a submodule attribute (nn.Module would register it).
+        # A plain callable, not a submodule attribute (nn.Module would register it). The bound
+        # forward is what gets compiled: compiling the module ran ~15x slower at B=4096 here.
         forward = self.physics.forward
         self._step_fn = CompiledOrEager(forward) if compile_physics else forward
         start = self.physics.start_state.expand(self.n_robots, STATE_DIM)

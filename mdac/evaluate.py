@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from envs.physics import N_RAYS, STATE_DIM
 from mdac.training import CHECKPOINT, Agent, evaluate, make_env, settings_from_dict
 
 log = logging.getLogger(__name__)
@@ -58,26 +57,15 @@ def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def episode_frames(agent: Agent, env, size: int = 400) -> list[np.ndarray]:
-    """Frames of one greedy episode, with the route so far."""
-    from torchrl.envs.utils import ExplorationType, set_exploration_type
-
+def episode_frames(episode: dict, layout, size: int = 400) -> list[np.ndarray]:
+    """Frames of one evaluated episode (``evaluate``'s record), with the route so far."""
     from envs.rendering import render_frame
 
-    frames, route = [], []
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-        td = env.reset()
-        for _ in range(env.layout.settings.max_steps):
-            state = env.state.reshape(-1, STATE_DIM)[0].cpu().numpy()
-            route.append(state[:2].copy())
-            readings = td["observation"].reshape(-1)[:N_RAYS].cpu().numpy()
-            frames.append(render_frame(env.layout, state, readings, size=size, route=route))
-            td = env.step(agent.policy(td))
-            done = td["next", "done"].any().item()
-            td = td["next"]
-            if done:
-                break
-    return frames
+    poses, readings = episode["poses"], episode["readings"]
+    return [
+        render_frame(layout, poses[t], readings[t], size=size, route=poses[: t + 1, :2])
+        for t in range(len(poses))
+    ]
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -104,13 +92,14 @@ def main(argv: list[str] | None = None) -> dict:
 
     from envs.rendering import render_frame
 
-    route_img = render_frame(env.layout, first["final_pose"], None, size=500, route=first["route"])
+    poses = first["poses"]
+    route_img = render_frame(env.layout, poses[-1], None, size=500, route=poses[:, :2])
     Image.fromarray(route_img).save(out / "route.png")
     plot_speed(first["speeds"], env.layout.settings.v0, out / "speed.png", title)
     if args.video:
         from envs.rendering import save_episode
 
-        save_episode(episode_frames(agent, env), out / f"episode.{args.video}")
+        save_episode(episode_frames(first, env.layout), out / f"episode.{args.video}")
     report = {
         "run_dir": str(args.run_dir),
         "trained_episodes": counters["episodes"],

@@ -28,14 +28,12 @@ keeps per tensor. The formulas are ``torch.optim.Adam``'s (defaults betas 0.9/0.
 
 from __future__ import annotations
 
-import logging
-
 import torch
 from tensordict import TensorDict
 
+from envs.physics import CompiledOrEager
 from mdac.learner import LearnerConfig, ModuleLearner
 
-log = logging.getLogger(__name__)
 BETA1, BETA2, EPS = 0.9, 0.999, 1e-8
 
 
@@ -148,10 +146,7 @@ class FusedLearners:
         }
         device = self.actor[0].device
         self.steps = torch.zeros(len(self.names), dtype=torch.int64, device=device)
-        self._step = fused_step
-        if compile:
-            self._step = torch.compile(fused_step, dynamic=False)
-        self._compiled = compile
+        self._step = CompiledOrEager(fused_step) if compile else fused_step
 
     def update(self) -> dict[str, dict[str, float]]:
         """One gradient step for every module whose memory holds a batch."""
@@ -193,14 +188,7 @@ class FusedLearners:
             self.steps, active, obs, action, reward, next_obs, terminated,
             c.gamma, c.tau, c.lr_actor, c.lr_critic,
         )  # fmt: skip
-        try:
-            return self._step(*args)
-        except Exception as err:  # noqa: BLE001 - a compiler failure means "run eagerly"
-            if not self._compiled:
-                raise
-            log.warning("compiled fused update failed (%s); running it eagerly", err)
-            self._step, self._compiled = fused_step, False
-            return self._step(*args)
+        return self._step(*args)
 
     def state_dict(self) -> dict:
         return {"adam": self.adam, "steps": self.steps}

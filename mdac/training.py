@@ -30,6 +30,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from tqdm.auto import tqdm
 
 from envs import MazeEnv
+from envs.physics import N_RAYS
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS, CsvLog, EpisodeTracker, truncate_csv
 from mdac.fused import FusedLearners
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
@@ -170,13 +171,16 @@ def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
                 auto_reset=True,
             )  # fmt: skip
             nxt = td.get("next")
+            # Poses and readings before every step, then after the last one: T + 1 frames.
+            poses = torch.cat([td["pose"], nxt["pose"][..., -1:, :]], dim=-2).reshape(-1, 3)
+            obs = torch.cat([td["observation"], nxt["observation"][..., -1:, :]], dim=-2)
             results.append({
                 "success": bool(nxt["success"].reshape(-1, 1)[-1].item()),
                 "steps": td.shape[-1],
                 "return": nxt["reward"].sum().item(),
                 "mean_speed": nxt["speed"].mean().item(),
-                "route": nxt["pose"].reshape(-1, 3)[:, :2].cpu().numpy(),
-                "final_pose": nxt["pose"].reshape(-1, 3)[-1].cpu().numpy(),
+                "poses": poses.cpu().numpy(),
+                "readings": obs.reshape(poses.shape[0], -1)[:, :N_RAYS].cpu().numpy(),
                 "speeds": nxt["speed"].reshape(-1).cpu().numpy(),
             })  # fmt: skip
     return {
@@ -366,7 +370,8 @@ def _check_same_run(saved: dict, s: TrainSettings) -> None:
 
 
 def settings_from_dict(raw: dict) -> TrainSettings:
-    """Plain dict (e.g. a resolved Hydra config section) -> TrainSettings, checked."""
+    """Plain dict (e.g. a resolved Hydra config section) -> TrainSettings; unknown keys are
+    refused here, values by ``TrainSettings.check``."""
     raw = dict(raw)
     if "learner" in raw and not isinstance(raw["learner"], LearnerConfig):
         raw["learner"] = LearnerConfig(**raw["learner"])
