@@ -5,10 +5,12 @@
     python train.py train.episodes=50                 # a short run
     python train.py ... resume=true                   # continue a stopped run (same command)
     python train.py -m seed=0,1,2 method=ddpg,mdac    # a Hydra multirun sweep
+    python train.py seeds=16                          # 16 seeds in one process (batched)
     python train.py logger=wandb                      # Weights & Biases, offline by default
 
 Outputs go to the run directory Hydra names (see conf/config.yaml, hydra.run.dir):
-episodes.csv, eval.csv, checkpoint.pt, summary.json, config.yaml, logs/.
+episodes.csv, eval.csv, greedy_episode.csv, summary.json, checkpoint.pt, config.yaml, logs/;
+with seeds > 1 each seed's CSVs and summary go to <run dir>/seed<k>/.
 """
 
 from __future__ import annotations
@@ -27,6 +29,11 @@ from mdac.training import CHECKPOINT, TrainSettings, settings_from_dict, train
 log = logging.getLogger("train")
 
 OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else v, replace=True)
+# seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each seed in seeds0-15/seed<k>/)
+OmegaConf.register_new_resolver(
+    "seed_tag", lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
+    replace=True,
+)
 
 
 def settings_from_config(cfg: DictConfig) -> TrainSettings:
@@ -43,6 +50,7 @@ def settings_from_config(cfg: DictConfig) -> TrainSettings:
             method=OmegaConf.to_container(cfg.method),
             speed=cfg.speed,
             seed=cfg.seed,
+            seeds=cfg.seeds,
             device=cfg.device,
             episodes=cfg.train.episodes,
             frames=cfg.train.frames,
@@ -80,7 +88,7 @@ def main(cfg: DictConfig) -> dict:
     resolve_layout(settings.maze, settings.speed, **settings.env_overrides)
     resolved = OmegaConf.to_container(cfg, resolve=True)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    name = f"{cfg.maze.name}-{cfg.method.name}-seed{cfg.seed}"
+    name = f"{cfg.maze.name}-{cfg.method.name}-{run_dir.name}"
     lg = cfg.logger
     logger = make_logger(
         lg.backend, run_dir, name, project=lg.get("project", "mdac"), group=lg.get("group"),

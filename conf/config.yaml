@@ -5,7 +5,8 @@ defaults:
   - logger: csv
   - _self_
 
-seed: 0          # seeds torch, numpy and python's random
+seed: 0          # seeds torch, numpy and python's random (the first seed, with seeds > 1)
+seeds: 1         # train seeds seed..seed+seeds-1 in one process: one batched env and update
 speed: null      # default speed v0; null keeps the maze's own (maze1 40, maze2 50, maze3 40)
 device: cpu      # torch device for the env, networks and replay buffers (e.g. cuda)
 resume: false    # continue from the checkpoint in the run directory (same command + resume=true)
@@ -45,9 +46,9 @@ checkpoint:
 
 hydra:
   run:
-    dir: outputs/${maze.name}/${method.name}/v0_${speed_tag:${speed}}/seed${seed}
+    dir: outputs/${maze.name}/${method.name}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
   sweep:
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${maze.name}/${method.name}/v0_${speed_tag:${speed}}/seed${seed}
+    subdir: ${maze.name}/${method.name}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
   job:
     chdir: false     # never change the working directory: outputs go to the run dir

@@ -45,6 +45,7 @@ class EpisodeTracker:
         for i in done.nonzero().flatten().tolist():
             n = self.steps[i].item()
             rows.append({
+                "robot": i,
                 "return": self.ret[i].item(),
                 "steps": int(n),
                 "success": int(success[i]),

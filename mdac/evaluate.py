@@ -19,14 +19,29 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from mdac.training import CHECKPOINT, Agent, evaluate, make_env, settings_from_dict
+from mdac.hierarchy import get_method
+from mdac.training import (
+    CHECKPOINT,
+    evaluate,
+    make_agent,
+    make_env,
+    seed_dirs,
+    settings_from_dict,
+)
 
 log = logging.getLogger(__name__)
 
 
 def load_run(run_dir: str | Path, device: str | None = None):
-    """(settings, agent, env, counters) of a run, rebuilt from its checkpoint."""
-    path = Path(run_dir) / CHECKPOINT
+    """(settings, greedy policy, env, counters) of one seed of a run, from its checkpoint.
+
+    ``run_dir`` is a run directory, or one seed's directory ``<run>/seed<k>`` of a
+    seed-batched run (its checkpoint is in ``<run>``).
+    """
+    run_dir = Path(run_dir)
+    path = run_dir / CHECKPOINT
+    if not path.exists() and (run_dir.parent / CHECKPOINT).exists():
+        path = run_dir.parent / CHECKPOINT
     if not path.exists():
         raise FileNotFoundError(f"no {CHECKPOINT} in {run_dir}: is it a training run directory?")
     state = torch.load(path, weights_only=False, map_location="cpu")  # copied to device below
@@ -34,11 +49,17 @@ def load_run(run_dir: str | Path, device: str | None = None):
     if device is not None:
         raw["device"] = device
     raw["compile_physics"] = False
+    raw["compile_update"] = False
     settings = settings_from_dict(raw)
-    env = make_env(settings, batch=1)
-    agent = Agent(settings, state["obs_dim"])
+    dirs = seed_dirs(settings, path.parent)
+    if run_dir not in dirs:
+        seeds = ", ".join(str(d) for d in dirs)
+        raise ValueError(f"{run_dir} holds {settings.seeds} seeds: evaluate one of {seeds}")
+    i = dirs.index(run_dir)
+    agent = make_agent(settings, state["obs_dim"])
     agent.load_state_dict(state["agent"])
-    return settings, agent, env, state["counters"]
+    env = make_env(dataclasses.replace(settings, seeds=1), batch=1)
+    return settings, agent.single_policy(i), env, state["counters"]["seeds"][i]
 
 
 def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
@@ -79,14 +100,13 @@ def main(argv: list[str] | None = None) -> dict:
     if args.episodes < 1:
         parser.error(f"--episodes must be >= 1, got {args.episodes}")
 
-    settings, agent, env, counters = load_run(args.run_dir, args.device)
+    settings, policy, env, counters = load_run(args.run_dir, args.device)
+    method = get_method(settings.method)
     out = Path(args.out) if args.out else Path(args.run_dir) / "eval"
     out.mkdir(parents=True, exist_ok=True)
-    result = evaluate(agent.policy, env, args.episodes)
+    result = evaluate(policy, env, args.episodes)
     first = result["episodes"][0]
-    title = (
-        f"{agent.method.name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
-    )
+    title = f"{method.name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
 
     from PIL import Image
 

@@ -85,9 +85,10 @@ class ModuleLearner:
     def ready(self) -> bool:
         return len(self.buffer) >= self.config.batch_size
 
-    def update(self) -> dict[str, float]:
-        """One gradient step on actor and critic from a sampled batch, then soft targets."""
-        batch = self.buffer.sample()
+    def update(self, batch: TensorDictBase | None = None) -> dict[str, float]:
+        """One gradient step on actor and critic from a sampled (or the given) batch, then
+        soft targets."""
+        batch = self.buffer.sample() if batch is None else batch
         losses = self.loss(batch)
         self.critic_optim.zero_grad(set_to_none=True)
         self.actor_optim.zero_grad(set_to_none=True)

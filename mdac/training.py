@@ -14,9 +14,11 @@ One training step, for every robot of the batched env:
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import json
 import logging
+import math
 import os
 import random
 import time
@@ -32,15 +34,16 @@ from tqdm.auto import tqdm
 from envs import MazeEnv
 from envs.physics import N_RAYS
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS, CsvLog, EpisodeTracker, truncate_csv
-from mdac.fused import FusedLearners
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
 from mdac.learner import LearnerConfig, ModuleLearner
+from mdac.population import Population
 
 log = logging.getLogger(__name__)
 
 CHECKPOINT = "checkpoint.pt"
 EPISODES_CSV = "episodes.csv"
 EVAL_CSV = "eval.csv"
+GREEDY_CSV = "greedy_episode.csv"  # the final greedy episode, step by step
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,6 +52,7 @@ class TrainSettings:
     method: str | dict = "mdac"  # ddpg | double_ddpg | mdac, or {name, modules, gate}
     speed: float | None = None  # v0; None: the maze's default
     seed: int = 0
+    seeds: int = 1  # train seeds seed, seed+1, ... together: one batched env, one update
     device: str = "cpu"
     episodes: int = 1000  # stop after this many finished episodes (all robots together)
     frames: int | None = None  # or after this many env steps x robots, whichever is first
@@ -58,7 +62,7 @@ class TrainSettings:
     hidden: tuple[int, ...] = (100, 20)
     learner: LearnerConfig = LearnerConfig()
     updates_per_step: int = 1  # gradient steps per module per env step
-    fused_update: bool = True  # all modules in one batched update (mdac/fused.py); False: DDPGLoss
+    fused_update: bool = True  # stacked fast path (mdac/population.py); False: one DDPGLoss each
     compile_update: bool = False  # torch.compile the fused update
     noise_sigma_init: float = 0.5
     noise_sigma_end: float = 0.0
@@ -68,9 +72,13 @@ class TrainSettings:
     checkpoint_interval: int = 50  # episodes between checkpoints (and one at the end)
     progress: bool = True  # tqdm bar
 
+    @property
+    def seed_list(self) -> list[int]:
+        return [self.seed + i for i in range(self.seeds)]
+
     def check(self) -> None:
         get_method(self.method)
-        for name in ("episodes", "num_envs", "eval_episodes"):
+        for name in ("episodes", "num_envs", "eval_episodes", "seeds"):
             if getattr(self, name) < 1:
                 raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")
         if self.updates_per_step < 0:
@@ -84,15 +92,21 @@ class TrainSettings:
                 f"noise: need 0 <= sigma_end <= sigma_init, got sigma_init="
                 f"{self.noise_sigma_init}, sigma_end={self.noise_sigma_end}"
             )
+        if self.seeds > 1 and not self.fused_update:
+            raise ValueError(
+                f"seeds={self.seeds} needs train.fused_update=true (the reference path "
+                "trains one seed per process)"
+            )
         for name in ("eval_interval", "checkpoint_interval", "noise_anneal_episodes"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
 
 
 def make_env(s: TrainSettings, batch: int | None = None) -> MazeEnv:
+    """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots)."""
     return MazeEnv(
         s.maze,
-        batch_size=[batch or s.num_envs],
+        batch_size=[batch or s.num_envs * s.seeds],
         speed=s.speed,
         speed_control=get_method(s.method).speed_control,
         device=s.device,
@@ -102,16 +116,20 @@ def make_env(s: TrainSettings, batch: int | None = None) -> MazeEnv:
 
 
 class Agent:
-    """The modules of one method and their learners; the policy acts through them."""
+    """The reference path (``fused_update=false``): one seed, each module a TorchRL
+    ``DDPGLoss`` with its own ``ReplayBuffer`` and optimizers. Same interface as
+    ``Population`` (seed index 0 only), so ``train`` drives either."""
 
     def __init__(self, s: TrainSettings, obs_dim: int):
         self.method = get_method(s.method)
+        self.seeds = [s.seed]
         actors = make_actors(self.method, obs_dim, s.hidden, s.device)
         critics = make_critics(self.method, obs_dim, s.hidden, s.device)
         self.noise = make_noise(
             self.method, s.noise_sigma_init, s.noise_sigma_end, s.noise_anneal_episodes, s.device
         )
         self.policy = make_policy(self.method, actors, self.noise)
+        self.eval_policy = self.policy  # evaluation turns the noise modules off
         self.learners = {
             m: ModuleLearner(
                 m,
@@ -123,33 +141,41 @@ class Agent:
             )
             for m in self.method.modules
         }
-        # The fast path re-points the modules' parameters into stacked tensors; the
-        # DDPGLoss objects stay the reference path and the checkpoint format.
-        self.fused = (
-            FusedLearners(self.learners, s.learner, compile=s.compile_update)
-            if s.fused_update
-            else None
-        )
+
+    def store(self, steps) -> None:
+        for learner in self.learners.values():
+            learner.store(steps)
 
     def update(self) -> dict[str, dict[str, float]]:
         """One gradient step of every module whose memory holds a batch."""
-        if self.fused is not None:
-            return self.fused.update()
         return {m: lrn.update() for m, lrn in self.learners.items() if lrn.ready()}
 
-    @property
-    def noise_scale(self) -> float:
+    def losses_of(self, i: int, losses) -> dict[str, dict[str, float]]:
+        return losses or {}
+
+    def noise_scale(self, i: int = 0) -> float:
         return float(self.noise["steer"].sigma)
 
-    def anneal(self, episodes: int) -> None:
+    def anneal(self, i: int = 0, episodes: int = 1) -> None:
         for module in self.noise.values():
             module.step(episodes)
+
+    def freeze(self, i: int) -> None:
+        """Nothing to do: a single run stops when its seed is done."""
+
+    def snapshot(self, i: int, slot: int) -> None:
+        """Nothing to copy: with one seed an evaluation runs at once, on the live policy."""
+
+    def module_updates(self, i: int = 0) -> dict[str, int]:
+        return {m: lrn.updates for m, lrn in self.learners.items()}
+
+    def single_policy(self, i: int = 0):
+        return self.policy
 
     def state_dict(self) -> dict:
         return {
             "learners": {m: lrn.state_dict() for m, lrn in self.learners.items()},
             "noise": {m: n.state_dict() for m, n in self.noise.items()},
-            "fused": None if self.fused is None else self.fused.state_dict(),
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -157,39 +183,83 @@ class Agent:
             lrn.load_state_dict(state["learners"][m])
         for m, n in self.noise.items():
             n.load_state_dict(state["noise"][m])
-        if self.fused is not None and state.get("fused") is not None:
-            self.fused.load_state_dict(state["fused"])
+
+
+def make_agent(s: TrainSettings, obs_dim: int) -> Agent | Population:
+    """The fast stacked path (any number of seeds) or the reference path (one seed)."""
+    if not s.fused_update:
+        return Agent(s, obs_dim)
+    return Population(
+        get_method(s.method),
+        s.seed_list,
+        obs_dim,
+        s.hidden,
+        s.learner,
+        noise=dict(
+            sigma_init=s.noise_sigma_init,
+            sigma_end=s.noise_sigma_end,
+            anneal_episodes=s.noise_anneal_episodes,
+        ),
+        robots_per_seed=s.num_envs,
+        device=s.device,
+        compile_update=s.compile_update,
+    )
+
+
+def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
+    """One greedy episode (exploration off) of every robot of ``env``, each to its own end:
+    success, steps, return, mean speed, poses and readings (T + 1 frames), speeds."""
+    n, max_steps = env.batch_size.numel(), env.layout.settings.max_steps
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        td = env.reset()
+        poses, obs, speeds, rewards, success = [td["pose"]], [td["observation"]], [], [], []
+        ended_at = torch.full((n,), -1, dtype=torch.int64)
+        for t in range(max_steps):
+            td, root = env.step_and_maybe_reset(policy(td))  # a robot that ended restarts:
+            nxt = td.get("next")  # ... its later steps are not read
+            poses.append(nxt["pose"])
+            obs.append(nxt["observation"])
+            speeds.append(nxt["speed"])
+            rewards.append(nxt["reward"])
+            success.append(nxt["success"])
+            done = nxt["done"].reshape(-1).cpu()
+            ended_at[done & (ended_at < 0)] = t
+            if bool((ended_at >= 0).all()):
+                break
+            td = root
+    stack = lambda xs: torch.stack(xs).reshape(len(xs), n, -1).cpu()  # noqa: E731 (T, robot, .)
+    poses, obs, speeds = stack(poses), stack(obs), stack(speeds)
+    rewards, success = stack(rewards), stack(success)
+    out = []
+    for i in range(n):
+        steps = int(ended_at[i]) + 1 if ended_at[i] >= 0 else len(speeds)
+        out.append({
+            "success": bool(success[steps - 1, i, 0]),
+            "steps": steps,
+            # fsum: exact, so a robot's figures do not depend on how many share the batch
+            "return": math.fsum(rewards[:steps, i, 0].tolist()),
+            "mean_speed": math.fsum(speeds[:steps, i, 0].tolist()) / steps,
+            "poses": poses[: steps + 1, i].numpy(),
+            "readings": obs[: steps + 1, i, :N_RAYS].numpy(),
+            "speeds": speeds[:steps, i, 0].numpy(),
+        })  # fmt: skip
+    return out
+
+
+def summarize(episodes: list[dict]) -> dict:
+    """Greedy episodes -> the eval row's figures."""
+    return {
+        "success_rate": float(np.mean([r["success"] for r in episodes])),
+        "mean_steps": float(np.mean([r["steps"] for r in episodes])),
+        "mean_return": float(np.mean([r["return"] for r in episodes])),
+        "mean_speed": float(np.mean([r["mean_speed"] for r in episodes])),
+        "episodes": episodes,
+    }
 
 
 def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
-    """Greedy episodes (exploration off): success rate, steps, return, mean speed, route."""
-    results = []
-    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-        for _ in range(episodes):
-            td = env.rollout(
-                env.layout.settings.max_steps, policy, break_when_any_done=True,
-                auto_reset=True,
-            )  # fmt: skip
-            nxt = td.get("next")
-            # Poses and readings before every step, then after the last one: T + 1 frames.
-            poses = torch.cat([td["pose"], nxt["pose"][..., -1:, :]], dim=-2).reshape(-1, 3)
-            obs = torch.cat([td["observation"], nxt["observation"][..., -1:, :]], dim=-2)
-            results.append({
-                "success": bool(nxt["success"].reshape(-1, 1)[-1].item()),
-                "steps": td.shape[-1],
-                "return": nxt["reward"].sum().item(),
-                "mean_speed": nxt["speed"].mean().item(),
-                "poses": poses.cpu().numpy(),
-                "readings": obs.reshape(poses.shape[0], -1)[:, :N_RAYS].cpu().numpy(),
-                "speeds": nxt["speed"].reshape(-1).cpu().numpy(),
-            })  # fmt: skip
-    return {
-        "success_rate": float(np.mean([r["success"] for r in results])),
-        "mean_steps": float(np.mean([r["steps"] for r in results])),
-        "mean_return": float(np.mean([r["return"] for r in results])),
-        "mean_speed": float(np.mean([r["mean_speed"] for r in results])),
-        "episodes": results,
-    }
+    """``episodes`` greedy episodes of a one-robot policy (see ``greedy_episodes``)."""
+    return summarize([greedy_episodes(policy, env)[0] for _ in range(episodes)])
 
 
 def _rng_state() -> dict:
@@ -222,140 +292,213 @@ def save_checkpoint(path: Path, payload: dict) -> None:
     os.replace(tmp, path)
 
 
+def seed_dirs(s: TrainSettings, run_dir: Path) -> list[Path]:
+    """Where each seed's CSVs go: the run directory itself for one seed, else ``seed<k>/``."""
+    return [run_dir] if s.seeds == 1 else [run_dir / f"seed{k}" for k in s.seed_list]
+
+
 def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = False,
           config: dict | None = None) -> dict:  # fmt: skip
-    """Train one agent; writes episodes.csv, eval.csv and checkpoint.pt into ``run_dir``.
+    """Train one method for ``s.seeds`` seeds; each seed's directory gets episodes.csv,
+    eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
 
     ``config`` (the resolved run config) is saved in the checkpoint, so evaluation can
     rebuild the architecture the run used. Returns a summary of the run.
     """
     s.check()
     run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    dirs = seed_dirs(s, run_dir)
+    for d in dirs:
+        d.mkdir(parents=True, exist_ok=True)
     seed_everything(s.seed)
+    S, E = s.seeds, s.num_envs
 
     env = make_env(s)
-    eval_env = make_env(s, batch=1)
+    eval_env = make_env(s, batch=S)  # one evaluation slot per seed
     obs_dim = env.observation_spec["observation"].shape[-1]
-    agent = Agent(s, obs_dim)
+    agent = make_agent(s, obs_dim)
 
-    counters = {"episodes": 0, "frames": 0, "first_greedy_success": None}
+    fresh = {"episodes": 0, "frames": 0, "first_greedy_success": None}
+    counters = {"steps": 0, "seeds": [dict(fresh) for _ in range(S)]}
     checkpoint_path = run_dir / CHECKPOINT
     restored = None
     if resume and checkpoint_path.exists():
         # On the CPU: RNG states must be CPU tensors; load_state_dict copies to the device.
         restored = torch.load(checkpoint_path, weights_only=False, map_location="cpu")
         _check_same_run(restored["settings"], s)
-        agent.load_state_dict(restored["agent"])
         counters = restored["counters"]
-        log.info("resuming from %s at episode %d", checkpoint_path, counters["episodes"])
+        log.info("resuming from %s at step %d", checkpoint_path, counters["steps"])
     elif resume:
         log.info("resume=true but no checkpoint in %s: starting fresh", run_dir)
-    if counters["episodes"] == 0:  # a fresh run owns its CSVs
-        for name in (EPISODES_CSV, EVAL_CSV):
-            (run_dir / name).unlink(missing_ok=True)
-    truncate_csv(run_dir / EPISODES_CSV, counters["episodes"])
-    truncate_csv(run_dir / EVAL_CSV, counters["episodes"])
-    episodes_csv = CsvLog(run_dir / EPISODES_CSV, EPISODE_FIELDS)
-    eval_csv = CsvLog(run_dir / EVAL_CSV, EVAL_FIELDS)
+    per_seed = counters["seeds"]
+    episode_logs, eval_logs = [], []
+    for d, c in zip(dirs, per_seed, strict=True):
+        if c["episodes"] == 0:  # a fresh run owns its CSVs
+            for name in (EPISODES_CSV, EVAL_CSV):
+                (d / name).unlink(missing_ok=True)
+        truncate_csv(d / EPISODES_CSV, c["episodes"])  # rows written after the checkpoint
+        truncate_csv(d / EVAL_CSV, c["episodes"])
+        episode_logs.append(CsvLog(d / EPISODES_CSV, EPISODE_FIELDS))
+        eval_logs.append(CsvLog(d / EVAL_CSV, EVAL_FIELDS))
 
     collector = Collector(
         env,
         agent.policy,
-        frames_per_batch=s.num_envs,  # one env step of every robot per iteration
+        frames_per_batch=S * E,  # one env step of every robot per iteration
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
         track_traj_ids=False,
     )
-    if restored is not None:  # after the collector: its construction may draw random numbers
+    if restored is not None:  # after the collector: its construction runs the policy once
+        agent.load_state_dict(restored["agent"])  # (which draws exploration noise)
         _set_rng_state(restored["rng"])
-    tracker = EpisodeTracker(s.num_envs, s.device)
+    tracker = EpisodeTracker(S * E, s.device)
     recent = deque(maxlen=50)
-    bar = tqdm(total=s.episodes, initial=counters["episodes"], disable=not s.progress,
+    total = S * s.episodes
+    bar = tqdm(total=total, initial=sum(c["episodes"] for c in per_seed), disable=not s.progress,
                desc=f"{agent.method.name} {Path(str(s.maze)).stem}", unit="ep")  # fmt: skip
+    prefix = [""] if S == 1 else [f"seed{k}/" for k in s.seed_list]
+
+    def spent(c: dict) -> bool:
+        return c["episodes"] >= s.episodes or (s.frames is not None and c["frames"] >= s.frames)
+
+    # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as one
+    # batched rollout when every slot is taken, before a checkpoint and at the end.
+    pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
+
+    def run_evaluations() -> None:
+        if not pending:
+            return
+        runs = [greedy_episodes(agent.eval_policy, eval_env) for _ in range(s.eval_episodes)]
+        for slot, (i, episode, frames) in enumerate(pending):
+            result = summarize([run[slot] for run in runs])
+            eval_logs[i].write({**result, "episode": episode, "frames": frames})
+            if result["success_rate"] > 0 and per_seed[i]["first_greedy_success"] is None:
+                per_seed[i]["first_greedy_success"] = episode
+            if logger is not None:
+                for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
+                    logger.log_scalar(f"{prefix[i]}eval/{key}", result[key], step=episode)
+        pending.clear()
 
     def checkpoint() -> None:
+        run_evaluations()  # their rows belong to episodes the checkpoint has counted
         save_checkpoint(checkpoint_path, {
+            "kind": type(agent).__name__,
             "agent": agent.state_dict(),
-            "counters": dict(counters),
+            "counters": counters,
             "rng": _rng_state(),
             "config": config,
             "settings": dataclasses.asdict(s),
             "obs_dim": obs_dim,
         })  # fmt: skip
 
-    def budget_spent() -> bool:
-        return counters["episodes"] >= s.episodes or (
-            s.frames is not None and counters["frames"] >= s.frames
-        )
-
-    started, frames_at_start = time.perf_counter(), counters["frames"]
+    for i, c in enumerate(per_seed):
+        if spent(c):
+            agent.freeze(i)
+    started, steps_at_start = time.perf_counter(), counters["steps"]
+    losses = None
     try:
-        for data in collector if not budget_spent() else ():  # a finished run stays finished
+        finished_before = sum(c["episodes"] for c in per_seed)
+        for data in collector if not all(map(spent, per_seed)) else ():  # finished stays so
             steps = data.reshape(-1)
-            counters["frames"] += steps.numel()
-            for learner in agent.learners.values():
-                learner.store(steps)
-            losses = {}
+            counters["steps"] += 1
+            for c in per_seed:
+                if not spent(c):
+                    c["frames"] += E
+            agent.store(steps)
             for _ in range(s.updates_per_step):
                 losses = agent.update()
             for row in tracker.add(steps):
-                counters["episodes"] += 1
-                episode = counters["episodes"]
-                row.update(
-                    episode=episode, frames=counters["frames"], noise_scale=agent.noise_scale
-                )
-                episodes_csv.write(row)
-                agent.anneal(1)
+                i = row.pop("robot") // E
+                c = per_seed[i]
+                if spent(c):  # a finished seed's robots drive on; nothing is recorded
+                    continue
+                c["episodes"] += 1
+                episode = c["episodes"]
+                row.update(episode=episode, frames=c["frames"], noise_scale=agent.noise_scale(i))
+                episode_logs[i].write(row)
+                agent.anneal(i)
                 recent.append(row["success"])
                 if logger is not None:
                     for key in ("return", "steps", "success", "collision", "mean_speed",
                                 "speed_worker_fraction", "noise_scale"):  # fmt: skip
-                        logger.log_scalar(f"train/{key}", row[key], step=episode)
-                    for name, values in losses.items():
+                        logger.log_scalar(f"{prefix[i]}train/{key}", row[key], step=episode)
+                    for name, values in agent.losses_of(i, losses).items():
                         for key, value in values.items():
-                            logger.log_scalar(f"{name}/{key}", value, step=episode)
+                            logger.log_scalar(f"{prefix[i]}{name}/{key}", value, step=episode)
                 if s.eval_interval and episode % s.eval_interval == 0:
-                    result = evaluate(agent.policy, eval_env, s.eval_episodes)
-                    eval_row = {k: result[k] for k in EVAL_FIELDS if k in result}
-                    eval_row.update(episode=episode, frames=counters["frames"])
-                    eval_csv.write(eval_row)
-                    if result["success_rate"] > 0 and counters["first_greedy_success"] is None:
-                        counters["first_greedy_success"] = episode
-                    if logger is not None:
-                        for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
-                            logger.log_scalar(f"eval/{key}", result[key], step=episode)
+                    agent.snapshot(i, len(pending))
+                    pending.append((i, episode, c["frames"]))
+                    if len(pending) == S:
+                        run_evaluations()
                 bar.update(1)
                 bar.set_postfix(success=f"{np.mean(recent):.2f}", ret=f"{row['return']:.3f}")
-                if budget_spent():
-                    break
-                if s.checkpoint_interval and episode % s.checkpoint_interval == 0:
-                    checkpoint()
-            if budget_spent():
+            for i, c in enumerate(per_seed):
+                if spent(c):
+                    agent.freeze(i)
+            if all(map(spent, per_seed)):
                 break
+            finished = sum(c["episodes"] for c in per_seed)
+            interval = s.checkpoint_interval * S
+            if s.checkpoint_interval and finished // interval > finished_before // interval:
+                checkpoint()
+            finished_before = finished
     finally:
         bar.close()
         collector.shutdown()
-        episodes_csv.close()
-        eval_csv.close()
-    seconds = time.perf_counter() - started  # the loop's time; the final write is not in it
+    seconds = time.perf_counter() - started  # the loop's time; the final writes are not in it
     checkpoint()
-    summary = {
-        "episodes": counters["episodes"],
-        "frames": counters["frames"],
-        "seconds": round(seconds, 2),  # this process's share, when resumed
-        "frames_per_second": round((counters["frames"] - frames_at_start) / max(seconds, 1e-9), 1),
-        "first_greedy_success": counters["first_greedy_success"],
-        "updates": {m: lrn.updates for m, lrn in agent.learners.items()},
-    }
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    for log_file in episode_logs + eval_logs:
+        log_file.close()
+    summary = _write_summaries(s, agent, eval_env, dirs, counters, seconds, steps_at_start)
     log.info("finished: %s", summary)
     return summary
 
 
+def _write_summaries(s, agent, eval_env, dirs, counters, seconds, steps_at_start) -> dict:
+    """Per seed: summary.json and the final greedy episode (route and speeds, for the
+    report's pictures); for several seeds also the run's summary.json."""
+    frames_now = (counters["steps"] - steps_at_start) * s.num_envs
+    for i in range(s.seeds):
+        agent.snapshot(i, i)
+    final = greedy_episodes(agent.eval_policy, eval_env)
+    per_seed = []
+    for i, (d, c) in enumerate(zip(dirs, counters["seeds"], strict=True)):
+        episode = final[i]
+        with (d / GREEDY_CSV).open("w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(["step", "x", "y", "theta", "speed"])
+            speeds = np.concatenate([[np.nan], episode["speeds"]])  # no speed before step 1
+            for t, (pose, v) in enumerate(zip(episode["poses"], speeds, strict=True)):
+                writer.writerow([t, *(f"{x:.4f}" for x in pose), f"{v:.4f}"])
+        summary = {
+            "seed": s.seed_list[i],
+            "episodes": c["episodes"],
+            "frames": c["frames"],
+            "seconds": round(seconds, 2),  # this process's share, when resumed
+            "frames_per_second": round(frames_now / max(seconds, 1e-9), 1),
+            "first_greedy_success": c["first_greedy_success"],
+            "final_greedy": {k: episode[k] for k in ("success", "steps", "return", "mean_speed")},
+            "updates": agent.module_updates(i),
+        }
+        (d / "summary.json").write_text(json.dumps(summary, indent=2))
+        per_seed.append(summary)
+    if s.seeds == 1:
+        return per_seed[0]
+    summary = {
+        "seeds": s.seed_list,
+        "steps": counters["steps"],
+        "seconds": round(seconds, 2),
+        "frames_per_second": round(frames_now * s.seeds / max(seconds, 1e-9), 1),  # all seeds
+        "per_seed": per_seed,
+    }
+    (dirs[0].parent / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
 # What a resumed run must share with the run that wrote the checkpoint.
-RUN_IDENTITY = ("maze", "method", "speed", "seed", "num_envs", "env_overrides", "hidden",
+RUN_IDENTITY = ("maze", "method", "speed", "seed", "seeds", "num_envs", "env_overrides", "hidden",
                 "learner", "fused_update")  # fmt: skip
 
 

@@ -11,7 +11,11 @@ from mdac.training import Agent, TrainSettings, make_env
 
 
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
-    s = TrainSettings(method=method, num_envs=num_envs, progress=False, noise_sigma_init=0.8)
+    # The reference path: TorchRL ReplayBuffers one can read (the fast path's memories are
+    # checked against the same rule in test_population.py).
+    s = TrainSettings(
+        method=method, num_envs=num_envs, progress=False, noise_sigma_init=0.8, fused_update=False
+    )
     env = make_env(s)
     agent = Agent(s, env.observation_spec["observation"].shape[-1])
     collector = Collector(
@@ -80,7 +84,7 @@ def test_double_ddpg_buffers_grow_together_and_act_every_step():
 
 
 def test_each_module_is_the_papers_network():
-    agent = Agent(TrainSettings(method="mdac"), obs_dim=29)
+    agent = Agent(TrainSettings(method="mdac", fused_update=False), obs_dim=29)
     for lrn in agent.learners.values():
         actor, critic = lrn.loss.actor_network, lrn.loss.value_network
         shapes = [tuple(p.shape) for p in lrn.loss.actor_network_params.values(True, True)]
@@ -94,7 +98,7 @@ def test_each_module_is_the_papers_network():
 def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     from tensordict import TensorDict
 
-    agent = Agent(TrainSettings(method="ddpg"), obs_dim=25)
+    agent = Agent(TrainSettings(method="ddpg", fused_update=False), obs_dim=25)
     loss = agent.learners["steer"].loss
     obs, next_obs = torch.rand(1, 25), torch.rand(1, 25)
 
@@ -120,23 +124,29 @@ def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     assert target(False, True) == pytest.approx(target(False, False))
 
 
-def test_greedy_policy_is_deterministic_and_noise_anneals():
+@pytest.mark.parametrize("fused_update", [True, False])
+def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_update):
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-    s = TrainSettings(
-        method="mdac", noise_sigma_init=0.5, noise_sigma_end=0.0, noise_anneal_episodes=4
-    )
-    agent = Agent(s, obs_dim=25)
-    td = TensorDict({"observation": torch.rand(8, 25)}, batch_size=[8])
+    from mdac.training import make_agent
+
+    s = TrainSettings(method="mdac", noise_sigma_init=0.5, noise_sigma_end=0.0,
+                      noise_anneal_episodes=4, fused_update=fused_update)  # fmt: skip
+    agent = make_agent(s, obs_dim=25)
+    td = TensorDict({"observation": torch.rand(1, 25)}, batch_size=[1])
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         a, b = agent.policy(td.clone()), agent.policy(td.clone())
     torch.testing.assert_close(a["steer"], b["steer"])
-    assert agent.noise_scale == pytest.approx(0.5)
-    agent.anneal(2)
-    assert agent.noise_scale == pytest.approx(0.25)
-    agent.anneal(10)
-    assert agent.noise_scale == pytest.approx(0.0)
+    noisy = agent.policy(td.clone())["steer"]
+    assert not torch.equal(noisy, a["steer"])  # exploration on outside evaluation
+    assert agent.noise_scale(0) == pytest.approx(0.5)
+    for _ in range(2):
+        agent.anneal(0)
+    assert agent.noise_scale(0) == pytest.approx(0.25)
+    for _ in range(10):
+        agent.anneal(0)
+    assert agent.noise_scale(0) == pytest.approx(0.0)
 
 
 def test_gated_method_rejects_a_missing_module():

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import glob
 import json
 import signal
@@ -63,14 +64,18 @@ def test_each_method_trains_through_train_py(tmp_path, method, modules):
     evals = rows(tmp_path / "eval.csv")
     assert list(evals[0]) == EVAL_FIELDS and int(evals[0]["episode"]) == 5
     ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
-    assert set(ckpt["agent"]["learners"]) == modules
-    assert ckpt["counters"]["frames"] >= 2000
+    assert ckpt["kind"] == "Population"  # the fast path is the default
+    assert ckpt["counters"]["seeds"][0]["frames"] >= 2000
     assert ckpt["config"]["method"]["name"] == method
-    for state in ckpt["agent"]["learners"].values():
-        assert {"loss", "actor_optim", "critic_optim", "buffer", "updates"} <= set(state)
-        assert state["updates"] > 1500
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["episodes"] == len(episodes)
+    assert set(summary["updates"]) == modules
+    updates = summary["updates"]
+    assert updates["steer"] > 1500 and all(0 < n <= updates["steer"] for n in updates.values())
+    if method == "mdac":  # stores only the steps it acted on, so it starts learning later
+        assert updates["speed"] < updates["steer"]
+    greedy = rows(tmp_path / "greedy_episode.csv")
+    assert len(greedy) == summary["final_greedy"]["steps"] + 1  # start pose + one per step
     assert (tmp_path / "config.yaml").exists() and (tmp_path / "logs").is_dir()
 
 
@@ -201,3 +206,38 @@ def test_resuming_a_finished_run_changes_nothing(tmp_path):
     assert (again["episodes"], again["frames"]) == (first["episodes"], first["frames"])
     assert again["updates"] == first["updates"]
     assert rows(tmp_path / "episodes.csv") == before
+
+
+def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path):
+    cmd = [sys.executable, "train.py", "-m", "seeds=3", "method=mdac", "train.episodes=6",
+           "eval.interval=3", "train.progress=false", f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    run = tmp_path / "maze1" / "mdac" / "v0_default" / "seeds0-2"
+    assert (run / "checkpoint.pt").exists()
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["seeds"] == [0, 1, 2] and summary["frames_per_second"] > 0
+    for k in range(3):
+        episodes = rows(run / f"seed{k}" / "episodes.csv")
+        assert [int(r["episode"]) for r in episodes] == list(range(1, 7))
+        assert [int(r["episode"]) for r in rows(run / f"seed{k}" / "eval.csv")] == [3, 6]
+        assert json.loads((run / f"seed{k}" / "summary.json").read_text())["seed"] == k
+    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run / "seed1")], cwd=ROOT,
+                        capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert ev.returncode == 0, ev.stderr[-2000:]
+    assert (run / "seed1" / "eval" / "route.png").exists()
+    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run)], cwd=ROOT,
+                        capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert ev.returncode != 0 and "evaluate one of" in ev.stderr
+
+
+def test_reference_path_trains_and_resumes(tmp_path):
+    from mdac.training import TrainSettings, train
+
+    settings = TrainSettings(method="mdac", episodes=6, fused_update=False, progress=False,
+                             checkpoint_interval=3)  # fmt: skip
+    first = train(dataclasses.replace(settings, episodes=3), tmp_path)
+    assert first["episodes"] == 3
+    resumed = train(settings, tmp_path, resume=True)
+    assert resumed["episodes"] == 6
+    assert [int(r["episode"]) for r in rows(tmp_path / "episodes.csv")] == list(range(1, 7))

@@ -1,0 +1,195 @@
+"""The stacked fast path (mdac/population.py): equal to the per-module DDPGLoss reference,
+and S seeds in one process are S independent runs."""
+
+from __future__ import annotations
+
+import csv
+
+import pytest
+import torch
+from tensordict import TensorDict
+
+from mdac.hierarchy import get_method
+from mdac.population import Population, SeedStream
+from mdac.training import Agent, TrainSettings, make_agent, train
+
+NOISE = dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
+
+
+def transitions(n: int, obs_dim: int, gate_p: float, seed: int) -> TensorDict:
+    g = torch.Generator().manual_seed(seed)
+    r = lambda *shape: torch.rand(*shape, generator=g)  # noqa: E731
+    terminated = r(n, 1) < 0.2
+    return TensorDict({
+        "observation": r(n, obs_dim), "manager": r(n, 1) * 2 - 1, "steer": r(n, 1) * 2 - 1,
+        "speed_cmd": r(n, 1) * 2 - 1, "speed_on": r(n, 1) < gate_p,
+        "next": {"observation": r(n, obs_dim), "reward": r(n, 1) - 0.5,
+                 "terminated": terminated, "done": terminated | (r(n, 1) < 0.1)},
+    }, batch_size=[n])  # fmt: skip
+
+
+def reference_params(agent: Agent) -> dict[str, list[torch.Tensor]]:
+    groups = ("actor_network_params", "value_network_params",
+              "target_actor_network_params", "target_value_network_params")  # fmt: skip
+    return {
+        f"{m}/{g}": [p.detach().clone() for p in getattr(lrn.loss, g).values(True, True)]
+        for m, lrn in agent.learners.items()
+        for g in groups
+    }
+
+
+def population_params(pop: Population, i: int) -> dict[str, list[torch.Tensor]]:
+    groups = {"actor_network_params": pop.actor, "value_network_params": pop.critic,
+              "target_actor_network_params": pop.target_actor,
+              "target_value_network_params": pop.target_critic}  # fmt: skip
+    return {
+        f"{m}/{g}": [p[i, k].clone() for p in stacked]
+        for k, m in enumerate(pop.modules)
+        for g, stacked in groups.items()
+    }
+
+
+@pytest.mark.parametrize("method", ["mdac", "double_ddpg", "ddpg"])
+@pytest.mark.parametrize("compile", [False, pytest.param(True, marks=pytest.mark.slow)])
+def test_stacked_update_equals_per_module_ddpg_loss(method, compile):
+    """Two seeds stacked vs two reference agents (DDPGLoss + torch Adam + SoftUpdate, TorchRL
+    buffers) fed the same transitions and the same batch indices, for 30 rounds."""
+    seeds = [0, 1]
+    references = []
+    for seed in seeds:
+        torch.manual_seed(seed)
+        references.append(Agent(TrainSettings(method=method, fused_update=False), obs_dim=25))
+    pop = Population(get_method(method), seeds, 25, (100, 20), references[0].learners["steer"]
+                     .config, NOISE, robots_per_seed=4, compile_update=compile)  # fmt: skip
+    initial = population_params(pop, 0)
+    for i, ref in enumerate(references):
+        start = population_params(pop, i)
+        for key, tensors in reference_params(ref).items():
+            assert all(torch.equal(a, b) for a, b in zip(start[key], tensors, strict=True)), key
+
+    for round_ in range(30):
+        # Few gated steps early: MDAC's speed worker becomes ready rounds after the others.
+        data = [transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i)
+                for i in range(len(seeds))]  # fmt: skip
+        pop.store(torch.stack(data, 0).reshape(-1))  # seed after seed, as the env batches
+        for i, ref in enumerate(references):
+            ref.store(data[i])
+        uniform = pop.streams["sample"].next()
+        ready = (pop.memory.size >= 16) & pop.live.unsqueeze(1)
+        size = pop.memory.size.unsqueeze(-1)
+        index = (uniform.double() * size).long().clamp(max=(size - 1).clamp_min(0))
+        if ready.any():
+            pop.learn(pop.memory.sample(uniform), ready)
+        for i, ref in enumerate(references):
+            for k, (m, lrn) in enumerate(ref.learners.items()):
+                if lrn.ready():
+                    assert ready[i, k]
+                    lrn.update(lrn.buffer.storage[index[i, k]])  # the same transitions
+                else:
+                    assert not ready[i, k]
+
+    for i, ref in enumerate(references):
+        got, want = population_params(pop, i), reference_params(ref)
+        for key, tensors in want.items():
+            for a, b in zip(got[key], tensors, strict=True):
+                torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6, msg=key)
+        assert pop.module_updates(i) == ref.module_updates()
+    trained = population_params(pop, 0)
+    moved = max((a - b).abs().max().item() for key in trained
+                for a, b in zip(trained[key], initial[key], strict=True))  # fmt: skip
+    assert moved > 1e-4  # the comparison is of trained parameters, not of the initial ones
+    if method == "mdac":
+        counts = pop.module_updates(0)
+        assert counts["speed"] < counts["steer"]  # the masked, later-starting module was hit
+
+
+def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
+    pop = Population(get_method("mdac"), [0, 1, 2], 25, (100, 20),
+                     TrainSettings().learner, NOISE, robots_per_seed=2)  # fmt: skip
+    data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
+    flat = torch.stack(data, 0).reshape(-1)
+    pop.store(flat)
+    speed = pop.modules.index("speed")
+    for i, d in enumerate(data):
+        on = d["speed_on"].reshape(-1)
+        n = int(on.sum())
+        assert int(pop.memory.size[i, speed]) == n
+        assert int(pop.memory.size[i, pop.modules.index("steer")]) == 2
+        stored = pop.memory.data["observation"][i, speed, :n]
+        torch.testing.assert_close(stored, d["observation"][on])
+        torch.testing.assert_close(pop.memory.data["action"][i, speed, :n], d["speed_cmd"][on])
+
+
+def test_memory_overwrites_its_oldest_transitions_like_a_ring():
+    pop = Population(get_method("ddpg"), [0], 25, (8,), TrainSettings().learner, NOISE, 3)
+    pop.memory = type(pop.memory)(1, 1, 5, 25, "cpu")
+    batches = [transitions(3, 25, 1.0, seed=i) for i in range(3)]  # 9 rows into 5 slots
+    for b in batches:
+        pop.store(b)
+    every = torch.cat([b["observation"] for b in batches])
+    assert int(pop.memory.size[0, 0]) == 5 and int(pop.memory.cursor[0, 0]) == 9 % 5
+    torch.testing.assert_close(pop.memory.data["observation"][0, 0, :4], every[5:9])
+    torch.testing.assert_close(pop.memory.data["observation"][0, 0, 4], every[4])
+
+
+def test_a_frozen_seed_stores_and_learns_nothing():
+    pop = Population(get_method("ddpg"), [0, 1], 25, (8,), TrainSettings().learner, NOISE, 2)
+    pop.freeze(1)
+    before = [p[1].clone() for p in pop.actor]
+    for r in range(20):
+        pop.store(torch.stack([transitions(2, 25, 1, seed=r)] * 2, 0).reshape(-1))
+        pop.update()
+    assert int(pop.memory.size[1, 0]) == 0 and pop.module_updates(1) == {"steer": 0}
+    assert pop.module_updates(0)["steer"] > 0
+    assert all(torch.equal(a, p[1]) for a, p in zip(before, pop.actor, strict=True))
+
+
+@pytest.mark.parametrize("steps_before", [0, 5, 8, 13])
+def test_seed_stream_resumes_where_it_stopped(steps_before):
+    stream = SeedStream([3, 4], salt=7, shape=(2,), kind="normal", device="cpu", chunk=4)
+    for _ in range(steps_before):
+        stream.next()
+    state = stream.state_dict()
+    expected = [stream.next() for _ in range(6)]
+    resumed = SeedStream([3, 4], salt=7, shape=(2,), kind="normal", device="cpu", chunk=4)
+    resumed.load_state_dict(state)
+    for want in expected:
+        torch.testing.assert_close(resumed.next(), want, rtol=0, atol=0)
+
+
+def test_a_seeds_stream_does_not_depend_on_its_companions():
+    alone = SeedStream([5], 1, (3,), "uniform", "cpu", chunk=4)
+    batched = SeedStream([2, 5, 9], 1, (3,), "uniform", "cpu", chunk=4)
+    for _ in range(9):
+        assert torch.equal(alone.next()[0], batched.next()[1])
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("method", ["mdac", "double_ddpg"])
+def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, method):
+    """Bitwise on the CPU: every episode row, every evaluation, the final greedy route,
+    the update counts and the trained weights."""
+    common = dict(method=method, frames=1200, eval_interval=4, progress=False)
+    batched = train(TrainSettings(seed=0, seeds=3, **common), tmp_path / "batched")
+    single = train(TrainSettings(seed=2, **common), tmp_path / "single")
+    seed2 = tmp_path / "batched" / "seed2"
+    for name in ("episodes.csv", "eval.csv", "greedy_episode.csv"):
+        assert rows(seed2 / name) == rows(tmp_path / "single" / name), name
+    assert len(rows(seed2 / "episodes.csv")) >= 20 and len(rows(seed2 / "eval.csv")) >= 5
+    assert batched["per_seed"][2]["updates"] == single["updates"]
+    # The seeds did not all do the same thing (independent agents, not copies).
+    assert rows(tmp_path / "batched" / "seed0" / "episodes.csv") != rows(seed2 / "episodes.csv")
+    a = torch.load(tmp_path / "batched" / "checkpoint.pt", weights_only=False)["agent"]
+    b = torch.load(tmp_path / "single" / "checkpoint.pt", weights_only=False)["agent"]
+    for x, y in zip(a["actor"] + a["critic"], b["actor"] + b["critic"], strict=True):
+        assert torch.equal(x[2], y[0])
+
+
+def test_seeds_need_the_fast_path():
+    with pytest.raises(ValueError, match="seeds=4 needs train.fused_update=true"):
+        TrainSettings(seeds=4, fused_update=False).check()
+    assert isinstance(make_agent(TrainSettings(seeds=4), 25), Population)
