@@ -31,7 +31,8 @@ log = logging.getLogger("train")
 OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else v, replace=True)
 # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each seed in seeds0-15/seed<k>/)
 OmegaConf.register_new_resolver(
-    "seed_tag", lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
+    "seed_tag",
+    lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
     replace=True,
 )
 

@@ -81,7 +81,7 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile):
         if ready.any():
             pop.learn(pop.memory.sample(uniform), ready)
         for i, ref in enumerate(references):
-            for k, (m, lrn) in enumerate(ref.learners.items()):
+            for k, lrn in enumerate(ref.learners.values()):
                 if lrn.ready():
                     assert ready[i, k]
                     lrn.update(lrn.buffer.storage[index[i, k]])  # the same transitions
