@@ -16,9 +16,10 @@ train:
   frames: null                # optional cap on env steps x robots; whichever budget ends first
   num_envs: 1                 # robots collecting in parallel for the one agent (paper: 1)
   updates_per_step: 1         # gradient steps per module per env step (update-to-data ratio)
-  compile_physics: false      # torch.compile the maze step (pays off on long or batched runs)
-  fused_update: true          # all modules' updates as one batched step (false: one DDPGLoss each)
-  compile_update: false       # torch.compile the fused update (first step pays the compile)
+  compile_physics: true       # torch.compile the maze step (~10 s once; eager if no compiler)
+  fused_update: true          # stacked fast path, all modules (and seeds) in one update;
+                              # false: the reference path, one TorchRL DDPGLoss per module
+  compile_update: true        # torch.compile the fused update (~10 s once; eager if no compiler)
   progress: true              # tqdm progress bar
 
 learner:           # one set for every module (manager, steer worker, speed worker)

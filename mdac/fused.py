@@ -26,15 +26,42 @@ import torch
 BETA1, BETA2, EPS = 0.9, 0.999, 1e-8
 
 
-def mlp(x: torch.Tensor, params: list[torch.Tensor]) -> torch.Tensor:
-    """(K, B, in) through Linear-ReLU-...-Linear with stacked (K, out, in) weights."""
+def mlp(x: torch.Tensor, params: list[torch.Tensor], keep: list | None = None) -> torch.Tensor:
+    """(K, B, in) through Linear-ReLU-...-Linear with stacked (K, out, in) weights.
+    ``keep`` collects each layer's input, for ``mlp_backward``."""
     n = len(params) // 2
     for i in range(n):
+        if keep is not None:
+            keep.append(x)
         weight, bias = params[2 * i], params[2 * i + 1]
         x = torch.baddbmm(bias.unsqueeze(1), x, weight.transpose(1, 2))
         if i < n - 1:
             x = torch.relu(x)
     return x
+
+
+def mlp_backward(
+    grad_out: torch.Tensor,
+    inputs: list[torch.Tensor],
+    params: list[torch.Tensor],
+    weights: bool = True,
+    input_columns: slice | None = None,
+) -> tuple[list[torch.Tensor], torch.Tensor | None]:
+    """Gradients of an ``mlp`` given the gradient at its (pre-activation) output: per
+    parameter (if ``weights``) and at its input (only ``input_columns`` of it; None: not
+    needed). ``inputs``: what ``mlp`` kept."""
+    n = len(params) // 2
+    grads: list[torch.Tensor] = [grad_out] * len(params)
+    g = grad_out  # (K, B, out)
+    for i in reversed(range(n)):
+        if weights:
+            grads[2 * i] = torch.bmm(g.transpose(1, 2), inputs[i])  # (K, out, in)
+            grads[2 * i + 1] = g.sum(1)
+        if i > 0:
+            g = torch.bmm(g, params[2 * i]) * (inputs[i] > 0).to(g.dtype)  # through the ReLU
+        elif input_columns is not None:
+            return grads, torch.bmm(g, params[0][:, :, input_columns])
+    return grads, None
 
 
 def fused_step(
@@ -58,37 +85,51 @@ def fused_step(
     """One DDPG step of every active module; in place. Returns per-module (actor, value) loss.
 
     Batch tensors are (K, B, ...); ``active`` (K,) bool; ``steps`` (K,) Adam step counts.
-    """
-    with torch.no_grad():
-        next_action = torch.tanh(mlp(next_obs, target_actor))
-        next_q = mlp(torch.cat([next_obs, next_action], -1), target_critic)
-        target = reward + gamma * (~terminated).to(reward.dtype) * next_q
-    params = [p.detach().requires_grad_() for p in actor + critic]
-    actor_p, critic_p = params[: len(actor)], params[len(actor) :]
-    q = mlp(torch.cat([obs, action], -1), critic_p)
-    loss_value = (q - target).pow(2).mean(dim=(1, 2))  # (K,)
-    policy_action = torch.tanh(mlp(obs, actor_p))
-    frozen_critic = [p.detach() for p in critic_p]
-    loss_actor = -mlp(torch.cat([obs, policy_action], -1), frozen_critic).mean(dim=(1, 2))
-    mask = active.to(obs.dtype)
-    ((loss_value + loss_actor) * mask).sum().backward()
 
-    with torch.no_grad():
-        steps += active.to(steps.dtype)
-        t = steps.clamp_min(1).to(obs.dtype)
-        bias1, bias2 = 1 - BETA1**t, 1 - BETA2**t
-        for i, (live, grad_src) in enumerate(zip(actor + critic, params, strict=True)):
-            lr = lr_actor if i < len(actor) else lr_critic
-            shape = (-1,) + (1,) * (live.dim() - 1)
-            on = active.view(shape)
-            grad = grad_src.grad
-            m, v = adam_state["exp_avg"][i], adam_state["exp_avg_sq"][i]
-            m.copy_(torch.where(on, m * BETA1 + grad * (1 - BETA1), m))
-            v.copy_(torch.where(on, v * BETA2 + grad * grad * (1 - BETA2), v))
-            denom = (v.sqrt() / bias2.sqrt().view(shape)) + EPS
-            update = (lr / bias1).view(shape) * m / denom
-            live.sub_(torch.where(on, update, torch.zeros_like(update)))
-        for target_p, live in zip(target_actor + target_critic, actor + critic, strict=True):
-            shape = (-1,) + (1,) * (live.dim() - 1)
-            target_p.lerp_(live, tau * mask.view(shape))
-    return loss_actor.detach(), loss_value.detach()
+    The gradients are written out (``mlp_backward``) instead of taken from autograd on
+    purpose: at this size autograd's bookkeeping costs more than the arithmetic, and without
+    it the whole step is one graph for ``torch.compile`` (``.backward()`` breaks the graph).
+    The test against ``DDPGLoss`` checks them.
+    """
+    batch = obs.shape[1]
+    next_action = torch.tanh(mlp(next_obs, target_actor))
+    next_q = mlp(torch.cat([next_obs, next_action], -1), target_critic)
+    target = reward + gamma * (~terminated).to(reward.dtype) * next_q
+    # Critic: minimise mean (Q(s, a) - target)^2.
+    kept: list[torch.Tensor] = []
+    q = mlp(torch.cat([obs, action], -1), critic, kept)
+    error = q - target
+    loss_value = error.pow(2).mean(dim=(1, 2))  # (K,)
+    critic_grads, _ = mlp_backward(error * (2.0 / batch), kept, critic)  # (no input grad)
+    # Actor: maximise Q(s, mu(s)) through the critic as it was before this step.
+    kept_actor: list[torch.Tensor] = []
+    policy_action = torch.tanh(mlp(obs, actor, kept_actor))
+    kept_q: list[torch.Tensor] = []
+    q_policy = mlp(torch.cat([obs, policy_action], -1), critic, kept_q)
+    loss_actor = -q_policy.mean(dim=(1, 2))
+    action_columns = slice(obs.shape[-1], None)
+    _, grad_action = mlp_backward(
+        torch.full_like(q_policy, -1.0 / batch), kept_q, critic, False, action_columns
+    )
+    actor_grads, _ = mlp_backward(grad_action * (1 - policy_action.pow(2)), kept_actor, actor)
+    mask = active.to(obs.dtype)
+    grads = actor_grads + critic_grads
+
+    # Adam per module (masked), then soft target updates; all in place.
+    steps += active.to(steps.dtype)
+    t = steps.clamp_min(1).to(obs.dtype)
+    bias1, bias2 = 1 - BETA1**t, 1 - BETA2**t
+    for i, (live, grad) in enumerate(zip(actor + critic, grads, strict=True)):
+        lr = lr_actor if i < len(actor) else lr_critic
+        shape = (-1,) + (1,) * (live.dim() - 1)
+        on = active.view(shape)
+        m, v = adam_state["exp_avg"][i], adam_state["exp_avg_sq"][i]
+        m.copy_(torch.where(on, m * BETA1 + grad * (1 - BETA1), m))
+        v.copy_(torch.where(on, v * BETA2 + grad * grad * (1 - BETA2), v))
+        denom = (v.sqrt() / bias2.sqrt().view(shape)) + EPS
+        update = (lr / bias1).view(shape) * m / denom
+        live.sub_(torch.where(on, update, torch.zeros_like(update)))
+    for target_p, live in zip(target_actor + target_critic, actor + critic, strict=True):
+        shape = (-1,) + (1,) * (live.dim() - 1)
+        target_p.lerp_(live, tau * mask.view(shape))
+    return loss_actor, loss_value

@@ -118,20 +118,18 @@ class SeedNoise(nn.Module):
 
 
 class StackedMemory:
-    """Every module's replay memory for every seed: ring buffers as (S, K, capacity, ...)."""
-
-    FIELDS = ("observation", "action", "reward", "next_observation", "terminated")
+    """Every module's replay memory for every seed: ring buffers as one (S, K, capacity, F)
+    table, a transition per row (so a step's writes and a batch's reads are one index each)."""
 
     def __init__(self, seeds: int, modules: int, capacity: int, obs_dim: int, device):
-        shape = (seeds, modules, capacity)
-        f32 = dict(dtype=torch.float32, device=device)
-        self.data = {
-            "observation": torch.zeros(*shape, obs_dim, **f32),
-            "action": torch.zeros(*shape, 1, **f32),
-            "reward": torch.zeros(*shape, 1, **f32),
-            "next_observation": torch.zeros(*shape, obs_dim, **f32),
-            "terminated": torch.zeros(*shape, 1, dtype=torch.bool, device=device),
-        }
+        widths = {"observation": obs_dim, "action": 1, "reward": 1,
+                  "next_observation": obs_dim, "terminated": 1}  # fmt: skip
+        self.table = torch.zeros(seeds, modules, capacity, sum(widths.values()), device=device)
+        self.slices, start = {}, 0
+        for name, width in widths.items():
+            self.slices[name] = slice(start, start + width)
+            start += width
+        self.data = {name: self.table[..., sl] for name, sl in self.slices.items()}  # views
         self.capacity = capacity
         self.cursor = torch.zeros(seeds, modules, dtype=torch.int64, device=device)
         self.size = torch.zeros(seeds, modules, dtype=torch.int64, device=device)
@@ -143,11 +141,14 @@ class StackedMemory:
         s, k, e = mask.nonzero(as_tuple=True)
         if s.numel() == 0:
             return
+        shared = lambda x: x.unsqueeze(2).expand(seeds, robots, modules, x.shape[-1])  # noqa: E731
+        transitions = torch.cat([
+            shared(rows["observation"]), rows["action"].unsqueeze(-1), shared(rows["reward"]),
+            shared(rows["next_observation"]), shared(rows["terminated"].to(self.table.dtype)),
+        ], -1)  # (S, E, K, F)  # fmt: skip
         rank = (mask.cumsum(-1) - 1)[s, k, e]  # order within this step, as an extend writes
         slot = (s * modules + k) * self.capacity + (self.cursor[s, k] + rank) % self.capacity
-        for name, store in self.data.items():
-            src = rows[name][s, e, k] if name == "action" else rows[name][s, e]
-            store.view(-1, *store.shape[3:])[slot] = src.reshape(len(slot), *store.shape[3:])
+        self.table.view(-1, self.table.shape[-1])[slot] = transitions[s, e, k]
         count = mask.sum(-1)
         self.cursor = (self.cursor + count) % self.capacity
         self.size = (self.size + count).clamp_max(self.capacity)
@@ -157,21 +158,18 @@ class StackedMemory:
         seeds, modules, batch = uniform.shape
         size = self.size.unsqueeze(-1)
         index = (uniform.double() * size).long().clamp(max=(size - 1).clamp_min(0))
-        base = (torch.arange(seeds * modules, device=index.device) * self.capacity).view(
-            seeds, modules, 1
-        )
-        flat = (base + index).reshape(-1)
-        return {
-            name: store.view(-1, *store.shape[3:])[flat].view(seeds * modules, batch, -1)
-            for name, store in self.data.items()
-        }
+        base = torch.arange(seeds * modules, device=index.device).view(seeds, modules, 1)
+        flat = (base * self.capacity + index).reshape(-1)
+        rows = self.table.view(-1, self.table.shape[-1])[flat].view(seeds * modules, batch, -1)
+        out = {name: rows[..., sl] for name, sl in self.slices.items()}
+        out["terminated"] = out["terminated"] > 0.5
+        return out
 
     def state_dict(self) -> dict:
-        return {"data": self.data, "cursor": self.cursor, "size": self.size}
+        return {"table": self.table, "cursor": self.cursor, "size": self.size}
 
     def load_state_dict(self, state: dict) -> None:
-        for name, store in self.data.items():
-            store.copy_(state["data"][name])
+        self.table.copy_(state["table"])
         self.cursor = state["cursor"].to(self.cursor.device)
         self.size = state["size"].to(self.size.device)
 

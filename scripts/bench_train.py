@@ -1,11 +1,17 @@
-"""Training throughput at the paper's setting: frames/s of ddpg, double_ddpg and mdac
-(1 robot, one gradient step per module per env step, batch 16), for the update paths.
+"""Training throughput at the paper's setting, the seed-batched mode, the peer, and full runs.
 
-    python scripts/bench_train.py                          # maze1 and maze3, every path
-    python scripts/bench_train.py --mazes maze1 --frames 3000 --paths reference fused
+    python scripts/bench_train.py                 # everything (about 25 minutes on 2 cores)
+    python scripts/bench_train.py --skip-full     # without the three full maze1 runs
+    python scripts/bench_train.py --mazes maze1 --paths fused --seeds 16 --no-peer
 
-Each figure is a real ``mdac.training.train`` run of ``--frames`` env steps (evaluation
-and checkpoints off) after a warm-up run of ``--warmup`` frames that pays any compile.
+Prints frames/s of ddpg, double_ddpg and mdac (1 robot, one gradient step per module per
+env step, batch 16) on each update path; of seed-batched mdac at S seeds (aggregate over
+the seeds, and its ratio to single-seed mdac); of Stable-Baselines3 DDPG on the same
+Gymnasium maze with the paper's hyperparameters (the peer, with every ratio to it); and the
+wall clock of one full maze1 run (1000 episodes, the default config) per method.
+
+Each frames/s figure is a real ``mdac.training.train`` run of ``--frames`` env steps
+(evaluation and checkpoints off) after a warm-up run that pays any compile.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import argparse
 import dataclasses
 import platform
 import tempfile
+import time
 
 import torch
 
@@ -24,17 +31,21 @@ PATHS = {
     "fused": dict(fused_update=True),
     "fused+compiled": dict(fused_update=True, compile_update=True, compile_physics=True),
 }
+FAST = "fused+compiled"
 
 
-def run(settings: TrainSettings) -> float:
+def run(settings: TrainSettings) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
-        return train(settings, tmp)["frames_per_second"]
+        return train(settings, tmp)
+
+
+def fps(base: TrainSettings, frames: int, warmup: int) -> float:
+    run(dataclasses.replace(base, frames=warmup))
+    return run(dataclasses.replace(base, frames=frames))["frames_per_second"]
 
 
 def sb3_ddpg_fps(maze: str, frames: int, warmup: int) -> float:
     """The peer: Stable-Baselines3 DDPG on the same Gymnasium maze with the paper's settings."""
-    import time
-
     import gymnasium as gym
     import numpy as np
     from stable_baselines3 import DDPG
@@ -60,22 +71,22 @@ def main() -> None:
     parser.add_argument("--mazes", nargs="+", default=["maze1", "maze3"])
     parser.add_argument("--methods", nargs="+", default=["ddpg", "double_ddpg", "mdac"])
     parser.add_argument("--paths", nargs="+", default=list(PATHS), choices=list(PATHS))
+    parser.add_argument("--seeds", nargs="*", type=int, default=[4, 16, 64],
+                        help="seed-batched mdac at these S (maze1, fast path)")  # fmt: skip
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
     parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
-    parser.add_argument(
-        "--peer",
-        action="store_true",
-        help="also time Stable-Baselines3 DDPG (pip install stable-baselines3)",
-    )
+    parser.add_argument("--no-peer", action="store_true", help="skip Stable-Baselines3 DDPG")
+    parser.add_argument("--skip-full", action="store_true", help="skip the full maze1 runs")
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
 
     print(f"# {platform.machine()}, {torch.get_num_threads()} threads, torch {torch.__version__}")
-    print(f"{'maze':6} {'method':12} {'path':15} {'frames/s':>9}")
+    print(f"{'maze':6} {'method':12} {'path':15} {'frames/s':>9}  ratio")
+    single = {}
     for maze in args.mazes:
-        peer = sb3_ddpg_fps(maze, args.frames, args.warmup) if args.peer else None
+        peer = None if args.no_peer else sb3_ddpg_fps(maze, args.frames, args.warmup)
         if peer:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
@@ -84,10 +95,33 @@ def main() -> None:
                     maze=maze, method=method, progress=False, eval_interval=0,
                     checkpoint_interval=0, episodes=10**9, **PATHS[path],
                 )  # fmt: skip
-                run(dataclasses.replace(base, frames=args.warmup))
-                fps = run(dataclasses.replace(base, frames=args.frames))
-                ratio = f"  ({fps / peer:.2f}x sb3)" if peer else ""
-                print(f"{maze:6} {method:12} {path:15} {fps:9.1f}{ratio}", flush=True)
+                single[maze, method, path] = f = fps(base, args.frames, args.warmup)
+                ratio = f"{f / peer:.2f}x sb3" if peer else ""
+                print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
+
+    for seeds in args.seeds:
+        base = TrainSettings(
+            maze="maze1", method="mdac", seeds=seeds, progress=False, eval_interval=0,
+            checkpoint_interval=0, episodes=10**9, **PATHS[FAST],
+        )  # fmt: skip
+        f = fps(base, max(args.frames // seeds * 4, 500), args.warmup)
+        one = single.get(("maze1", "mdac", FAST))
+        ratio = f"{f / one:.2f}x single-seed mdac" if one else ""
+        print(f"{'maze1':6} {'mdac':12} {f'S={seeds} seeds':15} {f:9.1f}  {ratio}", flush=True)
+
+    if not args.skip_full:
+        print("# full maze1 runs: 1000 episodes, the default config (eval every 10 episodes)")
+        for method in args.methods:
+            s = TrainSettings(maze="maze1", method=method, progress=False, **PATHS[FAST])
+            start = time.perf_counter()
+            summary = run(s)
+            wall = time.perf_counter() - start
+            print(
+                f"maze1  {method:12} {'full run':15} {summary['frames_per_second']:9.1f}  "
+                f"{wall:.0f} s wall clock, {summary['frames']} frames, first greedy success "
+                f"at episode {summary['first_greedy_success']}",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

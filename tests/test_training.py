@@ -18,6 +18,7 @@ import torch
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
+EAGER = ["train.compile_update=false", "train.compile_physics=false"]
 
 
 def run_train(run_dir, *overrides, check=True, timeout=600):
@@ -26,7 +27,10 @@ def run_train(run_dir, *overrides, check=True, timeout=600):
         "train.py",
         f"hydra.run.dir={run_dir}",
         "train.progress=false",
-        *overrides,
+        # Eager: these runs are short, a compile (~10 s) would dominate. The learning check
+        # below runs the default, compiled path.
+        *([] if "compiled" in overrides else EAGER),
+        *[o for o in overrides if o != "compiled"],
     ]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     if check and out.returncode != 0:
@@ -90,7 +94,8 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path):
     run_train(tmp_path / "straight", *args)
 
     killed = tmp_path / "killed"
-    cmd = [sys.executable, "train.py", f"hydra.run.dir={killed}", "train.progress=false", *args]
+    cmd = [sys.executable, "train.py", f"hydra.run.dir={killed}", "train.progress=false", *args,
+           *EAGER]  # fmt: skip
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:
@@ -143,7 +148,8 @@ def test_evaluate_command_reports_and_draws(tmp_path):
 def test_ddpg_learns_maze1_at_speed_20(tmp_path):
     """Can fail: greedy DDPG must reach the target within 4000 frames. Measured here: first
     greedy success at 1540, 2001 and 1491 frames for seeds 0, 1, 2 (episodes 40, 70, 80)."""
-    run_train(tmp_path, "method=ddpg", "speed=20", "seed=0", "train.frames=4000", "eval.interval=5")
+    run_train(tmp_path, "method=ddpg", "speed=20", "seed=0", "train.frames=4000", "eval.interval=5",
+              "compiled")  # fmt: skip
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["first_greedy_success"] is not None, summary
     evals = rows(tmp_path / "eval.csv")
@@ -160,6 +166,7 @@ def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
         "method=ddpg",
         "train.episodes=2",
         "train.progress=false",
+        *EAGER,
         f"hydra.sweep.dir={tmp_path}",
     ]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
@@ -210,7 +217,8 @@ def test_resuming_a_finished_run_changes_nothing(tmp_path):
 
 def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path):
     cmd = [sys.executable, "train.py", "-m", "seeds=3", "method=mdac", "train.episodes=6",
-           "eval.interval=3", "train.progress=false", f"hydra.sweep.dir={tmp_path}"]  # fmt: skip
+           "eval.interval=3", "train.progress=false", f"hydra.sweep.dir={tmp_path}",
+           *EAGER]  # fmt: skip
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     run = tmp_path / "maze1" / "mdac" / "v0_default" / "seeds0-2"
