@@ -7,6 +7,7 @@
     python train.py -m seed=0,1,2 method=ddpg,mdac    # a Hydra multirun sweep
     python train.py seeds=16                          # 16 seeds in one process (batched)
     python train.py logger=wandb                      # Weights & Biases, offline by default
+    python train.py -m +experiment=maze1_speeds       # a paper experiment (conf/experiment/)
 
 Outputs go to the run directory Hydra names (see conf/config.yaml, hydra.run.dir):
 episodes.csv, eval.csv, greedy_episode.csv, summary.json, checkpoint.pt, config.yaml, logs/;
@@ -19,6 +20,7 @@ import logging
 from pathlib import Path
 
 import hydra
+import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
@@ -29,6 +31,8 @@ from mdac.training import CHECKPOINT, TrainSettings, settings_from_dict, train
 log = logging.getLogger("train")
 
 OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else v, replace=True)
+OmegaConf.register_new_resolver("first", lambda *v: next((x for x in v if x is not None), None),
+                                replace=True)  # fmt: skip
 # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each seed in seeds0-15/seed<k>/)
 OmegaConf.register_new_resolver(
     "seed_tag",
@@ -77,6 +81,10 @@ def settings_from_config(cfg: DictConfig) -> TrainSettings:
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def main(cfg: DictConfig) -> dict:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
+    if cfg.threads is not None:
+        if int(cfg.threads) < 1:
+            raise ValueError(f"threads must be >= 1 or null, got {cfg.threads}")
+        torch.set_num_threads(int(cfg.threads))
     settings = settings_from_config(cfg)
     settings.check()
     if (run_dir / CHECKPOINT).exists() and not cfg.resume:

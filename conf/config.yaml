@@ -9,6 +9,8 @@ seed: 0          # seeds torch, numpy and python's random (the first seed, with 
 seeds: 1         # train seeds seed..seed+seeds-1 in one process: one batched env and update
 speed: null      # default speed v0; null keeps the maze's own (maze1 40, maze2 50, maze3 40)
 device: cpu      # torch device for the env, networks and replay buffers (e.g. cuda)
+threads: null    # torch.set_num_threads for this job; null: torch's default (1 suits parallel jobs)
+experiment: null # the experiment preset's name (conf/experiment/), set by +experiment=...
 resume: false    # continue from the checkpoint in the run directory (same command + resume=true)
 
 train:

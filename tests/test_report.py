@@ -1,0 +1,86 @@
+"""The report command on a tiny real sweep: every figure and table, rebuildable from the
+kept CSVs; and its definitions on hand-made evaluation records."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mdac.report import mean_ci, stable_episode
+
+ROOT = Path(__file__).resolve().parents[1]
+EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
+FIGURES = ("reward.png", "steps.png", "success.png", "routes.png", "speed.png")
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    """The maze1_methods preset, shrunk: 2 methods x 2 speeds, 2 seeds batched per job."""
+    out = tmp_path_factory.mktemp("sweep")
+    cmd = [sys.executable, "train.py", "-m", "+experiment=maze1_methods", "seeds=2",
+           "train.episodes=12", "eval.interval=3", f"hydra.sweep.dir={out}", *EAGER]  # fmt: skip
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out
+
+
+def run_report(*args):
+    done = subprocess.run([sys.executable, "-m", "mdac.report", *map(str, args)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    return done.stdout
+
+
+def test_the_experiment_preset_runs_one_job_per_method_and_speed(sweep):
+    jobs = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("checkpoint.pt"))
+    assert jobs == [f"maze1/{m}/v0_{v}/seeds0-1" for m in ("double_ddpg", "mdac")
+                    for v in (40, 60)]  # fmt: skip
+
+
+def test_report_writes_every_figure_and_the_table(sweep, tmp_path):
+    out = tmp_path / "report"
+    stdout = run_report(sweep, "--out", out, "--keep-runs", "--smooth", "3")
+    assert "8 runs" in stdout
+    for name in FIGURES:
+        assert (out / name).stat().st_size > 10_000, name  # a real picture, not an empty axes
+    table = (out / "results.md").read_text()
+    for condition in ("double_ddpg, v0 = 40", "double_ddpg, v0 = 60", "mdac, v0 = 40",
+                      "mdac, v0 = 60"):  # fmt: skip
+        assert f"| {condition} | 2 |" in table
+    results = json.loads((out / "results.json").read_text())
+    assert len(results["conditions"]) == 4
+    for row in results["conditions"]:
+        assert row["seeds"] == [0, 1] and row["episodes"] == [12, 12]
+        assert 0 <= row["stats"]["final_success"]["mean"] <= 1
+
+
+def test_the_report_rebuilds_from_the_kept_runs_alone(sweep, tmp_path):
+    first = tmp_path / "first"
+    run_report(sweep, "--out", first, "--keep-runs")
+    assert not list((first / "runs").rglob("checkpoint.pt"))  # only the small files
+    again = tmp_path / "again"
+    run_report(first / "runs", "--out", again)
+    assert (again / "results.md").read_text() == (first / "results.md").read_text()
+
+
+def test_stable_success_is_the_first_episode_of_a_good_window():
+    episodes = np.arange(10, 210, 10, dtype=float)  # evaluations every 10 episodes
+    success = np.zeros_like(episodes)
+    success[episodes >= 80] = 1.0
+    success[episodes == 120] = 0.0  # one failure: windows holding it are 4/5 = 0.8 < 0.9
+    evals = {"episode": episodes, "success_rate": success}
+    assert stable_episode(evals) == 130.0
+    success[episodes >= 170] = 0.0  # no complete good window any more
+    assert np.isnan(stable_episode(evals))
+
+
+def test_mean_ci_counts_the_seeds_without_a_value():
+    stat = mean_ci([100.0, 200.0, np.nan, 300.0])
+    assert stat["n"] == 3 and stat["of"] == 4 and stat["mean"] == 200.0
+    assert 100.0 <= stat["low"] < 200.0 < stat["high"] <= 300.0
+    assert mean_ci([np.nan, np.nan])["n"] == 0
