@@ -393,7 +393,9 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     groups: dict = {}
     for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.seed)):
         groups.setdefault(run.condition, []).append(run)
-    title = title or root.name
+    experiments = {OmegaConf.load(r.job / "config.yaml").get("experiment") for r in runs}
+    title = title or (experiments.pop() if len(experiments) == 1 and None not in experiments
+                      else root.name)  # fmt: skip
     plot_curves(groups, "return", "reward per episode", out / "reward.png", smooth, title)
     plot_curves(groups, "steps", "steps per episode", out / "steps.png", smooth, title)
     plot_success(groups, out / "success.png", title)
@@ -414,7 +416,8 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("sweep_dir", help="a sweep's output directory (or a kept runs/ copy)")
     parser.add_argument("--out", default=None, help="output folder (default <sweep>/report)")
     parser.add_argument("--smooth", type=int, default=20, help="moving-average window (episodes)")
-    parser.add_argument("--title", default=None, help="figure title (default: the folder name)")
+    title_help = "title (default: the runs' experiment preset, else the folder name)"
+    parser.add_argument("--title", default=None, help=title_help)
     keep_help = "copy the runs' CSVs to <out>/runs (rebuild without retraining)"
     parser.add_argument("--keep-runs", action="store_true", help=keep_help)
     args = parser.parse_args(argv)
