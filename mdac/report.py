@@ -285,10 +285,12 @@ def plot_routes(groups: dict, path: Path, title: str):
             label = f"seed {r.seed}" + ("" if ok else " (fails)")
             ax.plot(r.greedy["x"], r.greedy["y"], color=f"C{k}", lw=1.2,
                     ls="-" if ok else ":", label=label)  # fmt: skip
-        ax.set(xlim=(0, layout.world_size), ylim=(0, layout.world_size), aspect="equal",
-               xticks=[], yticks=[], title=_label(condition))  # fmt: skip
+        walls = np.concatenate(layout.walls)
+        lo, hi = walls.min(0) - 10, walls.max(0) + 10  # the maze, not the whole world
+        ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xticks=[], yticks=[],
+               title=_label(condition))  # fmt: skip
         ax.legend(fontsize=6, loc="lower right")
-    fig.suptitle(title + ": final greedy route of each seed")
+    fig.suptitle(f"{title}: final greedy route of each seed", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -311,7 +313,7 @@ def plot_speeds(groups: dict, path: Path, title: str):
         ax.axhline(condition[2], color="grey", lw=0.8, ls="--")
         ax.set(xlabel="step", ylabel="speed", title=_label(condition))
         ax.legend(fontsize=6)
-    fig.suptitle(title + ": speed per step of the final greedy episode")
+    fig.suptitle(f"{title}: speed per step of the final greedy episode", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

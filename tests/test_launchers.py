@@ -50,3 +50,11 @@ def test_experiment_runs_through_submitit_like_on_a_cluster(tmp_path):
     sweep(tmp_path, "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=15",
           "hydra.launcher.cpus_per_task=1")  # fmt: skip
     assert list(tmp_path.glob(".submitit/*/*_log.out"))  # submitit's own per-job logs
+
+
+@needs("hydra_plugins.hydra_ray_launcher")
+def test_experiment_runs_on_a_local_ray_instance(tmp_path):
+    """Ray on loopback: the launcher starts a local Ray (no cluster address) and runs each
+    job as a Ray task; a real cluster is `hydra.launcher.ray.init.address=<head>:6379`."""
+    sweep(tmp_path, "hydra/launcher=ray", "+hydra.launcher.ray.init.num_cpus=2",
+          "+hydra.launcher.ray.init.include_dashboard=false")  # fmt: skip

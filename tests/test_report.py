@@ -23,7 +23,8 @@ def sweep(tmp_path_factory):
     """The maze1_methods preset, shrunk: 2 methods x 2 speeds, 2 seeds batched per job."""
     out = tmp_path_factory.mktemp("sweep")
     cmd = [sys.executable, "train.py", "-m", "+experiment=maze1_methods", "seeds=2",
-           "train.episodes=12", "eval.interval=3", f"hydra.sweep.dir={out}", *EAGER]  # fmt: skip
+           "train.episodes=12", "eval.interval=3", f"hydra.sweep.dir={out}", "logger=wandb",
+           *EAGER]  # fmt: skip
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
     return out
@@ -40,6 +41,15 @@ def test_the_experiment_preset_runs_one_job_per_method_and_speed(sweep):
     jobs = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("checkpoint.pt"))
     assert jobs == [f"maze1/{m}/v0_{v}/seeds0-1" for m in ("double_ddpg", "mdac")
                     for v in (40, 60)]  # fmt: skip
+
+
+def test_each_job_of_the_sweep_is_its_own_wandb_run_in_the_sweeps_group(sweep):
+    runs = sorted(sweep.glob("maze1/*/v0_*/seeds0-1/wandb/offline-run-*/run-*.wandb"))
+    assert len(runs) == 4  # one per job: each job finished its run, none merged
+    for run in runs:
+        data = run.read_bytes()
+        assert b"maze1_methods" in data  # the group: the experiment's name
+        assert b"seed1/train/return" in data and b"seed0/eval/success_rate" in data
 
 
 def test_report_writes_every_figure_and_the_table(sweep, tmp_path):
