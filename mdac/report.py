@@ -289,7 +289,8 @@ def plot_routes(groups: dict, path: Path, title: str):
         lo, hi = walls.min(0) - 10, walls.max(0) + 10  # the maze, not the whole world
         ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xticks=[], yticks=[],
                title=_label(condition))  # fmt: skip
-        ax.legend(fontsize=6, loc="lower right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6, loc="lower right")
     fig.suptitle(f"{title}: final greedy route of each seed", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
@@ -312,7 +313,8 @@ def plot_speeds(groups: dict, path: Path, title: str):
                         label=f"seed {r.seed}")  # fmt: skip
         ax.axhline(condition[2], color="grey", lw=0.8, ls="--")
         ax.set(xlabel="step", ylabel="speed", title=_label(condition))
-        ax.legend(fontsize=6)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6)
     fig.suptitle(f"{title}: speed per step of the final greedy episode", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
