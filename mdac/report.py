@@ -226,18 +226,18 @@ def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, ti
         raw = np.stack([r.episodes[key][:length] for r in runs])
         x = np.arange(1, length + 1)
         for row in raw:
-            ax.plot(x, row, color=color, alpha=0.08, lw=0.5)
+            ax.plot(x, row, color=color, alpha=0.05, lw=0.5)
         mean, low, high = _band(np.stack([_smooth(row, smooth) for row in raw]))
         ax.plot(x, mean, color=color, lw=1.8, label=f"{_label(condition)} ({len(runs)} seeds)")
-        ax.fill_between(x, low, high, color=color, alpha=0.25, lw=0)
-    ax.set(xlabel="episode", ylabel=ylabel, title=title)
+        ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
+    ax.set(xlabel="episode", ylabel=ylabel, title=f"{title} (smoothed over {smooth} episodes)")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
 
 
-def plot_success(groups: dict, path: Path, title: str):
+def plot_success(groups: dict, path: Path, title: str, window: int = 5):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(8, 3.6), dpi=120)
     for c, (condition, runs) in enumerate(groups.items()):
@@ -246,10 +246,12 @@ def plot_success(groups: dict, path: Path, title: str):
             continue
         length = min(len(r.evals["episode"]) for r in runs)
         x = runs[0].evals["episode"][:length]
-        mean, low, high = _band(np.stack([r.evals["success_rate"][:length] for r in runs]))
+        curves = [_smooth(r.evals["success_rate"][:length], window) for r in runs]
+        mean, low, high = _band(np.stack(curves))
         ax.plot(x, mean, color=f"C{c}", lw=1.5, label=_label(condition))
-        ax.fill_between(x, low, high, color=f"C{c}", alpha=0.2, lw=0)
-    ax.set(xlabel="episode", ylabel="greedy success rate", ylim=(-0.03, 1.03), title=title)
+        ax.fill_between(x, low, high, color=f"C{c}", alpha=0.15, lw=0)
+    ax.set(xlabel="episode", ylabel="greedy success rate", ylim=(-0.03, 1.03),
+           title=f"{title} (mean of the last {window} evaluations)")  # fmt: skip
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
