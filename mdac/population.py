@@ -343,7 +343,7 @@ class Population:
         for dst, src in zip(self.eval_actor, self.actor, strict=True):
             dst[slot].copy_(src[i])
 
-    def single_policy(self, i: int, noise: bool = False):
+    def single_policy(self, i: int):
         """Seed i's greedy hierarchical actor as ordinary modules (for one robot)."""
         actors = make_actors(self.method, self.obs_dim, self.hidden, self.device)
         with torch.no_grad():
