@@ -153,11 +153,15 @@ class StackedMemory:
         self.cursor = (self.cursor + count) % self.capacity
         self.size = (self.size + count).clamp_max(self.capacity)
 
+    def indices(self, uniform: torch.Tensor) -> torch.Tensor:
+        """``uniform`` (S, K, B) in [0, 1) -> slots (S, K, B) of each memory's filled part."""
+        size = self.size.unsqueeze(-1)
+        return (uniform.double() * size).long().clamp(max=(size - 1).clamp_min(0))
+
     def sample(self, uniform: torch.Tensor) -> dict[str, torch.Tensor]:
         """``uniform`` (S, K, B) in [0, 1) -> batches (S*K, B, ...), uniform with replacement."""
         seeds, modules, batch = uniform.shape
-        size = self.size.unsqueeze(-1)
-        index = (uniform.double() * size).long().clamp(max=(size - 1).clamp_min(0))
+        index = self.indices(uniform)
         base = torch.arange(seeds * modules, device=index.device).view(seeds, modules, 1)
         flat = (base * self.capacity + index).reshape(-1)
         rows = self.table.view(-1, self.table.shape[-1])[flat].view(seeds * modules, batch, -1)
@@ -249,6 +253,14 @@ class Population:
         self.eval_actor = [torch.zeros_like(p) for p in self.actor]
         self.eval_policy = make_policy(method, self._actor_modules(self.eval_actor), None)
         self._step = CompiledOrEager(fused_step) if compile_update else fused_step
+        # The update sees every module of every seed as one (S*K, ...) stack: views, built
+        # once (loading a checkpoint copies into the tensors, so they stay valid).
+        flat = lambda ps: [p.view(S * K, *p.shape[2:]) for p in ps]  # noqa: E731
+        self._flat = {
+            "actor": flat(self.actor), "critic": flat(self.critic),
+            "target_actor": flat(self.target_actor), "target_critic": flat(self.target_critic),
+            "adam": {k: flat(v) for k, v in self.adam.items()},
+        }  # fmt: skip
 
     def _actor_modules(self, stacked: list[torch.Tensor]) -> dict[str, TensorDictModule]:
         return {
@@ -294,12 +306,10 @@ class Population:
     def learn(self, batch: dict[str, torch.Tensor], active: torch.Tensor):
         """The fused DDPG step on given batches (S*K, B, ...) for the ``active`` (S, K) modules."""
         S, K = active.shape
-        flat = lambda ps: [p.view(S * K, *p.shape[2:]) for p in ps]  # noqa: E731
-        adam = {k: flat(v) for k, v in self.adam.items()}
-        c = self.config
+        f, c = self._flat, self.config
         loss_actor, loss_value = self._step(
-            flat(self.actor), flat(self.critic), flat(self.target_actor), flat(self.target_critic),
-            adam, self.updates.view(-1), active.reshape(-1), batch["observation"],
+            f["actor"], f["critic"], f["target_actor"], f["target_critic"],
+            f["adam"], self.updates.view(-1), active.reshape(-1), batch["observation"],
             batch["action"], batch["reward"], batch["next_observation"], batch["terminated"],
             c.gamma, c.tau, c.lr_actor, c.lr_critic,
         )  # fmt: skip
@@ -328,6 +338,9 @@ class Population:
     def anneal(self, i: int) -> None:
         """Seed i finished an episode: its noise decays linearly towards sigma_end."""
         self.episodes[i] += 1
+        self._set_sigma(i)
+
+    def _set_sigma(self, i: int) -> None:
         frac = min(self.episodes[i] / self.noise_episodes, 1.0)
         self.sigma[i] = self.noise_init + (self.noise_end - self.noise_init) * frac
 
@@ -371,8 +384,7 @@ class Population:
         self.memory.load_state_dict(state["memory"])
         self.live.copy_(state["live"])
         self.episodes = list(state["episodes"])
-        for i, n in enumerate(self.episodes):
-            frac = min(n / self.noise_episodes, 1.0)
-            self.sigma[i] = self.noise_init + (self.noise_end - self.noise_init) * frac
+        for i in range(len(self.episodes)):
+            self._set_sigma(i)
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])

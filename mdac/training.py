@@ -122,7 +122,6 @@ class Agent:
 
     def __init__(self, s: TrainSettings, obs_dim: int):
         self.method = get_method(s.method)
-        self.seeds = [s.seed]
         actors = make_actors(self.method, obs_dim, s.hidden, s.device)
         critics = make_critics(self.method, obs_dim, s.hidden, s.device)
         self.noise = make_noise(
@@ -156,9 +155,10 @@ class Agent:
     def noise_scale(self, i: int = 0) -> float:
         return float(self.noise["steer"].sigma)
 
-    def anneal(self, i: int = 0, episodes: int = 1) -> None:
+    def anneal(self, i: int = 0) -> None:
+        """An episode ended: every module's noise decays one step."""
         for module in self.noise.values():
-            module.step(episodes)
+            module.step(1)
 
     def freeze(self, i: int) -> None:
         """Nothing to do: a single run stops when its seed is done."""
@@ -451,15 +451,16 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
     checkpoint()
     for log_file in episode_logs + eval_logs:
         log_file.close()
-    summary = _write_summaries(s, agent, eval_env, dirs, counters, seconds, steps_at_start)
+    summary = _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_start)
     log.info("finished: %s", summary)
     return summary
 
 
-def _write_summaries(s, agent, eval_env, dirs, counters, seconds, steps_at_start) -> dict:
+def _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_start) -> dict:
     """Per seed: summary.json and the final greedy episode (route and speeds, for the
     report's pictures); for several seeds also the run's summary.json."""
     frames_now = (counters["steps"] - steps_at_start) * s.num_envs
+    dirs = seed_dirs(s, run_dir)
     for i in range(s.seeds):
         agent.snapshot(i, i)
     final = greedy_episodes(agent.eval_policy, eval_env)
@@ -493,7 +494,7 @@ def _write_summaries(s, agent, eval_env, dirs, counters, seconds, steps_at_start
         "frames_per_second": round(frames_now * s.seeds / max(seconds, 1e-9), 1),  # all seeds
         "per_seed": per_seed,
     }
-    (dirs[0].parent / "summary.json").write_text(json.dumps(summary, indent=2))
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
 
 

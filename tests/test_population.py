@@ -76,8 +76,7 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile):
             ref.store(data[i])
         uniform = pop.streams["sample"].next()
         ready = (pop.memory.size >= 16) & pop.live.unsqueeze(1)
-        size = pop.memory.size.unsqueeze(-1)
-        index = (uniform.double() * size).long().clamp(max=(size - 1).clamp_min(0))
+        index = pop.memory.indices(uniform)
         if ready.any():
             pop.learn(pop.memory.sample(uniform), ready)
         for i, ref in enumerate(references):
