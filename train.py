@@ -24,9 +24,16 @@ import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from envs.layout import resolve_layout
 from mdac.loggers import close_logger, make_logger
-from mdac.training import CHECKPOINT, TrainSettings, settings_from_dict, train
+from mdac.provenance import code_version, world_record
+from mdac.runlock import run_lock
+from mdac.training import (
+    TrainSettings,
+    load_resume_point,
+    make_layout,
+    settings_from_dict,
+    train,
+)
 
 log = logging.getLogger("train")
 
@@ -85,30 +92,42 @@ def main(cfg: DictConfig) -> dict:
         if int(cfg.threads) < 1:
             raise ValueError(f"threads must be >= 1 or null, got {cfg.threads}")
         torch.set_num_threads(int(cfg.threads))
+    # Everything is checked before anything of the run is written: the settings, the world
+    # (a bad layout file fails here), and that a resume continues the same run in the same
+    # world. Only then the config files and the logger (a wandb run) are created.
     settings = settings_from_config(cfg)
     settings.check()
-    if (run_dir / CHECKPOINT).exists() and not cfg.resume:
-        raise FileExistsError(
-            f"{run_dir} already holds a run (checkpoint.pt). Pass resume=true to continue it, "
-            "or choose another directory with hydra.run.dir=..."
-        )
-    # Load (and so validate) the layout before the logger: a bad maze file fails before any
-    # wandb run is created.
-    resolve_layout(settings.maze, settings.speed, **settings.env_overrides)
-    resolved = OmegaConf.to_container(cfg, resolve=True)
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    name = f"{cfg.maze.name}-{cfg.method.name}-{run_dir.name}"
-    lg = cfg.logger
-    logger = make_logger(
-        lg.backend, run_dir, name, project=lg.get("project", "mdac"), group=lg.get("group"),
-        mode=lg.get("mode", "offline"), config=resolved,
-    )  # fmt: skip
-    try:
-        summary = train(settings, run_dir, logger=logger, resume=cfg.resume, config=resolved)
-    finally:
-        close_logger(logger)
+    world = world_record(make_layout(settings))
+    with run_lock(run_dir):
+        load_resume_point(run_dir, settings, world, cfg.resume)
+        resolved = {**OmegaConf.to_container(cfg, resolve=True), "world": world,
+                    "code": code_version()}  # fmt: skip
+        write_run_config(run_dir, cfg, resolved)
+        name = f"{cfg.maze.name}-{cfg.method.name}-{run_dir.name}"
+        lg = cfg.logger
+        logger = make_logger(
+            lg.backend, run_dir, name, project=lg.get("project", "mdac"), group=lg.get("group"),
+            mode=lg.get("mode", "offline"), config=resolved,
+        )  # fmt: skip
+        try:
+            summary = train(settings, run_dir, logger=logger, resume=cfg.resume, config=resolved)
+        finally:
+            close_logger(logger)
     log.info("run directory: %s", run_dir)
     return summary
+
+
+def write_run_config(run_dir: Path, cfg: DictConfig, resolved: dict) -> None:
+    """``config.yaml`` (the resolved config, the world and the code version) and Hydra's own
+    ``.hydra/`` files, which conf/config.yaml stops Hydra from writing before the run is
+    accepted (``hydra.output_subdir: null``)."""
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(resolved)))
+    hydra_dir = run_dir / ".hydra"
+    hydra_dir.mkdir(exist_ok=True)
+    hydra_cfg = HydraConfig.get()
+    OmegaConf.save(cfg, hydra_dir / "config.yaml")
+    OmegaConf.save(OmegaConf.create({"hydra": hydra_cfg}), hydra_dir / "hydra.yaml")
+    OmegaConf.save(OmegaConf.create(list(hydra_cfg.overrides.task)), hydra_dir / "overrides.yaml")
 
 
 if __name__ == "__main__":

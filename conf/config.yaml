@@ -55,3 +55,4 @@ hydra:
     subdir: ${maze.name}/${method.name}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
   job:
     chdir: false     # never change the working directory: outputs go to the run dir
+  output_subdir: null  # train.py writes .hydra/ itself, once the run's settings are accepted

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
+import json
 import math
 from pathlib import Path
 
@@ -19,6 +21,9 @@ import yaml
 
 LAYOUT_DIR = Path(__file__).parent / "layouts"
 ROBOT_RADIUS = 10.0  # MAZES.md "Robot": a disk of radius 10.
+# Validation floods the free space on a 1-unit grid (world_size^2 cells): 2000 keeps that to
+# seconds and a few hundred MB; the paper's world is 500.
+MAX_WORLD_SIZE = 2000.0
 
 
 class LayoutError(ValueError):
@@ -35,6 +40,7 @@ class MazeSettings:
     max_steps: int
     v0: float  # default speed, units/s
     pose_in_obs: bool  # append x, y, theta, v to the 25 readings
+    max_turn_deg: float  # heading change per step at |steer| = 1 (5 in the paper's mazes)
 
     def replace(self, **overrides) -> MazeSettings:
         unknown = set(overrides) - {f.name for f in dataclasses.fields(self)}
@@ -71,6 +77,26 @@ def resolve_layout(maze: str | Path | MazeLayout, speed: float | None = None, **
     if not overrides:
         return layout
     return dataclasses.replace(layout, settings=layout.settings.replace(**overrides))
+
+
+def layout_to_dict(layout: MazeLayout) -> dict:
+    """The layout as the mapping a layout file holds (``parse_layout`` reads it back): what a
+    run stores so that it can rebuild, and recognise, the exact world it trained in."""
+    return {
+        "name": layout.name,
+        "walls": [ring.tolist() for ring in layout.walls],
+        "start": list(layout.start),
+        "target": list(layout.target),
+        "settings": dataclasses.asdict(layout.settings),
+        "world_size": layout.world_size,
+    }
+
+
+def layout_digest(layout: MazeLayout) -> str:
+    """A short hash of the world (walls, start, target, settings; not the name or file)."""
+    world = {k: v for k, v in layout_to_dict(layout).items() if k != "name"}
+    text = json.dumps(world, sort_keys=True, allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def available_mazes() -> list[str]:
@@ -138,9 +164,13 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
         max_steps=settings_raw["max_steps"],
         v0=_number(settings_raw["v0"], "settings.v0"),
         pose_in_obs=settings_raw["pose_in_obs"],
+        max_turn_deg=_number(settings_raw["max_turn_deg"], "settings.max_turn_deg"),
     )
     _check_settings(settings, "settings")
     world_size = _number(raw.get("world_size", 500.0), "world_size")
+    if not 0 < world_size <= MAX_WORLD_SIZE:
+        raise LayoutError(f"world_size must be in (0, {MAX_WORLD_SIZE:g}], got {world_size:g}")
+    _check_inside_world(walls, start, target, world_size)
     layout = MazeLayout(
         name=str(raw.get("name", Path(source).stem)),
         source=source,
@@ -189,7 +219,7 @@ def _ring(poly: object, what: str) -> np.ndarray:
 
 
 def _check_settings(s: MazeSettings, what: str) -> None:
-    for name in ("step_reward", "collision_reward", "success_divisor", "v0"):
+    for name in ("step_reward", "collision_reward", "success_divisor", "v0", "max_turn_deg"):
         value = getattr(s, name)
         if (
             isinstance(value, bool)
@@ -199,6 +229,8 @@ def _check_settings(s: MazeSettings, what: str) -> None:
             raise LayoutError(f"{what}.{name} must be a finite number, got {value!r}")
     if s.v0 <= 0:
         raise LayoutError(f"{what}.v0 must be > 0, got {s.v0}")
+    if not 0 < s.max_turn_deg <= 90:
+        raise LayoutError(f"{what}.max_turn_deg must be in (0, 90], got {s.max_turn_deg}")
     if s.success_divisor <= 0:
         raise LayoutError(f"{what}.success_divisor must be > 0, got {s.success_divisor}")
     if isinstance(s.max_steps, bool) or not isinstance(s.max_steps, int) or s.max_steps < 1:
@@ -238,6 +270,23 @@ def _segments_touch(p, q) -> np.ndarray:
         | ((d4 == 0) & on_segment(a, b, np.broadcast_to(d, d1.shape + (2,))))
     )
     return proper | touch
+
+
+def _check_inside_world(walls, start, target, world_size: float) -> None:
+    """Everything within [0, world_size]^2: the pose observation divides by world_size."""
+    for i, ring in enumerate(walls):
+        outside = np.argwhere(((ring < 0) | (ring > world_size)).any(-1))
+        if len(outside):
+            j = int(outside[0][0])
+            raise LayoutError(
+                f"walls[{i}][{j}] {ring[j].tolist()} lies outside the world "
+                f"[0, {world_size:g}] x [0, {world_size:g}] (set world_size to enlarge it)"
+            )
+    for what, point in (("start", start[:2]), ("target", target[:2]), ("target", target[2:])):
+        if not all(0 <= c <= world_size for c in point):
+            raise LayoutError(
+                f"{what} {list(point)} lies outside the world [0, {world_size:g}]^2"
+            )
 
 
 def _check_crossings(layout: MazeLayout) -> None:
@@ -284,10 +333,9 @@ def _check_start(layout: MazeLayout) -> None:
         )
 
 
-def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
-    """Flood-fill the robot's free space on a grid from the start; the target must be in it."""
-    from scipy import ndimage  # deferred: only loading pays for it
-
+def free_space_grid(layout: MazeLayout, step: float = 1.0):
+    """Grid nodes ``xs`` (nx,), ``ys`` (ny,) aligned on the start, and the (nx, ny) mask of
+    where the robot's centre may be (at least ROBOT_RADIUS from every wall)."""
     segs = layout.segments
     x0, y0, _ = layout.start
     pts = np.vstack([segs.reshape(-1, 2), [[x0, y0]]])
@@ -297,8 +345,18 @@ def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
     ys = y0 + step * np.arange(np.floor((lo[1] - y0) / step), np.ceil((hi[1] - y0) / step) + 1)
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     free = wall_distance(np.column_stack([gx.ravel(), gy.ravel()]), segs) >= ROBOT_RADIUS
-    labels, _ = ndimage.label(free.reshape(gx.shape))
+    return xs, ys, free.reshape(gx.shape)
+
+
+def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
+    """Flood-fill the robot's free space on a grid from the start; the target must be in it."""
+    from scipy import ndimage  # deferred: only loading pays for it
+
+    xs, ys, free = free_space_grid(layout, step)
+    labels, _ = ndimage.label(free)
+    x0, y0, _ = layout.start
     i0, j0 = int(np.argmin(np.abs(xs - x0))), int(np.argmin(np.abs(ys - y0)))
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
     tx0, ty0, tx1, ty1 = layout.target
     in_target = (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)
     start_label = labels[i0, j0]  # > 0: _check_start put the start in free space

@@ -26,7 +26,6 @@ N_RAYS = 25
 RAY_RANGE = 50.0
 RAY_FAN = math.pi / 2  # rays at theta + linspace(-90deg, +90deg, 25)
 DT = 0.1
-MAX_TURN = math.radians(6.0)  # per step, at |steer| = 1
 SPEED_RATE_MIN = 0.4  # u = -1 -> 0.4 v0; u = +1 -> 1.4 v0
 SPEED_RATE_SPAN = 1.0
 SPEED_RATE_MAX = SPEED_RATE_MIN + SPEED_RATE_SPAN
@@ -71,6 +70,7 @@ class MazePhysics(nn.Module):
         self.success_divisor = float(s.success_divisor)
         self.max_steps = int(s.max_steps)
         self.pose_in_obs = bool(s.pose_in_obs)
+        self.max_turn = math.radians(s.max_turn_deg)  # per step, at |steer| = 1
         self.world_size = float(layout.world_size)
         self.obs_dim = N_RAYS + (POSE_DIM if self.pose_in_obs else 0)
         segs = torch.as_tensor(layout.segments, dtype=dtype)
@@ -168,7 +168,7 @@ class MazePhysics(nn.Module):
             actions_finite = actions_finite & torch.isfinite(speed_cmd).all()
             new_v = self.speed_from_command(speed_cmd)
             v = new_v if speed_on is None else torch.where(speed_on, new_v, v)
-        theta = wrap_angle(theta + steer.clamp(-1, 1) * MAX_TURN)
+        theta = wrap_angle(theta + steer.clamp(-1, 1) * self.max_turn)
         step = v * DT
         p0 = torch.stack([x, y], dim=-1)
         p1 = p0 + torch.stack([step * torch.cos(theta), step * torch.sin(theta)], dim=-1)

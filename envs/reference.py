@@ -27,6 +27,7 @@ LAYOUTS: dict[str, dict] = {
         "max_steps": 1000,
         "v0": 40.0,
         "pose_in_obs": False,
+        "max_turn_deg": 5.0,
     },
     "maze2": {
         "walls": [
@@ -43,6 +44,7 @@ LAYOUTS: dict[str, dict] = {
         "max_steps": 1000,
         "v0": 50.0,
         "pose_in_obs": False,
+        "max_turn_deg": 5.0,
     },
     "maze3": {
         "walls": [
@@ -63,6 +65,7 @@ LAYOUTS: dict[str, dict] = {
         "max_steps": 800,
         "v0": 40.0,
         "pose_in_obs": True,
+        "max_turn_deg": 5.0,
     },
 }
 # fmt: on
@@ -109,7 +112,7 @@ class ReferenceMaze:
         ray_range=50.0,
         radius=10.0,
         dt=0.1,
-        max_turn_deg=6.0,
+        max_turn_deg,
     ):
         segments = []
         for polygon in walls:

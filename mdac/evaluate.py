@@ -20,6 +20,7 @@ import numpy as np
 import torch
 
 from mdac.hierarchy import get_method
+from mdac.provenance import world_from_record
 from mdac.training import (
     CHECKPOINT,
     evaluate,
@@ -58,7 +59,9 @@ def load_run(run_dir: str | Path, device: str | None = None):
     i = dirs.index(run_dir)
     agent = make_agent(settings, state["obs_dim"])
     agent.load_state_dict(state["agent"])
-    env = make_env(dataclasses.replace(settings, seeds=1), batch=1)
+    # The world the run trained in, as it stored it (not what the layout file says today).
+    layout = world_from_record(state["world"]) if "world" in state else None
+    env = make_env(dataclasses.replace(settings, seeds=1), batch=1, layout=layout)
     return settings, agent.single_policy(i), env, state["counters"]["seeds"][i]
 
 

@@ -32,11 +32,14 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from tqdm.auto import tqdm
 
 from envs import MazeEnv
+from envs.layout import MazeLayout, resolve_layout
 from envs.physics import N_RAYS
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS, CsvLog, EpisodeTracker, truncate_csv
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
 from mdac.learner import LearnerConfig, ModuleLearner
 from mdac.population import Population
+from mdac.provenance import code_version, world_changes, world_record
+from mdac.runlock import run_lock
 
 log = logging.getLogger(__name__)
 
@@ -102,16 +105,20 @@ class TrainSettings:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
 
 
-def make_env(s: TrainSettings, batch: int | None = None) -> MazeEnv:
-    """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots)."""
+def make_layout(s: TrainSettings) -> MazeLayout:
+    """The world of a run: the maze's layout with the run's speed and setting overrides."""
+    return resolve_layout(s.maze, s.speed, **s.env_overrides)
+
+
+def make_env(s: TrainSettings, batch: int | None = None, layout: MazeLayout | None = None):
+    """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots),
+    in ``layout`` (already resolved, e.g. the world a run stored) or the settings' world."""
     return MazeEnv(
-        s.maze,
+        layout or make_layout(s),
         batch_size=[batch or s.num_envs * s.seeds],
-        speed=s.speed,
         speed_control=get_method(s.method).speed_control,
         device=s.device,
         compile_physics=s.compile_physics,
-        **s.env_overrides,
     )
 
 
@@ -292,6 +299,26 @@ def save_checkpoint(path: Path, payload: dict) -> None:
     os.replace(tmp, path)
 
 
+def load_resume_point(run_dir: Path, s: TrainSettings, world: dict, resume: bool) -> dict | None:
+    """The checkpoint to continue from (None: start fresh), once it is known to be the same
+    run in the same world. Refuses to start over a run that exists unless ``resume``."""
+    path = Path(run_dir) / CHECKPOINT
+    if not path.exists():
+        if resume:
+            log.info("resume=true but no checkpoint in %s: starting fresh", run_dir)
+        return None
+    if not resume:
+        raise FileExistsError(
+            f"{run_dir} already holds a run (checkpoint.pt). Pass resume=true to continue it, "
+            "or choose another directory with hydra.run.dir=..."
+        )
+    # On the CPU: RNG states must be CPU tensors; load_state_dict copies to the device.
+    restored = torch.load(path, weights_only=False, map_location="cpu")
+    _check_same_run(restored["settings"], s)
+    _check_same_world(restored.get("world"), world)
+    return restored
+
+
 def seed_dirs(s: TrainSettings, run_dir: Path) -> list[Path]:
     """Where each seed's CSVs go: the run directory itself for one seed, else ``seed<k>/``."""
     return [run_dir] if s.seeds == 1 else [run_dir / f"seed{k}" for k in s.seed_list]
@@ -307,29 +334,31 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
     """
     s.check()
     run_dir = Path(run_dir)
+    with run_lock(run_dir):
+        return _train(s, run_dir, logger, resume, config)
+
+
+def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict | None) -> dict:
+    layout = make_layout(s)
+    world, code = world_record(layout), code_version()
+    restored = load_resume_point(run_dir, s, world, resume)  # refuses before any write
     dirs = seed_dirs(s, run_dir)
     for d in dirs:
         d.mkdir(parents=True, exist_ok=True)
     seed_everything(s.seed)
     S, E = s.seeds, s.num_envs
 
-    env = make_env(s)
-    eval_env = make_env(s, batch=S)  # one evaluation slot per seed
+    env = make_env(s, layout=layout)
+    eval_env = make_env(s, batch=S, layout=layout)  # one evaluation slot per seed
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(s, obs_dim)
 
     fresh = {"episodes": 0, "frames": 0, "first_greedy_success": None}
     counters = {"steps": 0, "seeds": [dict(fresh) for _ in range(S)]}
     checkpoint_path = run_dir / CHECKPOINT
-    restored = None
-    if resume and checkpoint_path.exists():
-        # On the CPU: RNG states must be CPU tensors; load_state_dict copies to the device.
-        restored = torch.load(checkpoint_path, weights_only=False, map_location="cpu")
-        _check_same_run(restored["settings"], s)
+    if restored is not None:
         counters = restored["counters"]
         log.info("resuming from %s at step %d", checkpoint_path, counters["steps"])
-    elif resume:
-        log.info("resume=true but no checkpoint in %s: starting fresh", run_dir)
     per_seed = counters["seeds"]
     episode_logs, eval_logs = [], []
     for d, c in zip(dirs, per_seed, strict=True):
@@ -390,6 +419,8 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
             "rng": _rng_state(),
             "config": config,
             "settings": dataclasses.asdict(s),
+            "world": world,
+            "code": code,
             "obs_dim": obs_dim,
         })  # fmt: skip
 
@@ -451,12 +482,17 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
     checkpoint()
     for log_file in episode_logs + eval_logs:
         log_file.close()
-    summary = _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_start)
+    provenance = {"world": {k: world[k] for k in ("name", "digest", "settings")}, "code": code}
+    summary = _write_summaries(
+        s, agent, eval_env, run_dir, counters, seconds, steps_at_start, provenance
+    )
     log.info("finished: %s", summary)
     return summary
 
 
-def _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_start) -> dict:
+def _write_summaries(
+    s, agent, eval_env, run_dir, counters, seconds, steps_at_start, provenance
+) -> dict:
     """Per seed: summary.json and the final greedy episode (route and speeds, for the
     report's pictures); for several seeds also the run's summary.json."""
     frames_now = (counters["steps"] - steps_at_start) * s.num_envs
@@ -482,6 +518,7 @@ def _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_st
             "first_greedy_success": c["first_greedy_success"],
             "final_greedy": {k: episode[k] for k in ("success", "steps", "return", "mean_speed")},
             "updates": agent.module_updates(i),
+            **provenance,
         }
         (d / "summary.json").write_text(json.dumps(summary, indent=2))
         per_seed.append(summary)
@@ -493,6 +530,7 @@ def _write_summaries(s, agent, eval_env, run_dir, counters, seconds, steps_at_st
         "seconds": round(seconds, 2),
         "frames_per_second": round(frames_now * s.seeds / max(seconds, 1e-9), 1),  # all seeds
         "per_seed": per_seed,
+        **provenance,
     }
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
@@ -511,6 +549,20 @@ def _check_same_run(saved: dict, s: TrainSettings) -> None:
     if changed:
         detail = ", ".join(f"{k}: {saved.get(k)!r} -> {now[k]!r}" for k in changed)
         raise ValueError(f"resume=true with settings that differ from the checkpoint's: {detail}")
+
+
+def _check_same_world(saved: dict | None, now: dict) -> None:
+    if saved is None:
+        raise ValueError(
+            "the checkpoint records no world (written before runs stored theirs): "
+            "it cannot be resumed safely; start a new run"
+        )
+    changes = world_changes(saved, now)
+    if changes:
+        raise ValueError(
+            f"resume=true in a different world than the checkpoint's ({saved['source']}): "
+            + "; ".join(changes)
+        )
 
 
 def settings_from_dict(raw: dict) -> TrainSettings:

@@ -15,7 +15,7 @@ def write_layout(tmp_path):
             "start": "[40, 40, 90]",
             "target": "[260, 160, 300, 200]",
             "settings": "{step_reward: 0.001, collision_reward: -1.0, success_divisor: 700, "
-            "max_steps: 1000, v0: 40.0, pose_in_obs: false}",
+            "max_steps: 1000, v0: 40.0, pose_in_obs: false, max_turn_deg: 5}",
         }
         base.update(fields)
         text = "\n".join(f"{k}: {v}" for k, v in base.items() if v is not None) + "\n"

@@ -11,12 +11,11 @@ import numpy as np
 N_RAYS = 25
 _OFFSETS = np.linspace(-np.pi / 2, np.pi / 2, N_RAYS)  # ray 0 right, 12 ahead, 24 left
 _SIN, _COS = np.sin(_OFFSETS), np.cos(_OFFSETS)
-_MAX_TURN = np.radians(6.0)
 _NEAR = 0.8  # readings below this (40 units) push the robot away
 _PUSH = 10.0  # strength of that push, in full-steer units per ray
 
 
-def reactive_steer(readings: np.ndarray) -> float:
+def reactive_steer(readings: np.ndarray, max_turn_deg: float = 5.0) -> float:
     """Steer toward the open rays and away from near walls; returns a steer in [-1, 1].
 
     Attraction: the heading of the ray directions weighted by reading squared (smooth, so tiny
@@ -29,4 +28,4 @@ def reactive_steer(readings: np.ndarray) -> float:
     w = r * r
     heading = np.arctan2(w @ _SIN, w @ _COS)
     push = np.clip((_NEAR - r) / _NEAR, 0.0, None) @ _SIN
-    return float(np.clip(heading / _MAX_TURN - _PUSH * push, -1.0, 1.0))
+    return float(np.clip(heading / np.radians(max_turn_deg) - _PUSH * push, -1.0, 1.0))

@@ -16,7 +16,6 @@ TINY = ["+experiment=maze1_methods", "seeds=2", "train.episodes=3", "eval.interv
         "threads=1", "train.progress=false", "train.compile_update=false",
         "train.compile_physics=false"]  # fmt: skip
 
-pytestmark = pytest.mark.slow
 
 
 def sweep(tmp_path, *launcher):
@@ -32,18 +31,33 @@ def sweep(tmp_path, *launcher):
     return done
 
 
-def needs(module: str):
+def installed(module: str) -> bool:
+    """``find_spec`` of a dotted name imports its parents, and raises when a parent package
+    (here ``hydra_plugins``, absent until a plugin is installed) is missing."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ModuleNotFoundError:
+        return False
+
+
+def needs(module: str, extra: str = "sweeps"):
     return pytest.mark.skipif(
-        importlib.util.find_spec(module) is None,
-        reason=f"needs {module}: pip install -e '.[sweeps]'",
+        not installed(module), reason=f"needs {module}: pip install -e '.[{extra}]'"
     )
 
 
+@pytest.mark.parametrize("name", ["hydra_plugins.no_such_launcher", "no_such_package.sub"])
+def test_an_absent_optional_package_is_reported_not_raised(name):
+    assert installed(name) is False
+
+
+@pytest.mark.slow
 @needs("hydra_plugins.hydra_joblib_launcher")
 def test_experiment_runs_in_parallel_with_the_joblib_launcher(tmp_path):
     sweep(tmp_path, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2")
 
 
+@pytest.mark.slow
 @needs("hydra_plugins.hydra_submitit_launcher")
 def test_experiment_runs_through_submitit_like_on_a_cluster(tmp_path):
     """submitit's local executor: the code path of submitit_slurm, without a SLURM."""
@@ -52,7 +66,8 @@ def test_experiment_runs_through_submitit_like_on_a_cluster(tmp_path):
     assert list(tmp_path.glob(".submitit/*/*_log.out"))  # submitit's own per-job logs
 
 
-@needs("hydra_plugins.hydra_ray_launcher")
+@pytest.mark.slow
+@needs("hydra_plugins.hydra_ray_launcher", extra="ray")
 def test_experiment_runs_on_a_local_ray_instance(tmp_path):
     """Ray on loopback: the launcher starts a local Ray (no cluster address) and runs each
     job as a Ray task; a real cluster is `hydra.launcher.ray.init.address=<head>:6379`."""

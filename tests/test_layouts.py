@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -16,19 +18,8 @@ def test_shipped_layout_files_match_the_spec(maze):
     np.testing.assert_array_equal(layout.walls[0][:-1], np.asarray(spec["walls"][0], float))
     assert layout.start == spec["start"] and layout.target == spec["target"]
     s = layout.settings
-    got = (s.step_reward, s.collision_reward, s.success_divisor, s.max_steps, s.v0, s.pose_in_obs)
-    want = tuple(
-        spec[k]
-        for k in (
-            "step_reward",
-            "collision_reward",
-            "success_divisor",
-            "max_steps",
-            "v0",
-            "pose_in_obs",
-        )
-    )
-    assert got == want
+    assert dataclasses.asdict(s) == {k: spec[k] for k in dataclasses.asdict(s)}
+    assert s.max_turn_deg == 5.0  # MAZES.md, revised 2026-12-14 (was 6)
 
 
 def test_available_mazes_lists_the_three_paper_mazes():
@@ -38,7 +29,7 @@ def test_available_mazes_lists_the_three_paper_mazes():
 def test_a_user_layout_file_builds_an_env(write_layout):
     path = write_layout(
         settings="{step_reward: 0.5, collision_reward: -2, success_divisor: 10, "
-        "max_steps: 50, v0: 30, pose_in_obs: true}"
+        "max_steps: 50, v0: 30, pose_in_obs: true, max_turn_deg: 5}"
     )
     env = MazeEnv(path, batch_size=[2])
     assert env.layout.settings.max_steps == 50
@@ -74,7 +65,7 @@ BAD_LAYOUTS = {
     "infinite setting": (
         {
             "settings": "{step_reward: .inf, collision_reward: -1, success_divisor: "
-            "700, max_steps: 1000, v0: 40, pose_in_obs: false}"
+            "700, max_steps: 1000, v0: 40, pose_in_obs: false, max_turn_deg: 5}"
         },
         r"settings.step_reward is not finite",
     ),
@@ -94,17 +85,36 @@ BAD_LAYOUTS = {
     "negative v0": (
         {
             "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
-            "max_steps: 1000, v0: -4, pose_in_obs: false}"
+            "max_steps: 1000, v0: -4, pose_in_obs: false, max_turn_deg: 5}"
         },
         r"settings.v0 must be > 0",
     ),
     "unknown setting": (
         {
             "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
-            "max_steps: 1000, v0: 4, pose_in_obs: false, gravity: 9}"
+            "max_steps: 1000, v0: 4, pose_in_obs: false, max_turn_deg: 5, gravity: 9}"
         },
         r"unknown \['gravity'\]",
     ),
+    "turn rate of zero": (
+        {
+            "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
+            "max_steps: 1000, v0: 4, pose_in_obs: false, max_turn_deg: 0}"
+        },
+        r"settings.max_turn_deg must be in \(0, 90\], got 0",
+    ),
+    "turn rate missing": (
+        {
+            "settings": "{step_reward: 0, collision_reward: -1, success_divisor: 700, "
+            "max_steps: 1000, v0: 4, pose_in_obs: false}"
+        },
+        r"missing \['max_turn_deg'\]",
+    ),
+    "wall outside the world": (
+        {"walls": "[[[20, 20], [30000, 20], [30000, 200], [20, 200], [20, 20]]]"},
+        r"walls\[0\]\[1\] \[30000.0, 20.0\] lies outside the world \[0, 500\]",
+    ),
+    "world size of zero": ({"world_size": "0"}, r"world_size must be in \(0, 2000\], got 0"),
     "too few vertices": ({"walls": "[[[0, 0], [10, 0], [0, 0]]]"}, r"at least 4 vertices"),
     "not YAML": ({"start": "[40, 40"}, r"not valid YAML"),
 }
@@ -134,6 +144,8 @@ def test_walls_of_two_polygons_crossing_are_refused(write_layout):
         ({"v0": 0.0}, "v0 must be > 0"),
         ({"max_steps": 0}, "max_steps must be a positive integer"),
         ({"step_reward": float("nan")}, "step_reward must be a finite number"),
+        ({"max_turn_deg": 91}, r"max_turn_deg must be in \(0, 90\]"),
+        ({"max_turn_deg": float("inf")}, "max_turn_deg must be a finite number"),
     ],
 )
 def test_bad_keyword_overrides_are_refused(override, message):

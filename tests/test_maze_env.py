@@ -57,6 +57,15 @@ def test_observation_size_follows_pose_in_obs(maze):
     assert obs.shape == (2, 29 if maze == "maze3" else 25)
 
 
+def assert_same_observation(actual: np.ndarray, expected: np.ndarray) -> None:
+    """Within 1e-4; the heading entry (index 27 with pose) on the circle, where a heading a
+    hair below 2pi in one precision is 0 in the other (0 and 1 are the same direction)."""
+    diff = np.abs(actual.astype(np.float64) - expected)
+    if len(diff) > 25:
+        diff[27] = min(diff[27], 1.0 - diff[27])
+    assert diff.max() <= 1e-4, f"max difference {diff.max():.3g} at index {diff.argmax()}"
+
+
 @pytest.mark.parametrize("maze", MAZES)
 def test_every_step_agrees_with_the_float64_reference(maze):
     """Per step, from the same state: readings within 1e-4, rewards and ends exact."""
@@ -76,7 +85,7 @@ def test_every_step_agrees_with_the_float64_reference(maze):
         for i, ref in enumerate(refs):
             ref.x, ref.y, ref.theta, ref.speed, ref.steps = *state[i, :4], int(state[i, 4])
             obs, reward, terminated, truncated, info = ref.step(steer[i], cmd[i] if on[i] else None)
-            np.testing.assert_allclose(out["observation"][i].numpy(), obs, atol=1e-4, rtol=0)
+            assert_same_observation(out["observation"][i].numpy(), obs)
             assert out["reward"][i].item() == np.float32(reward)
             assert out["terminated"][i].item() == terminated
             assert out["truncated"][i].item() == truncated
@@ -297,3 +306,23 @@ def test_runs_on_cuda():
     td = env.rollout(20)
     assert td.device.type == "cuda"
     check_env_specs(env)
+
+
+@pytest.mark.parametrize("turn, expected_deg", [(None, 5.0), (6.0, 6.0), (2.5, 2.5)])
+def test_a_full_steer_turns_by_the_layouts_max_turn_in_every_face(turn, expected_deg):
+    """MAZES.md (revised): 5deg per step in the paper's mazes; ``max_turn_deg`` sets it."""
+    import gymnasium as gym
+
+    overrides = {} if turn is None else {"max_turn_deg": turn}
+    start = math.radians(90.0)  # maze1 starts heading up
+    env = MazeEnv("maze1", **overrides)
+    env.reset()
+    theta = step(env, steer=1.0)["pose"][2].item()
+    ref = ReferenceMaze.from_name("maze1", **({"max_turn_deg": 5.0} | overrides))
+    ref.reset()
+    ref.step(1.0)
+    gym_env = gym.make("mdac/Maze1-v0", **overrides)
+    gym_env.reset()
+    gym_theta = gym_env.step(np.array([1.0], np.float32))[4]["theta"]
+    for got in (theta, ref.theta, gym_theta):
+        assert math.degrees(got - start) == pytest.approx(expected_deg, abs=1e-4)

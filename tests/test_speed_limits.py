@@ -18,13 +18,18 @@ from envs.reference import ReferenceMaze
 DATA = Path(__file__).parent / "data" / "steering"
 
 
-@pytest.mark.parametrize("name", sorted(p.stem for p in DATA.glob("*.npy")))
+@pytest.mark.parametrize(
+    "name", sorted(str(p.relative_to(DATA).with_suffix("")) for p in DATA.glob("turn*/*.npy"))
+)
 def test_found_steering_passes_at_constant_speed(name):
-    maze, speed = name.split("_v")
+    """``turn6/maze1_v80`` is a pass of maze1 at constant speed 80 with 6deg of turn a step."""
+    folder, stem = name.split("/")
+    turn = float(folder.removeprefix("turn"))
+    maze, speed = stem.split("_v")
     steers = np.load(DATA / f"{name}.npy")
-    ref = ReferenceMaze.from_name(maze, v0=float(speed))
+    ref = ReferenceMaze.from_name(maze, v0=float(speed), max_turn_deg=turn)
     ref.reset()
-    env = MazeEnv(maze, speed=float(speed))
+    env = MazeEnv(maze, speed=float(speed), max_turn_deg=turn)
     env.reset()
     for t, steer in enumerate(steers):
         _, _, ref_term, _, info = ref.step(steer)

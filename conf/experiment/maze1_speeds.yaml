@@ -1,6 +1,6 @@
 # @package _global_
 # Maze 1, ddpg at fixed speeds, 1000 episodes (paper: learns at the lower speeds, fails at
-# 37 and above). One job per speed, its 5 seeds batched in it:
+# 37 and above). One job per speed, its 10 seeds batched in it:
 #   python train.py -m +experiment=maze1_speeds [hydra/launcher=joblib threads=1]
 #   python -m mdac.report multirun/maze1_speeds
 defaults:
@@ -8,7 +8,7 @@ defaults:
   - override /method: ddpg
 
 experiment: maze1_speeds
-seeds: 5
+seeds: 10
 
 hydra:
   sweep:

@@ -8,3 +8,4 @@ settings:                 # overrides of the layout's settings; null keeps the l
   success_divisor: null   # success reward is -steps / success_divisor (terminates)
   max_steps: null         # truncation limit
   pose_in_obs: null       # append x, y, theta, v to the 25 readings
+  max_turn_deg: null      # heading change per step at |steer| = 1 (paper mazes: 5; 6 = the old world)

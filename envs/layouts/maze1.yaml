@@ -12,3 +12,4 @@ settings:
   max_steps: 1000
   v0: 40.0
   pose_in_obs: false
+  max_turn_deg: 5.0        # heading change per step at |steer| = 1 (MAZES.md, revised)

@@ -16,3 +16,4 @@ settings:
   max_steps: 800
   v0: 40.0
   pose_in_obs: true
+  max_turn_deg: 5.0        # heading change per step at |steer| = 1 (MAZES.md, revised)

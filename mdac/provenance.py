@@ -1,0 +1,69 @@
+"""What a run records about where it came from: the code it ran and the world it ran in.
+
+A result is only comparable with another from the same world (walls, start, target and
+every setting, the turn rate included) and, ideally, the same code. Both go into the run's
+``config.yaml``, its ``summary.json`` and its checkpoint, so a plot can never mix runs from
+different worlds unnoticed, a resume can refuse a changed one, and evaluation can rebuild
+exactly the world of the run rather than whatever the layout file says today.
+"""
+
+from __future__ import annotations
+
+import functools
+import subprocess
+from pathlib import Path
+
+from envs.layout import MazeLayout, layout_digest, layout_to_dict, parse_layout
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+@functools.cache
+def code_version() -> dict:
+    """``{"commit": sha or None, "dirty": bool or None}`` of the checkout this code runs from
+    (None where it is not a git checkout, e.g. an installed wheel)."""
+
+    def git(*args: str) -> str | None:
+        try:
+            out = subprocess.run(
+                ["git", "-C", str(REPO), *args], capture_output=True, text=True, timeout=10
+            )
+        except (OSError, subprocess.TimeoutExpired):
+            return None
+        return out.stdout if out.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    if commit is None:
+        return {"commit": None, "dirty": None}
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return {"commit": commit.strip(), "dirty": None if status is None else bool(status.strip())}
+
+
+def world_record(layout: MazeLayout) -> dict:
+    """The resolved world as stored with a run: the layout mapping, its source and digest."""
+    return {**layout_to_dict(layout), "source": layout.source, "digest": layout_digest(layout)}
+
+
+def world_from_record(record: dict) -> MazeLayout:
+    """Rebuild (and re-validate) the world a run stored with ``world_record``."""
+    raw = {k: v for k, v in record.items() if k not in ("source", "digest")}
+    layout = parse_layout(raw, source=f"{record.get('source', '<run>')} (as stored by the run)")
+    if layout_digest(layout) != record["digest"]:
+        raise ValueError("the stored world does not match its digest: the record was edited")
+    return layout
+
+
+def world_changes(saved: dict, now: dict) -> list[str]:
+    """What differs between two world records, in words (empty when the worlds are equal)."""
+    if saved["digest"] == now["digest"]:
+        return []
+    changes = [
+        f"maze.settings.{k}: {saved['settings'].get(k)!r} -> {v!r}"
+        for k, v in now["settings"].items()
+        if saved["settings"].get(k) != v
+    ]
+    changes += [
+        f"layout {k} changed" for k in ("walls", "start", "target", "world_size")
+        if saved.get(k) != now.get(k)
+    ]  # fmt: skip
+    return changes or ["the layout changed"]

@@ -1,0 +1,60 @@
+"""One process per run directory: an exclusive lock held for the run's life.
+
+Two processes appending to one run's CSVs and overwriting each other's checkpoints produce
+a record that looks fine and is wrong (episodes twice, interleaved). ``fcntl.flock`` is
+released by the kernel when its holder exits in any way, SIGKILL included, so a lock left
+by a killed run never blocks the next one; the pid in the file is only for the message.
+Re-entrant within a process, so ``train.py`` and ``train()`` can both hold it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+from pathlib import Path
+
+LOCK_FILE = ".run.lock"
+
+_held: dict[Path, list] = {}  # resolved run dir -> [open lock file, depth]
+
+
+class RunDirectoryBusy(RuntimeError):
+    """Another live process is training in this run directory."""
+
+
+@contextlib.contextmanager
+def run_lock(run_dir: str | Path):
+    run_dir = Path(run_dir).resolve()
+    if run_dir in _held:
+        _held[run_dir][1] += 1
+        try:
+            yield
+        finally:
+            _held[run_dir][1] -= 1
+        return
+    run_dir.mkdir(parents=True, exist_ok=True)
+    f = (run_dir / LOCK_FILE).open("a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        holder = f.read().strip() or "unknown"
+        f.close()
+        raise RunDirectoryBusy(
+            f"{run_dir} is in use by another training process (pid {holder}); wait for it to "
+            "finish or stop it, or choose another directory with hydra.run.dir=..."
+        ) from None
+    f.seek(0)
+    f.truncate()
+    f.write(str(os.getpid()))
+    f.flush()
+    _held[run_dir] = [f, 1]
+    try:
+        yield
+    finally:
+        _held[run_dir][1] -= 1
+        if _held[run_dir][1] == 0:
+            del _held[run_dir]
+            fcntl.flock(f, fcntl.LOCK_UN)
+            f.close()
