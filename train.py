@@ -28,11 +28,12 @@ from mdac.loggers import close_logger, make_logger
 from mdac.provenance import code_version, world_record
 from mdac.runlock import run_lock
 from mdac.training import (
-    TrainSettings,
+    ConfigError,
     load_resume_point,
     make_layout,
-    settings_from_dict,
+    settings_from_config,
     train,
+    typed_value,
 )
 
 log = logging.getLogger("train")
@@ -48,60 +49,25 @@ OmegaConf.register_new_resolver(
 )
 
 
-def settings_from_config(cfg: DictConfig) -> TrainSettings:
-    """The config's pieces -> plain training settings (fails naming the bad key)."""
-    overrides = {
-        k: v for k, v in OmegaConf.to_container(cfg.maze.settings).items() if v is not None
-    }
-    hidden = list(cfg.network.hidden)
-    if not hidden or any(int(h) < 1 for h in hidden):
-        raise ValueError(f"network.hidden={hidden}: need a non-empty list of positive widths")
-    return settings_from_dict(
-        dict(
-            maze=cfg.maze.layout,
-            method=OmegaConf.to_container(cfg.method),
-            speed=cfg.speed,
-            seed=cfg.seed,
-            seeds=cfg.seeds,
-            device=cfg.device,
-            episodes=cfg.train.episodes,
-            frames=cfg.train.frames,
-            num_envs=cfg.train.num_envs,
-            env_overrides=overrides,
-            compile_physics=cfg.train.compile_physics,
-            fused_update=cfg.train.fused_update,
-            compile_update=cfg.train.compile_update,
-            hidden=hidden,
-            learner=OmegaConf.to_container(cfg.learner),
-            updates_per_step=cfg.train.updates_per_step,
-            noise_sigma_init=cfg.noise.sigma_init,
-            noise_sigma_end=cfg.noise.sigma_end,
-            noise_anneal_episodes=cfg.noise.anneal_episodes,
-            eval_interval=cfg.eval.interval,
-            eval_episodes=cfg.eval.episodes,
-            checkpoint_interval=cfg.checkpoint.interval,
-            progress=cfg.train.progress,
-        )
-    )
-
-
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def main(cfg: DictConfig) -> dict:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
-    if cfg.threads is not None:
-        if int(cfg.threads) < 1:
-            raise ValueError(f"threads must be >= 1 or null, got {cfg.threads}")
-        torch.set_num_threads(int(cfg.threads))
+    config = OmegaConf.to_container(cfg, resolve=True)
     # Everything is checked before anything of the run is written: the settings, the world
     # (a bad layout file fails here), and that a resume continues the same run in the same
     # world. Only then the config files and the logger (a wandb run) are created.
-    settings = settings_from_config(cfg)
+    threads = typed_value(config["threads"], int | None, "threads")
+    resume = typed_value(config["resume"], bool, "resume")
+    if threads is not None and threads < 1:
+        raise ConfigError(f"threads must be >= 1 or null, got {threads}")
+    settings = settings_from_config(config)
     settings.check()
     world = world_record(make_layout(settings))
+    if threads is not None:
+        torch.set_num_threads(threads)
     with run_lock(run_dir):
-        load_resume_point(run_dir, settings, world, cfg.resume)
-        resolved = {**OmegaConf.to_container(cfg, resolve=True), "world": world,
-                    "code": code_version()}  # fmt: skip
+        load_resume_point(run_dir, settings, world, resume)
+        resolved = {**config, "world": world, "code": code_version()}
         write_run_config(run_dir, cfg, resolved)
         name = f"{cfg.maze.name}-{cfg.method.name}-{run_dir.name}"
         lg = cfg.logger
@@ -110,7 +76,7 @@ def main(cfg: DictConfig) -> dict:
             mode=lg.get("mode", "offline"), config=resolved,
         )  # fmt: skip
         try:
-            summary = train(settings, run_dir, logger=logger, resume=cfg.resume, config=resolved)
+            summary = train(settings, run_dir, logger=logger, resume=resume, config=resolved)
         finally:
             close_logger(logger)
     log.info("run directory: %s", run_dir)

@@ -42,13 +42,13 @@ class MazeSettings:
     pose_in_obs: bool  # append x, y, theta, v to the 25 readings
     max_turn_deg: float  # heading change per step at |steer| = 1 (5 in the paper's mazes)
 
-    def replace(self, **overrides) -> MazeSettings:
+    def replace(self, what: str = "overrides", **overrides) -> MazeSettings:
         unknown = set(overrides) - {f.name for f in dataclasses.fields(self)}
         if unknown:
             allowed = ", ".join(f.name for f in dataclasses.fields(self))
             raise TypeError(f"unknown maze setting(s) {sorted(unknown)}; allowed: {allowed}")
         new = dataclasses.replace(self, **overrides)
-        _check_settings(new, "overrides")
+        _check_settings(new, what)
         return new
 
 
@@ -68,15 +68,21 @@ class MazeLayout:
         return np.concatenate([np.hstack([ring[:-1], ring[1:]]) for ring in self.walls])
 
 
-def resolve_layout(maze: str | Path | MazeLayout, speed: float | None = None, **overrides):
+def resolve_layout(
+    maze: str | Path | MazeLayout,
+    speed: float | None = None,
+    overrides_key: str = "overrides",
+    **overrides,
+):
     """A layout with its settings overridden by keyword (``speed`` is v0), as both env faces
-    take them."""
+    take them; a bad override is reported as ``<overrides_key>.<setting>``."""
     layout = maze if isinstance(maze, MazeLayout) else load_layout(maze)
     if speed is not None:
         overrides["v0"] = speed
     if not overrides:
         return layout
-    return dataclasses.replace(layout, settings=layout.settings.replace(**overrides))
+    settings = layout.settings.replace(what=overrides_key, **overrides)
+    return dataclasses.replace(layout, settings=settings)
 
 
 def layout_to_dict(layout: MazeLayout) -> dict:
@@ -284,9 +290,7 @@ def _check_inside_world(walls, start, target, world_size: float) -> None:
             )
     for what, point in (("start", start[:2]), ("target", target[:2]), ("target", target[2:])):
         if not all(0 <= c <= world_size for c in point):
-            raise LayoutError(
-                f"{what} {list(point)} lies outside the world [0, {world_size:g}]^2"
-            )
+            raise LayoutError(f"{what} {list(point)} lies outside the world [0, {world_size:g}]^2")
 
 
 def _check_crossings(layout: MazeLayout) -> None:

@@ -139,6 +139,9 @@ class MazeEnv(EnvBase):
                 raise ValueError(
                     f"action {key!r} has shape {tuple(value.shape)}, expected {expected}"
                 )
+        # The spec's dtype (float32): float64 actions must not make float64 observations.
+        if key != "speed_on" and value.dtype != self._state.dtype:
+            value = value.to(self._state.dtype)
         return value.reshape(self.n_robots)  # a view: free
 
     def _raise_not_finite(self, actions: dict[str, torch.Tensor]) -> None:
@@ -153,7 +156,11 @@ class MazeEnv(EnvBase):
         if self.speed_control:
             speed_cmd = self._action(td, "speed_cmd")
             speed_on = self._action(td, "speed_on").to(torch.bool)
-        out = self._step_fn(self._state, steer, speed_cmd, speed_on)
+        # The world is not differentiable: whatever the caller's grad mode (a plain
+        # ``env.rollout(policy=...)`` does not turn grad off), no autograd history may enter
+        # the state, or the graph grows every step, across resets, into the policy.
+        with torch.no_grad():
+            out = self._step_fn(self._state, steer, speed_cmd, speed_on)
         if self.validate_actions and not out.actions_finite:  # before any state changes
             self._raise_not_finite(
                 {"steer": steer, "speed_cmd": speed_cmd} if self.speed_control else {"steer": steer}
@@ -166,6 +173,11 @@ class MazeEnv(EnvBase):
 
     def _reset(self, td: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
         mask = None if td is None else td.get("_reset", None)
+        if mask is not None and (mask.dtype != torch.bool or mask.numel() != self.n_robots):
+            raise ValueError(
+                f"_reset must be a bool mask of shape {(*self.batch_size, 1)}, got "
+                f"{mask.dtype} of shape {tuple(mask.shape)}"
+            )
         if mask is None:
             self._state.copy_(self.physics.start_state.expand_as(self._state))
             self._obs.copy_(self._start_obs.expand_as(self._obs))

@@ -46,7 +46,7 @@ class StepOutput(NamedTuple):
     so the env does no per-key reshaping on the hot path."""
 
     state: torch.Tensor  # (N, 5)
-    observation: torch.Tensor  # (N, obs_dim)
+    observation: torch.Tensor | None  # (N, obs_dim); None when the step was not observed
     pose: torch.Tensor  # (N, 3) x, y, theta
     speed: torch.Tensor  # (N, 1)
     reward: torch.Tensor  # (N, 1)
@@ -155,11 +155,14 @@ class MazePhysics(nn.Module):
         steer: torch.Tensor,
         speed_cmd: torch.Tensor | None = None,
         speed_on: torch.Tensor | None = None,
+        observe: bool = True,
     ) -> StepOutput:
         """One step of MAZES.md "One step" for every robot.
 
         ``steer``, ``speed_cmd`` are (N,) in any range (clipped here); ``speed_on`` (N,) bool
         says where the speed command applies. With no speed command the speed is held.
+        ``observe=False`` skips the ray readings (``observation`` is None): for searches
+        that only need where the robots go, the readings are most of a step's cost.
         """
         x, y, theta, v, steps = state.unbind(-1)
         # Checked here, inside the (compiled) step, so validation costs one flag, not a pass.
@@ -189,7 +192,7 @@ class MazePhysics(nn.Module):
         new_state = torch.stack([p[:, 0], p[:, 1], theta, v, steps], dim=-1)
         return StepOutput(
             state=new_state,
-            observation=self.observe(new_state),
+            observation=self.observe(new_state) if observe else None,
             pose=new_state[:, X : THETA + 1],
             speed=new_state[:, V : V + 1],
             reward=reward[:, None],

@@ -8,6 +8,8 @@ killed at any moment and resumed has each episode exactly once.
 from __future__ import annotations
 
 import csv
+import io
+import os
 from pathlib import Path
 
 import torch
@@ -70,6 +72,8 @@ class CsvLog:
             self._file.flush()
 
     def write(self, row: dict) -> None:
+        # One write() of the whole line, flushed: a kill can tear at most this last row,
+        # which ``complete_rows`` then drops.
         self._writer.writerow({k: row[k] for k in self.fields})
         self._file.flush()
 
@@ -77,15 +81,32 @@ class CsvLog:
         self._file.close()
 
 
+def write_atomic(path: Path, text: str) -> None:
+    """Replace ``path`` with ``text`` whole: a kill mid-write leaves the old file."""
+    tmp = Path(path).with_suffix(".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def complete_rows(path: Path) -> tuple[list[str], list[dict]]:
+    """The header and the whole rows of a run's CSV. A row torn by a kill mid-write (fewer
+    fields than the header, or an empty field) is dropped: it is the one being written."""
+    with Path(path).open(newline="") as f:
+        reader = csv.DictReader(f)
+        rows = [r for r in reader if None not in r.values() and "" not in r.values()]
+        return reader.fieldnames or [], rows
+
+
 def truncate_csv(path: Path, max_episode: int) -> None:
-    """Keep only the rows with ``episode <= max_episode`` (rows written after a checkpoint)."""
+    """Keep only the whole rows with ``episode <= max_episode`` (rows written after the
+    checkpoint go, and so does a torn last row). Rewritten atomically: a kill during the
+    rewrite leaves the old file."""
     path = Path(path)
     if not path.exists():
         return
-    with path.open(newline="") as f:
-        reader = csv.DictReader(f)
-        fields, rows = reader.fieldnames, [r for r in reader if int(r["episode"]) <= max_episode]
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields)
-        writer.writeheader()
-        writer.writerows(rows)
+    fields, rows = complete_rows(path)
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=fields)
+    writer.writeheader()
+    writer.writerows(r for r in rows if int(r["episode"]) <= max_episode)
+    write_atomic(path, text.getvalue())

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from envs.layout import layout_digest
 from mdac.hierarchy import get_method
 from mdac.provenance import world_from_record
 from mdac.training import (
@@ -103,7 +104,12 @@ def main(argv: list[str] | None = None) -> dict:
     if args.episodes < 1:
         parser.error(f"--episodes must be >= 1, got {args.episodes}")
 
-    settings, policy, env, counters = load_run(args.run_dir, args.device)
+    if not Path(args.run_dir).is_dir():
+        parser.error(f"{args.run_dir} is not a directory")
+    try:
+        settings, policy, env, counters = load_run(args.run_dir, args.device)
+    except (FileNotFoundError, ValueError) as err:
+        parser.error(str(err))
     method = get_method(settings.method)
     out = Path(args.out) if args.out else Path(args.run_dir) / "eval"
     out.mkdir(parents=True, exist_ok=True)
@@ -127,6 +133,11 @@ def main(argv: list[str] | None = None) -> dict:
         "run_dir": str(args.run_dir),
         "trained_episodes": counters["episodes"],
         "settings": dataclasses.asdict(settings),
+        "world": {
+            "name": env.layout.name,
+            "digest": layout_digest(env.layout),
+            "settings": dataclasses.asdict(env.layout.settings),
+        },
         "success_rate": result["success_rate"],
         "mean_steps": result["mean_steps"],
         "mean_return": result["mean_return"],

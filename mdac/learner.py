@@ -9,6 +9,7 @@ which it acted (``speed_on``), as (s_t, a2_t, r_t, s_t+1, done).
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import torch
 from tensordict import TensorDictBase
@@ -28,6 +29,24 @@ class LearnerConfig:
     tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
     lr_actor: float = 1e-4
     lr_critic: float = 1e-4
+
+    def check(self) -> None:
+        """Refuse values that would train nothing or diverge, naming ``learner.<key>``."""
+        if self.buffer_size < 1:
+            raise ValueError(f"learner.buffer_size must be >= 1, got {self.buffer_size}")
+        if not 1 <= self.batch_size <= self.buffer_size:
+            raise ValueError(
+                f"learner.batch_size must be in [1, learner.buffer_size = {self.buffer_size}] "
+                f"(a batch is drawn from the memory), got {self.batch_size}"
+            )
+        if not 0 <= self.gamma <= 1:  # also refuses nan
+            raise ValueError(f"learner.gamma must be in [0, 1], got {self.gamma}")
+        if not 0 < self.tau <= 1:
+            raise ValueError(f"learner.tau must be in (0, 1], got {self.tau}")
+        for name in ("lr_actor", "lr_critic"):
+            lr = getattr(self, name)
+            if not (math.isfinite(lr) and lr > 0):
+                raise ValueError(f"learner.{name} must be a finite number > 0, got {lr}")
 
 
 class ModuleLearner:

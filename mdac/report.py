@@ -23,7 +23,6 @@ method, v0). Written into ``--out``:
 from __future__ import annotations
 
 import argparse
-import csv
 import dataclasses
 import json
 import logging
@@ -32,6 +31,8 @@ from pathlib import Path
 
 import numpy as np
 from omegaconf import OmegaConf
+
+from mdac.episodes import complete_rows
 
 log = logging.getLogger(__name__)
 
@@ -71,8 +72,7 @@ class Run:
 
 
 def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    with path.open(newline="") as f:
-        rows = list(csv.DictReader(f))
+    _, rows = complete_rows(path)  # a run still writing (or killed) may have a torn last row
     if not rows:
         return {}
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
@@ -429,7 +429,12 @@ def main(argv: list[str] | None = None) -> dict:
     args = parser.parse_args(argv)
     if args.smooth < 1:
         parser.error(f"--smooth must be >= 1, got {args.smooth}")
-    result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs)
+    if not Path(args.sweep_dir).is_dir():
+        parser.error(f"{args.sweep_dir} is not a directory")
+    try:
+        result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs)
+    except FileNotFoundError as err:
+        parser.error(str(err))
     print(result["markdown"])
     print(f"{result['runs']} runs; figures and tables in {result['out']}")
     return result

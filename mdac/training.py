@@ -16,12 +16,15 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import io
 import json
 import logging
 import math
 import os
 import random
 import time
+import types
+import typing
 from collections import deque
 from pathlib import Path
 
@@ -34,7 +37,14 @@ from tqdm.auto import tqdm
 from envs import MazeEnv
 from envs.layout import MazeLayout, resolve_layout
 from envs.physics import N_RAYS
-from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS, CsvLog, EpisodeTracker, truncate_csv
+from mdac.episodes import (
+    EPISODE_FIELDS,
+    EVAL_FIELDS,
+    CsvLog,
+    EpisodeTracker,
+    truncate_csv,
+    write_atomic,
+)
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
 from mdac.learner import LearnerConfig, ModuleLearner
 from mdac.population import Population
@@ -49,65 +59,190 @@ EVAL_CSV = "eval.csv"
 GREEDY_CSV = "greedy_episode.csv"  # the final greedy episode, step by step
 
 
+class ConfigError(ValueError):
+    """A bad config value, named by its key as a user types it (``train.frames``)."""
+
+
+def _field(default, key: str, identity: bool = False):
+    """A setting and the config key it comes from; ``identity``: a resumed run must share it
+    with the run that wrote the checkpoint. A mutable default is copied for each instance."""
+    metadata = {"key": key, "identity": identity}
+    if isinstance(default, dict):
+        return dataclasses.field(default_factory=lambda: dict(default), metadata=metadata)
+    return dataclasses.field(default=default, metadata=metadata)
+
+
 @dataclasses.dataclass(frozen=True)
 class TrainSettings:
-    maze: str = "maze1"  # maze name or layout file
-    method: str | dict = "mdac"  # ddpg | double_ddpg | mdac, or {name, modules, gate}
-    speed: float | None = None  # v0; None: the maze's default
-    seed: int = 0
-    seeds: int = 1  # train seeds seed, seed+1, ... together: one batched env, one update
-    device: str = "cpu"
-    episodes: int = 1000  # stop after this many finished episodes (all robots together)
-    frames: int | None = None  # or after this many env steps x robots, whichever is first
-    num_envs: int = 1  # robots collecting in parallel for the one agent
-    env_overrides: dict = dataclasses.field(default_factory=dict)  # MazeSettings fields
-    compile_physics: bool = False
-    hidden: tuple[int, ...] = (100, 20)
-    learner: LearnerConfig = LearnerConfig()
-    updates_per_step: int = 1  # gradient steps per module per env step
-    fused_update: bool = True  # stacked fast path (mdac/population.py); False: one DDPGLoss each
-    compile_update: bool = False  # torch.compile the fused update
-    noise_sigma_init: float = 0.5
-    noise_sigma_end: float = 0.0
-    noise_anneal_episodes: int = 800  # episodes over which the noise decays to sigma_end
-    eval_interval: int = 10  # greedy evaluation every this many episodes (0: never)
-    eval_episodes: int = 1  # the world and greedy policy are deterministic: 1 is exact
-    checkpoint_interval: int = 50  # episodes between checkpoints (and one at the end)
-    progress: bool = True  # tqdm bar
+    """Everything a run needs, as plain values. Each field names the config key it is read
+    from (``settings_from_config``), so an error can name the key the user typed."""
+
+    maze: str = _field("maze1", "maze.layout", True)  # maze name or layout file
+    method: str | dict = _field("mdac", "method", True)  # ddpg|double_ddpg|mdac or the mapping
+    speed: float | None = _field(None, "speed", True)  # v0; None: the maze's default
+    seed: int = _field(0, "seed", True)
+    seeds: int = _field(1, "seeds", True)  # seeds seed..seed+seeds-1: one env, one update
+    device: str = _field("cpu", "device")
+    episodes: int = _field(1000, "train.episodes")  # finished episodes per seed
+    frames: int | None = _field(None, "train.frames")  # or env steps x robots, if first
+    num_envs: int = _field(1, "train.num_envs", True)  # robots collecting per seed
+    env_overrides: dict = _field({}, "maze.settings", True)  # MazeSettings fields
+    compile_physics: bool = _field(False, "train.compile_physics")
+    hidden: tuple[int, ...] = _field((100, 20), "network.hidden", True)
+    learner: LearnerConfig = _field(LearnerConfig(), "learner", True)
+    updates_per_step: int = _field(1, "train.updates_per_step")  # per module per env step
+    fused_update: bool = _field(True, "train.fused_update", True)  # False: one DDPGLoss each
+    compile_update: bool = _field(False, "train.compile_update")
+    noise_sigma_init: float = _field(0.5, "noise.sigma_init")
+    noise_sigma_end: float = _field(0.0, "noise.sigma_end")
+    noise_anneal_episodes: int = _field(800, "noise.anneal_episodes")
+    eval_interval: int = _field(10, "eval.interval")  # greedy evaluation every N episodes
+    eval_episodes: int = _field(1, "eval.episodes")  # world and greedy policy deterministic
+    checkpoint_interval: int = _field(50, "checkpoint.interval")  # and one at the end
+    progress: bool = _field(True, "train.progress")  # tqdm bar
 
     @property
     def seed_list(self) -> list[int]:
         return [self.seed + i for i in range(self.seeds)]
 
+    @staticmethod
+    def key(name: str) -> str:
+        return SETTING_KEYS[name]
+
     def check(self) -> None:
-        get_method(self.method)
+        """Ranges and combinations (types are checked when the settings are read)."""
+        key = self.key
+        try:
+            get_method(self.method)
+        except ValueError as err:
+            raise ConfigError(f"method: {err}") from None
         for name in ("episodes", "num_envs", "eval_episodes", "seeds"):
             if getattr(self, name) < 1:
-                raise ValueError(f"train.{name} must be >= 1, got {getattr(self, name)}")
-        if self.updates_per_step < 0:
-            raise ValueError(f"train.updates_per_step must be >= 0, got {self.updates_per_step}")
+                raise ConfigError(f"{key(name)} must be >= 1, got {getattr(self, name)}")
+        for name in ("updates_per_step", "eval_interval", "checkpoint_interval",
+                     "noise_anneal_episodes"):  # fmt: skip
+            if getattr(self, name) < 0:
+                raise ConfigError(f"{key(name)} must be >= 0, got {getattr(self, name)}")
+        if not 0 <= self.seed < 2**32 - self.seeds:
+            raise ConfigError(f"seed must be in [0, 2^32 - seeds), got {self.seed}")
         if self.frames is not None and self.frames < 1:
-            raise ValueError(f"train.frames must be >= 1 or null, got {self.frames}")
-        if self.speed is not None and not self.speed > 0:
-            raise ValueError(f"speed must be > 0, got {self.speed}")
-        if not 0 <= self.noise_sigma_end <= self.noise_sigma_init:
-            raise ValueError(
+            raise ConfigError(f"train.frames must be >= 1 or null, got {self.frames}")
+        if self.speed is not None and not (math.isfinite(self.speed) and self.speed > 0):
+            raise ConfigError(f"speed must be > 0, got {self.speed}")
+        if not self.hidden or any(h < 1 for h in self.hidden):
+            raise ConfigError(
+                f"network.hidden={list(self.hidden)}: need a non-empty list of positive widths"
+            )
+        sigmas = (self.noise_sigma_init, self.noise_sigma_end)
+        if not all(math.isfinite(x) for x in sigmas) or not 0 <= sigmas[1] <= sigmas[0]:
+            raise ConfigError(
                 f"noise: need 0 <= sigma_end <= sigma_init, got sigma_init="
                 f"{self.noise_sigma_init}, sigma_end={self.noise_sigma_end}"
             )
         if self.seeds > 1 and not self.fused_update:
-            raise ValueError(
+            raise ConfigError(
                 f"seeds={self.seeds} needs train.fused_update=true (the reference path "
                 "trains one seed per process)"
             )
-        for name in ("eval_interval", "checkpoint_interval", "noise_anneal_episodes"):
-            if getattr(self, name) < 0:
-                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)}")
+        try:
+            self.learner.check()
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
+
+
+SETTING_KEYS = {f.name: f.metadata["key"] for f in dataclasses.fields(TrainSettings)}
+# What a resumed run must share with the run that wrote the checkpoint.
+RUN_IDENTITY = tuple(f.name for f in dataclasses.fields(TrainSettings) if f.metadata["identity"])
+
+
+def typed_value(value, hint, key: str):
+    """``value`` as the type ``hint`` says, or a ConfigError naming ``key``."""
+    origin, args = typing.get_origin(hint), typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        if value is None and type(None) in args:
+            return None
+        options = [a for a in args if a is not type(None)]
+        for option in options:
+            try:
+                return typed_value(value, option, key)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{key}={value!r}: expected {_describe(hint)}")
+    if hint is bool:
+        if isinstance(value, bool):
+            return value
+    elif hint is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif hint is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value) if isinstance(value, float) else value
+    elif hint is str:
+        if isinstance(value, str):
+            return value
+    elif origin is tuple:
+        if isinstance(value, (list, tuple)):
+            return tuple(typed_value(v, args[0], f"{key}[{i}]") for i, v in enumerate(value))
+    elif hint is dict:
+        if isinstance(value, dict):
+            return value
+    elif dataclasses.is_dataclass(hint):
+        if isinstance(value, hint):
+            return value
+        if isinstance(value, dict):
+            return _dataclass_from(hint, value, key)
+    raise ConfigError(f"{key}={value!r}: expected {_describe(hint)}")
+
+
+def _describe(hint) -> str:
+    names = {bool: "true or false", int: "an integer", float: "a number", str: "a string",
+             dict: "a mapping", type(None): "null"}  # fmt: skip
+    if typing.get_origin(hint) in (typing.Union, types.UnionType):
+        return " or ".join(_describe(a) for a in typing.get_args(hint))
+    if typing.get_origin(hint) is tuple:
+        return f"a list of {_describe(typing.get_args(hint)[0])}s"
+    return names.get(hint, getattr(hint, "__name__", str(hint)))
+
+
+def _dataclass_from(cls, raw: dict, prefix: str):
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(raw) - names)
+    if unknown:
+        raise ConfigError(f"unknown key(s) {[f'{prefix}.{k}' for k in unknown]}")
+    return cls(**{k: typed_value(v, hints[k], f"{prefix}.{k}") for k, v in raw.items()})
+
+
+def settings_from_config(config: dict) -> TrainSettings:
+    """A resolved run config (nested plain dict, as ``conf/`` composes it) -> settings, each
+    value read from its field's key and type-checked there, so a bad value is refused by
+    the key the user typed. A relative layout path is made absolute (to the working
+    directory), so the run records where its maze came from."""
+    hints = typing.get_type_hints(TrainSettings)
+    values = {}
+    for f in dataclasses.fields(TrainSettings):
+        node = config
+        for part in f.metadata["key"].split("."):
+            if not isinstance(node, dict) or part not in node:
+                node = dataclasses.MISSING
+                break
+            node = node[part]
+        if node is dataclasses.MISSING:
+            continue
+        if f.name == "env_overrides":  # null keeps the layout's own value
+            if not isinstance(node, dict):
+                raise ConfigError(f"maze.settings={node!r}: expected a mapping")
+            node = {k: v for k, v in node.items() if v is not None}
+        values[f.name] = typed_value(node, hints[f.name], f.metadata["key"])
+    maze = values.get("maze")
+    if maze is not None and Path(maze).suffix in (".yaml", ".yml"):
+        values["maze"] = str(Path(maze).resolve())
+    return TrainSettings(**values)
 
 
 def make_layout(s: TrainSettings) -> MazeLayout:
     """The world of a run: the maze's layout with the run's speed and setting overrides."""
-    return resolve_layout(s.maze, s.speed, **s.env_overrides)
+    return resolve_layout(s.maze, s.speed, overrides_key="maze.settings", **s.env_overrides)
 
 
 def make_env(s: TrainSettings, batch: int | None = None, layout: MazeLayout | None = None):
@@ -319,6 +454,11 @@ def load_resume_point(run_dir: Path, s: TrainSettings, world: dict, resume: bool
     return restored
 
 
+def _spent(s: TrainSettings, c: dict) -> bool:
+    """Has a seed (its counters ``c``) used its episode or frame budget?"""
+    return c["episodes"] >= s.episodes or (s.frames is not None and c["frames"] >= s.frames)
+
+
 def seed_dirs(s: TrainSettings, run_dir: Path) -> list[Path]:
     """Where each seed's CSVs go: the run directory itself for one seed, else ``seed<k>/``."""
     return [run_dir] if s.seeds == 1 else [run_dir / f"seed{k}" for k in s.seed_list]
@@ -342,6 +482,11 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     layout = make_layout(s)
     world, code = world_record(layout), code_version()
     restored = load_resume_point(run_dir, s, world, resume)  # refuses before any write
+    summary_path = run_dir / "summary.json"
+    if restored is not None and summary_path.exists():
+        if all(_spent(s, c) for c in restored["counters"]["seeds"]):
+            log.info("%s has finished its budget: left as it is", run_dir)
+            return json.loads(summary_path.read_text())
     dirs = seed_dirs(s, run_dir)
     for d in dirs:
         d.mkdir(parents=True, exist_ok=True)
@@ -390,7 +535,7 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     prefix = [""] if S == 1 else [f"seed{k}/" for k in s.seed_list]
 
     def spent(c: dict) -> bool:
-        return c["episodes"] >= s.episodes or (s.frames is not None and c["frames"] >= s.frames)
+        return _spent(s, c)
 
     # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as one
     # batched rollout when every slot is taken, before a checkpoint and at the end.
@@ -412,6 +557,7 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
 
     def checkpoint() -> None:
         run_evaluations()  # their rows belong to episodes the checkpoint has counted
+        counters["seconds"] = seconds_before + time.perf_counter() - started
         save_checkpoint(checkpoint_path, {
             "kind": type(agent).__name__,
             "agent": agent.state_dict(),
@@ -427,7 +573,8 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     for i, c in enumerate(per_seed):
         if spent(c):
             agent.freeze(i)
-    started, steps_at_start = time.perf_counter(), counters["steps"]
+    # Training time over all the processes of a run (a resumed run adds its own).
+    started, seconds_before = time.perf_counter(), counters.get("seconds", 0.0)
     losses = None
     try:
         finished_before = sum(c["episodes"] for c in per_seed)
@@ -478,24 +625,19 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     finally:
         bar.close()
         collector.shutdown()
-    seconds = time.perf_counter() - started  # the loop's time; the final writes are not in it
-    checkpoint()
+    checkpoint()  # counts the loop's time; the final greedy episode and summaries are not in it
     for log_file in episode_logs + eval_logs:
         log_file.close()
     provenance = {"world": {k: world[k] for k in ("name", "digest", "settings")}, "code": code}
-    summary = _write_summaries(
-        s, agent, eval_env, run_dir, counters, seconds, steps_at_start, provenance
-    )
+    summary = _write_summaries(s, agent, eval_env, run_dir, counters, provenance)
     log.info("finished: %s", summary)
     return summary
 
 
-def _write_summaries(
-    s, agent, eval_env, run_dir, counters, seconds, steps_at_start, provenance
-) -> dict:
+def _write_summaries(s, agent, eval_env, run_dir, counters, provenance) -> dict:
     """Per seed: summary.json and the final greedy episode (route and speeds, for the
-    report's pictures); for several seeds also the run's summary.json."""
-    frames_now = (counters["steps"] - steps_at_start) * s.num_envs
+    report's pictures); for several seeds also the run's summary.json. Written atomically."""
+    seconds = counters["seconds"]
     dirs = seed_dirs(s, run_dir)
     for i in range(s.seeds):
         agent.snapshot(i, i)
@@ -503,24 +645,25 @@ def _write_summaries(
     per_seed = []
     for i, (d, c) in enumerate(zip(dirs, counters["seeds"], strict=True)):
         episode = final[i]
-        with (d / GREEDY_CSV).open("w", newline="") as f:
-            writer = csv.writer(f)
-            writer.writerow(["step", "x", "y", "theta", "speed"])
-            speeds = np.concatenate([[np.nan], episode["speeds"]])  # no speed before step 1
-            for t, (pose, v) in enumerate(zip(episode["poses"], speeds, strict=True)):
-                writer.writerow([t, *(f"{x:.4f}" for x in pose), f"{v:.4f}"])
+        text = io.StringIO(newline="")
+        writer = csv.writer(text)
+        writer.writerow(["step", "x", "y", "theta", "speed"])
+        speeds = np.concatenate([[np.nan], episode["speeds"]])  # no speed before step 1
+        for t, (pose, v) in enumerate(zip(episode["poses"], speeds, strict=True)):
+            writer.writerow([t, *(f"{x:.4f}" for x in pose), f"{v:.4f}"])
+        write_atomic(d / GREEDY_CSV, text.getvalue())
         summary = {
             "seed": s.seed_list[i],
             "episodes": c["episodes"],
             "frames": c["frames"],
-            "seconds": round(seconds, 2),  # this process's share, when resumed
-            "frames_per_second": round(frames_now / max(seconds, 1e-9), 1),
+            "seconds": round(seconds, 2),  # all the run's processes together
+            "frames_per_second": round(c["frames"] / max(seconds, 1e-9), 1),
             "first_greedy_success": c["first_greedy_success"],
             "final_greedy": {k: episode[k] for k in ("success", "steps", "return", "mean_speed")},
             "updates": agent.module_updates(i),
             **provenance,
         }
-        (d / "summary.json").write_text(json.dumps(summary, indent=2))
+        write_atomic(d / "summary.json", json.dumps(summary, indent=2))
         per_seed.append(summary)
     if s.seeds == 1:
         return per_seed[0]
@@ -528,17 +671,14 @@ def _write_summaries(
         "seeds": s.seed_list,
         "steps": counters["steps"],
         "seconds": round(seconds, 2),
-        "frames_per_second": round(frames_now * s.seeds / max(seconds, 1e-9), 1),  # all seeds
+        "frames_per_second": round(
+            sum(c["frames"] for c in counters["seeds"]) / max(seconds, 1e-9), 1
+        ),  # all seeds together
         "per_seed": per_seed,
         **provenance,
     }
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_atomic(run_dir / "summary.json", json.dumps(summary, indent=2))
     return summary
-
-
-# What a resumed run must share with the run that wrote the checkpoint.
-RUN_IDENTITY = ("maze", "method", "speed", "seed", "seeds", "num_envs", "env_overrides", "hidden",
-                "learner", "fused_update")  # fmt: skip
 
 
 def _check_same_run(saved: dict, s: TrainSettings) -> None:

@@ -36,7 +36,12 @@ import torch
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from envs.layout import ROBOT_RADIUS, MazeLayout, free_space_grid, resolve_layout  # noqa: E402
-from envs.physics import DT, RAY_RANGE, X, Y, MazePhysics  # noqa: E402
+from envs.physics import DT, RAY_RANGE, MazePhysics, X, Y  # noqa: E402
+
+# Beam settings tried in turn until one passes: (position cell, heading bins per max_turn).
+# Merging states per cell keeps the beam diverse but is a heuristic: near a maze's limit a
+# pass shows up for some cell sizes and not others, so several are tried.
+LADDER = ((2.0, 2.0), (1.0, 2.0), (1.0, 1.0), (1.0, 4.0))
 
 # The tightest turn of each paper maze, for the turning-radius bound (see ``turn_radius``).
 PAPER_TURNS = {"maze1": "right:40", "maze2": "right:35", "maze3": "hairpin:40:80"}
@@ -117,11 +122,11 @@ def search(
 ) -> list[float] | None:
     """A steering sequence that reaches the target at constant ``speed``, or None."""
     layout = resolve_layout(layout, speed)
-    physics = MazePhysics(layout, dtype=torch.float64)
+    physics = MazePhysics(layout)  # float32, as MazeEnv steps it
     xs, ys, dist = geodesic_field(layout)
-    dist_t = torch.as_tensor(np.where(np.isfinite(dist), dist, 1e9))
+    dist_t = torch.as_tensor(np.where(np.isfinite(dist), dist, 1e9), dtype=torch.float32)
     x_lo, y_lo = xs[0], ys[0]
-    steer_values = torch.linspace(-1.0, 1.0, actions, dtype=torch.float64)
+    steer_values = torch.linspace(-1.0, 1.0, actions)
     heading_bin = physics.max_turn / heading_div
     state = physics.start_state[None].clone()
     parents, steers = [], []  # per step: each kept state's parent row and its steer
@@ -130,7 +135,7 @@ def search(
             n = len(state)
             cand = state.repeat_interleave(actions, 0)
             steer = steer_values.repeat(n)
-            out = physics(cand, steer)
+            out = physics(cand, steer, observe=False)
             parent = torch.arange(n).repeat_interleave(actions)
             success = out.success[:, 0]
             if success.any():
@@ -170,16 +175,27 @@ def main(argv: list[str] | None = None) -> list[dict]:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("maze", help="a maze name (maze1, maze2, maze3) or a layout .yaml file")
     parser.add_argument("--speeds", type=float, nargs="+", required=True, help="speeds to try")
-    parser.add_argument("--max-turn-deg", type=float, default=None,
-                        help="override the layout's turn per step (e.g. 6 for the old world)")
-    parser.add_argument("--turn", default=None,
-                        help="the maze's tightest turn for the radius bound: right:W or "
-                             "hairpin:W:G (default: known for the paper's mazes)")
-    parser.add_argument("--beam", type=int, default=4096, help="states kept per step")
+    parser.add_argument(
+        "--max-turn-deg",
+        type=float,
+        default=None,
+        help="override the layout's turn per step (e.g. 6 for the old world)",
+    )
+    parser.add_argument(
+        "--turn",
+        default=None,
+        help="the maze's tightest turn for the radius bound: right:W or "
+        "hairpin:W:G (default: known for the paper's mazes)",
+    )
+    parser.add_argument("--beam", type=int, default=5000, help="states kept per step")
     parser.add_argument("--actions", type=int, default=9, help="steering values per state")
     parser.add_argument("--json", action="store_true", help="print only the JSON result list")
-    parser.add_argument("--save", type=Path, default=None,
-                        help="folder for each found steering sequence (<maze>_v<speed>.npy)")
+    parser.add_argument(
+        "--save",
+        type=Path,
+        default=None,
+        help="folder for each found steering sequence (<maze>_v<speed>.npy)",
+    )
     args = parser.parse_args(argv)  # fmt: skip
     bad = [s for s in args.speeds if not (math.isfinite(s) and s > 0)]
     if bad:
@@ -201,7 +217,11 @@ def main(argv: list[str] | None = None) -> list[dict]:
     results = []
     for speed in args.speeds:
         started = time.perf_counter()
-        steers = search(layout, speed, beam=args.beam, actions=args.actions)
+        steers = None
+        for cell, heading_div in LADDER:
+            steers = search(layout, speed, args.beam, args.actions, cell, heading_div)
+            if steers is not None:
+                break
         seconds = time.perf_counter() - started
         passed = steers is not None
         results.append({"speed": speed, "passed": passed, "steps": len(steers) if passed else None})

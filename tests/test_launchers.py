@@ -17,7 +17,6 @@ TINY = ["+experiment=maze1_methods", "seeds=2", "train.episodes=3", "eval.interv
         "train.compile_physics=false"]  # fmt: skip
 
 
-
 def sweep(tmp_path, *launcher):
     cmd = [sys.executable, "train.py", "-m", *TINY, *launcher, f"hydra.sweep.dir={tmp_path}"]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=900)

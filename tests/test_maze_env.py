@@ -326,3 +326,22 @@ def test_a_full_steer_turns_by_the_layouts_max_turn_in_every_face(turn, expected
     gym_theta = gym_env.step(np.array([1.0], np.float32))[4]["theta"]
     for got in (theta, ref.theta, gym_theta):
         assert math.degrees(got - start) == pytest.approx(expected_deg, abs=1e-4)
+
+
+def test_actions_that_require_grad_leave_no_autograd_history_in_the_env():
+    """A policy's graph must not enter the state (it grew every step, memory without bound)."""
+    env = MazeEnv("maze1", batch_size=[4], speed_control=True)
+    weight = torch.ones(1, requires_grad=True)
+
+    def policy(td):
+        td["steer"] = torch.tanh(td["observation"][:, :1] * weight)
+        td["speed_cmd"] = torch.tanh(td["observation"][:, 1:2] * weight)
+        td["speed_on"] = torch.ones(4, 1, dtype=torch.bool)
+        return td
+
+    rollout = env.rollout(30, policy, break_when_any_done=False)
+    assert rollout["steer"].requires_grad  # the caller's actions do carry a graph
+    assert not env._state.requires_grad and env._state.grad_fn is None
+    assert not env._obs.requires_grad
+    for key in ("observation", "reward", "pose", "speed"):
+        assert not rollout["next", key].requires_grad, key

@@ -1,0 +1,203 @@
+"""A run's record can be trusted: it names its world and code, one process writes it, a
+refused or repeated command leaves it as it was, and a torn row does not survive."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+import yaml
+
+from mdac.runlock import LOCK_FILE, RunDirectoryBusy, run_lock
+from mdac.training import TrainSettings, train
+
+ROOT = Path(__file__).resolve().parents[1]
+EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
+TINY = TrainSettings(method="ddpg", episodes=3, progress=False)
+
+
+def train_py(run_dir, *overrides, cwd=ROOT, timeout=300):
+    cmd = [sys.executable, str(ROOT / "train.py"), f"hydra.run.dir={run_dir}", *EAGER, *overrides]
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def snapshot(run_dir: Path) -> dict[str, bytes]:
+    """Every file of a run (but Hydra's own log of the attempt), by relative path."""
+    return {
+        str(p.relative_to(run_dir)): p.read_bytes()
+        for p in sorted(run_dir.rglob("*"))
+        if p.is_file() and p.name not in ("train.log", LOCK_FILE)
+    }
+
+
+def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
+    out = train_py(tmp_path, "method=ddpg", "train.episodes=2")
+    assert out.returncode == 0, out.stderr[-2000:]
+    config = yaml.safe_load((tmp_path / "config.yaml").read_text())
+    assert config["world"]["settings"]["max_turn_deg"] == 5.0  # as the issue asks: 5.0
+    assert "max_turn_deg: 5.0" in (tmp_path / "config.yaml").read_text()
+    assert config["world"]["settings"]["v0"] == 40.0 and len(config["world"]["digest"]) == 16
+    commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
+                            text=True).stdout.strip()  # fmt: skip
+    assert config["code"]["commit"] == commit and isinstance(config["code"]["dirty"], bool)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["world"]["settings"]["max_turn_deg"] == 5.0
+    assert summary["code"] == config["code"]
+    ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
+    assert ckpt["world"] == config["world"] and ckpt["code"] == config["code"]
+    assert (tmp_path / ".hydra" / "overrides.yaml").exists()  # written by train.py, once accepted
+
+
+def test_the_old_world_is_one_override_away_and_recorded_as_such(tmp_path):
+    out = train_py(tmp_path, "method=ddpg", "train.episodes=1", "maze.settings.max_turn_deg=6")
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert yaml.safe_load((tmp_path / "config.yaml").read_text())["world"]["settings"][
+        "max_turn_deg"
+    ] == 6  # fmt: skip
+
+
+def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
+    assert train_py(tmp_path, "method=ddpg", "speed=60", "train.episodes=2").returncode == 0
+    before = snapshot(tmp_path)
+    out = train_py(tmp_path, "method=ddpg", "speed=70", "train.episodes=2", "resume=true")
+    assert out.returncode != 0 and "speed: 60 -> 70" in out.stderr
+    assert snapshot(tmp_path) == before  # config.yaml and .hydra/* still say 60
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("seed=-1", "seed must be in"),
+        ("speed=fast", "speed='fast'"),
+        ("learner.tau=5", "learner.tau must be in"),
+        ("maze.settings.max_steps=0", "maze.settings.max_steps must be a positive integer"),
+    ],
+)
+def test_a_bad_value_is_refused_before_anything_is_written(tmp_path, override, message):
+    run_dir = tmp_path / "run"
+    out = train_py(run_dir, "method=ddpg", "logger=wandb", override)
+    assert out.returncode != 0 and message in out.stderr
+    assert not (run_dir / "config.yaml").exists() and not (run_dir / "wandb").exists()
+    assert not (run_dir / ".hydra").exists()
+
+
+def test_an_edited_layout_file_is_refused_on_resume_and_evaluation_uses_the_stored_world(
+    tmp_path, write_layout
+):
+    layout = Path(write_layout())
+    run_dir = tmp_path / "run"
+    # A relative layout path, from the layout's folder: stored resolved.
+    out = train_py(run_dir, "method=ddpg", "train.episodes=2", f"maze.layout={layout.name}",
+                   cwd=layout.parent)  # fmt: skip
+    assert out.returncode == 0, out.stderr[-2000:]
+    ckpt = torch.load(run_dir / "checkpoint.pt", weights_only=False)
+    assert ckpt["settings"]["maze"] == str(layout)
+    layout.write_text(layout.read_text().replace("step_reward: 0.001", "step_reward: 0.5"))
+    before = snapshot(run_dir)
+    out = train_py(run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}",
+                   "resume=true")  # fmt: skip
+    assert out.returncode != 0
+    assert (
+        "different world" in out.stderr and "maze.settings.step_reward: 0.001 -> 0.5" in out.stderr
+    )
+    assert snapshot(run_dir) == before
+    # Evaluation, from another directory, rebuilds the world the run trained in.
+    layout.unlink()
+    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run_dir)], cwd=tmp_path,
+                        capture_output=True, text=True, timeout=300)  # fmt: skip
+    assert ev.returncode == 0, ev.stderr[-2000:]
+    report = json.loads((run_dir / "eval" / "report.json").read_text())
+    assert report["world"]["settings"]["step_reward"] == 0.001
+
+
+def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time; from mdac.runlock import run_lock\n"
+         f"with run_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(60)"],
+        cwd=ROOT, stdout=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        with pytest.raises(
+            RunDirectoryBusy, match=rf"in use by another training process \(pid {holder.pid}\)"
+        ):
+            train(TINY, tmp_path)
+        out = train_py(tmp_path, "method=ddpg", "train.episodes=2", "resume=true")
+        assert out.returncode != 0 and f"pid {holder.pid}" in out.stderr
+        assert not (tmp_path / "episodes.csv").exists()
+    finally:
+        holder.send_signal(signal.SIGKILL)  # a killed holder leaves a stale lock file...
+        holder.wait()
+    assert (tmp_path / LOCK_FILE).exists()
+    assert train(TINY, tmp_path)["episodes"] == 3  # ... which does not block
+
+
+def test_the_run_lock_is_reentrant_within_a_process(tmp_path):
+    with run_lock(tmp_path), run_lock(tmp_path):
+        pass
+    with run_lock(tmp_path):  # released: can be taken again
+        pass
+
+
+def test_a_torn_last_row_is_dropped_on_resume(tmp_path):
+    args = ["method=ddpg", "checkpoint.interval=3", "eval.interval=1"]
+    assert train_py(tmp_path, *args, "train.episodes=3").returncode == 0
+    with (tmp_path / "episodes.csv").open("a") as f:
+        f.write("1")  # a kill just after writing the "1" of a row "12,..."
+    with (tmp_path / "eval.csv").open("a") as f:
+        f.write("2,,,,,\n")  # and a row whose values never arrived
+    out = train_py(tmp_path, *args, "train.episodes=6", "resume=true")
+    assert out.returncode == 0, out.stderr[-2000:]
+    for name in ("episodes.csv", "eval.csv"):
+        with (tmp_path / name).open(newline="") as f:
+            records = list(csv.DictReader(f))
+        assert [int(r["episode"]) for r in records] == [1, 2, 3, 4, 5, 6], name
+        assert all("" not in r.values() and None not in r.values() for r in records), name
+    from mdac.report import main as report_main
+
+    report_main([str(tmp_path), "--out", str(tmp_path / "report")])  # reads without crashing
+
+
+def test_resuming_a_finished_run_leaves_its_summary_alone(tmp_path):
+    train(TINY, tmp_path)
+    before = snapshot(tmp_path)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["seconds"] > 0 and summary["frames_per_second"] > 0
+    train(TINY, tmp_path, resume=True)
+    assert snapshot(tmp_path) == before
+
+
+def test_a_resumed_run_reports_the_time_of_all_its_processes(tmp_path):
+    settings = TrainSettings(method="ddpg", episodes=6, checkpoint_interval=3, progress=False)
+    first = train(dataclasses.replace(settings, episodes=3), tmp_path)
+    second = train(settings, tmp_path, resume=True)
+    assert second["seconds"] > first["seconds"]
+    assert second["frames_per_second"] == pytest.approx(second["frames"] / second["seconds"], 0.01)
+
+
+@pytest.mark.parametrize("module", ["mdac.evaluate", "mdac.report"])
+def test_commands_on_a_missing_directory_say_so_without_a_traceback(tmp_path, module):
+    out = subprocess.run([sys.executable, "-m", module, str(tmp_path / "nope")], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert out.returncode == 2 and "is not a directory" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_a_directory_with_no_run_is_named_without_a_traceback(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(tmp_path)], cwd=ROOT,
+                         capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert out.returncode == 2 and "no checkpoint.pt" in out.stderr
+    assert "Traceback" not in out.stderr
+
+
+def test_the_lock_file_names_its_holder(tmp_path):
+    with run_lock(tmp_path):
+        assert (tmp_path / LOCK_FILE).read_text() == str(os.getpid())
