@@ -98,10 +98,23 @@ def layout_to_dict(layout: MazeLayout) -> dict:
     }
 
 
-def layout_digest(layout: MazeLayout) -> str:
-    """A short hash of the world (walls, start, target, settings; not the name or file)."""
-    world = {k: v for k, v in layout_to_dict(layout).items() if k != "name"}
-    text = json.dumps(world, sort_keys=True, allow_nan=False)
+def layout_digest(layout: MazeLayout | dict) -> str:
+    """A short hash of the world (walls, start, target, settings; not the name or file), of a
+    layout or of its ``layout_to_dict`` mapping. Numbers are hashed as floats (max_steps as
+    an integer), so ``v0: 40`` and ``v0: 40.0`` are the same world."""
+    world = layout_to_dict(layout) if isinstance(layout, MazeLayout) else layout
+    settings = {
+        k: v if isinstance(v, bool) or k == "max_steps" else float(v)
+        for k, v in world["settings"].items()
+    }
+    canonical = {
+        "walls": [[[float(c) for c in v] for v in ring] for ring in world["walls"]],
+        "start": [float(c) for c in world["start"]],
+        "target": [float(c) for c in world["target"]],
+        "settings": settings,
+        "world_size": float(world["world_size"]),
+    }
+    text = json.dumps(canonical, sort_keys=True, allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

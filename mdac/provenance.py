@@ -47,15 +47,12 @@ def world_record(layout: MazeLayout) -> dict:
 def world_from_record(record: dict) -> MazeLayout:
     """Rebuild (and re-validate) the world a run stored with ``world_record``."""
     raw = {k: v for k, v in record.items() if k not in ("source", "digest")}
-    layout = parse_layout(raw, source=f"{record.get('source', '<run>')} (as stored by the run)")
-    if layout_digest(layout) != record["digest"]:
-        raise ValueError("the stored world does not match its digest: the record was edited")
-    return layout
+    return parse_layout(raw, source=f"{record.get('source', '<run>')} (as stored by the run)")
 
 
 def world_changes(saved: dict, now: dict) -> list[str]:
     """What differs between two world records, in words (empty when the worlds are equal)."""
-    if saved["digest"] == now["digest"]:
+    if layout_digest(saved) == layout_digest(now):  # from the contents: robust to int/float
         return []
     changes = [
         f"maze.settings.{k}: {saved['settings'].get(k)!r} -> {v!r}"

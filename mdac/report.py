@@ -11,7 +11,8 @@ method, v0). Written into ``--out``:
   of the ``--smooth``-episode moving average with its 95% bootstrap band;
 - ``success.png``: greedy success rate at each evaluation, mean over seeds with its band;
 - ``routes.png``, ``speed.png``: each seed's final greedy episode on the maze, and its speed
-  per step;
+  per step; ``routes_speed.png``: the successful ones coloured by speed (the paper's route
+  figures), with the tightest turn's corner region;
 - ``results.md`` / ``results.json``: the table (definitions in ``METRICS``), each figure the
   mean over seeds with a 95% percentile-bootstrap CI over seeds (scipy).
 
@@ -38,6 +39,8 @@ log = logging.getLogger(__name__)
 
 LAST = 100  # episodes at the end of a run that "final" figures average over
 STABLE_WINDOW, STABLE_LEVEL = 50, 0.9
+CORNER_RADIUS, STRAIGHT_DISTANCE = 50.0, 100.0
+SLOWER, FASTER = 0.9, 1.1  # "slows at the corner" / "speeds up after": by 10% at least
 
 METRICS = {
     "stable_episode": "episodes until stable success: the first evaluation episode e from "
@@ -51,7 +54,62 @@ METRICS = {
     "mean_speed": f"mean speed over the last {LAST} training episodes",
     "speed_worker_fraction": "fraction of steps the speed worker acted, last "
     f"{LAST} training episodes",
+    "straight_speed": "final greedy episode: mean speed on the straight before the tightest "
+    f"turn (steps farther than {STRAIGHT_DISTANCE:g} from every turn's inner corner)",
+    "corner_speed": "final greedy episode: mean speed at the tightest turn (steps within "
+    f"{CORNER_RADIUS:g} of its inner corner)",
+    "after_speed": "final greedy episode: mean speed after the tightest turn, to the end",
+    "slows_at_corner": "fraction of seeds whose final greedy episode slows at the corner "
+    f"(corner <= {SLOWER:g} x straight) and speeds up after (after >= {FASTER:g} x corner)",
 }
+
+
+# Where the paper judges speed: the inner corners of each maze's turns (world units, from the
+# layouts), and of its tightest turn(s). A greedy step is "at the corner" within
+# CORNER_RADIUS of a tightest-turn corner, "on a straight" farther than STRAIGHT_DISTANCE
+# from every turn's corner.
+TURN_CORNERS = {
+    "maze1": {"tightest": [(60, 160)], "all": [(60, 160)]},
+    "maze2": {"tightest": [(55, 285)], "all": [(250, 80), (260, 255), (250, 285), (55, 285)]},
+    "maze3": {
+        "tightest": [(420, 60), (420, 140), (60, 180), (60, 260)],  # the two hairpins
+        "all": [(420, 60), (420, 140), (60, 180), (60, 260)],
+    },
+}
+
+
+def corner_speeds(maze: str, greedy: dict[str, np.ndarray] | None) -> dict[str, float]:
+    """Speeds of one greedy episode (its ``greedy_episode.csv``) around the tightest turn:
+    on the straight before it, at the corner, and after it; and whether it "slows at the
+    corner and speeds up after" (1/0). NaN where the maze has no turns listed or the episode
+    never reached the corner."""
+    out = dict.fromkeys(("straight_speed", "corner_speed", "after_speed", "slows_at_corner"),
+                        np.nan)  # fmt: skip
+    if maze not in TURN_CORNERS or greedy is None or len(greedy.get("x", ())) < 2:
+        return out
+    xy = np.column_stack([greedy["x"], greedy["y"]])[1:]  # row t: after step t
+    speed = greedy["speed"][1:]  # the speed step t drove at
+
+    def distance(points):
+        return np.min(np.linalg.norm(xy[:, None, :] - np.asarray(points, float), axis=-1), 1)
+
+    corner = distance(TURN_CORNERS[maze]["tightest"]) <= CORNER_RADIUS
+    if not corner.any():
+        return out
+    first, last = np.flatnonzero(corner)[[0, -1]]
+    straight = distance(TURN_CORNERS[maze]["all"]) > STRAIGHT_DISTANCE
+    before = straight[:first]
+    out["corner_speed"] = float(speed[corner].mean())
+    if before.any():
+        out["straight_speed"] = float(speed[:first][before].mean())
+    if last + 1 < len(speed):
+        out["after_speed"] = float(speed[last + 1 :].mean())
+    if np.isfinite(out["straight_speed"]) and np.isfinite(out["after_speed"]):
+        out["slows_at_corner"] = float(
+            out["corner_speed"] <= SLOWER * out["straight_speed"]
+            and out["after_speed"] >= FASTER * out["corner_speed"]
+        )
+    return out
 
 
 @dataclasses.dataclass
@@ -65,6 +123,7 @@ class Run:
     episodes: dict[str, np.ndarray]
     evals: dict[str, np.ndarray]
     greedy: dict[str, np.ndarray] | None
+    layout: object  # envs.layout.MazeLayout: the world the run trained in
 
     @property
     def condition(self) -> tuple[str, str, float]:
@@ -87,20 +146,32 @@ def _job_dir(path: Path, root: Path) -> Path:
     raise FileNotFoundError(f"no config.yaml for the run in {path} (looked up to {root})")
 
 
+def _run_world(cfg, job: Path):
+    """The world a job trained in: its recorded world (runs record it since the turn rate
+    became a setting), else rebuilt from its config as the runs before did."""
+    from envs.layout import resolve_layout
+    from mdac.provenance import world_from_record
+
+    if cfg.get("world") is not None:
+        return world_from_record(OmegaConf.to_container(cfg.world))
+    layout = str(cfg.maze.layout)
+    if not Path(layout).exists() and (job / layout).exists():
+        layout = str(job / layout)
+    overrides = {k: v for k, v in (cfg.maze.get("settings") or {}).items() if v is not None}
+    overrides.setdefault("max_turn_deg", 6.0)  # runs that recorded no world ran at 6deg
+    return resolve_layout(layout, cfg.speed, **overrides)
+
+
 def find_runs(root: str | Path) -> list[Run]:
     """Every run below ``root``, with its condition read from its job's resolved config."""
-    from envs.layout import resolve_layout
-
     root = Path(root)
     runs = []
     for episodes_csv in sorted(root.rglob("episodes.csv")):
         path = episodes_csv.parent
         job = _job_dir(path, root)
         cfg = OmegaConf.load(job / "config.yaml")
-        layout = cfg.maze.layout
-        if not Path(str(layout)).exists() and (job / str(layout)).exists():
-            layout = str(job / str(layout))
-        v0 = cfg.speed if cfg.speed is not None else resolve_layout(layout).settings.v0
+        layout = _run_world(cfg, job)
+        v0 = layout.settings.v0
         summary = path / "summary.json"
         seed = json.loads(summary.read_text())["seed"] if summary.exists() else int(cfg.seed)
         greedy = path / "greedy_episode.csv"
@@ -111,7 +182,7 @@ def find_runs(root: str | Path) -> list[Run]:
         runs.append(Run(
             maze=str(cfg.maze.name), method=str(cfg.method.name), v0=float(v0), seed=seed,
             path=path, job=job, episodes=episodes, evals=_read_csv(path / "eval.csv"),
-            greedy=_read_csv(greedy) if greedy.exists() else None,
+            greedy=_read_csv(greedy) if greedy.exists() else None, layout=layout,
         ))  # fmt: skip
     if not runs:
         raise FileNotFoundError(f"no runs (episodes.csv) under {root}")
@@ -157,6 +228,7 @@ def run_metrics(run: Run) -> dict[str, float]:
         "steps_to_target": float(steps_ok.mean()) if len(steps_ok) else np.nan,
         "mean_speed": float(ep["mean_speed"][tail].mean()),
         "speed_worker_fraction": float(ep["speed_worker_fraction"][tail].mean()),
+        **corner_speeds(run.maze, run.greedy if _greedy_success(run) else None),
     }
 
 
@@ -270,16 +342,9 @@ def _panels(n: int, width: float, height: float):
 
 
 def plot_routes(groups: dict, path: Path, title: str):
-    from envs.layout import resolve_layout
-
     plt, fig, axes = _panels(len(groups), 3.6, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
-        cfg = OmegaConf.load(runs[0].job / "config.yaml")
-        layout = resolve_layout(cfg.maze.layout)
-        for ring in layout.walls:
-            ax.plot(ring[:, 0], ring[:, 1], color="black", lw=1.2)
-        x0, y0, x1, y1 = layout.target
-        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color="tab:green", alpha=0.35))
+        _draw_maze(plt, ax, runs[0].layout)
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):
             if r.greedy is None:
                 continue
@@ -287,13 +352,54 @@ def plot_routes(groups: dict, path: Path, title: str):
             label = f"seed {r.seed}" + ("" if ok else " (fails)")
             ax.plot(r.greedy["x"], r.greedy["y"], color=f"C{k}", lw=1.2,
                     ls="-" if ok else ":", label=label)  # fmt: skip
-        walls = np.concatenate(layout.walls)
-        lo, hi = walls.min(0) - 10, walls.max(0) + 10  # the maze, not the whole world
-        ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xticks=[], yticks=[],
-               title=_label(condition))  # fmt: skip
+        ax.set_title(_label(condition))
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="lower right")
     fig.suptitle(f"{title}: final greedy route of each seed", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _draw_maze(plt, ax, layout) -> None:
+    """Walls, target and the frame of the maze itself (not the whole world)."""
+    for ring in layout.walls:
+        ax.plot(ring[:, 0], ring[:, 1], color="black", lw=1.2)
+    x0, y0, x1, y1 = layout.target
+    ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color="tab:green", alpha=0.35))
+    walls = np.concatenate(layout.walls)
+    lo, hi = walls.min(0) - 10, walls.max(0) + 10
+    ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), aspect="equal", xticks=[], yticks=[])
+
+
+def plot_speed_routes(groups: dict, path: Path, title: str):
+    """The paper's route figures: each seed's successful final greedy route, coloured by
+    speed (one scale per panel, the 0.4..1.4 v0 range), with the tightest turn's corner
+    region (where ``corner_speed`` is measured) dashed."""
+    from matplotlib.collections import LineCollection
+
+    plt, fig, axes = _panels(len(groups), 3.8, 3.8)
+    for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
+        maze, _, v0 = condition
+        _draw_maze(plt, ax, runs[0].layout)
+        for cx, cy in TURN_CORNERS.get(maze, {}).get("tightest", []):
+            ax.add_patch(plt.Circle((cx, cy), CORNER_RADIUS, fill=False, ls="--", lw=0.7,
+                                    color="grey"))  # fmt: skip
+        norm = plt.Normalize(0.4 * v0, 1.4 * v0)
+        shown = 0
+        for r in runs:
+            if r.greedy is None or not _greedy_success(r):
+                continue
+            xy = np.column_stack([r.greedy["x"], r.greedy["y"]])
+            lines = LineCollection(np.stack([xy[:-1], xy[1:]], 1), cmap="plasma", norm=norm,
+                                   lw=1.6, alpha=0.8)  # fmt: skip
+            lines.set_array(r.greedy["speed"][1:])  # segment t is driven at step t's speed
+            ax.add_collection(lines)
+            shown += 1
+        fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="plasma"), ax=ax, shrink=0.7,
+                     label="speed")  # fmt: skip
+        ax.set_title(f"{_label(condition)}: {shown}/{len(runs)} seeds", fontsize=8)
+    fig.suptitle(f"{title}: successful final greedy routes, coloured by speed", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -345,6 +451,10 @@ COLUMNS = [  # (metric, header, digits)
     ("steps_to_target", "steps to target", 0),
     ("mean_speed", "mean speed", 1),
     ("speed_worker_fraction", "speed worker acted", 2),
+    ("straight_speed", "speed: straight", 1),
+    ("corner_speed", "speed: corner", 1),
+    ("after_speed", "speed: after", 1),
+    ("slows_at_corner", "slows at corner, speeds up after", 2),
 ]
 
 
@@ -353,8 +463,12 @@ def table(groups: dict) -> tuple[list[dict], str]:
     for condition, runs in groups.items():
         per_seed = [run_metrics(r) for r in sorted(runs, key=lambda r: r.seed)]
         stats = {m: mean_ci([p[m] for p in per_seed]) for m, _, _ in COLUMNS}
+        worlds = {r.layout.settings.max_turn_deg for r in runs}
+        if len(worlds) > 1:
+            raise ValueError(f"{_label(condition)} mixes runs of turn rates {sorted(worlds)}")
         rows.append({
             "maze": condition[0], "method": condition[1], "v0": condition[2],
+            "max_turn_deg": worlds.pop(),
             "seeds": sorted(r.seed for r in runs),
             "episodes": [int(r.episodes["episode"][-1]) for r in runs],
             "stats": stats, "per_seed": per_seed,
@@ -407,8 +521,11 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     plot_success(groups, out / "success.png", title)
     plot_routes(groups, out / "routes.png", title)
     plot_speeds(groups, out / "speed.png", title)
+    plot_speed_routes(groups, out / "routes_speed.png", title)
     rows, markdown = table(groups)
-    (out / "results.md").write_text(f"# {title}\n\n" + markdown)
+    worlds = ", ".join(sorted({f"{r['max_turn_deg']:g}deg" for r in rows}))
+    (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n"
+                                    + markdown)  # fmt: skip
     (out / "results.json").write_text(json.dumps(
         {"source": str(root), "metrics": METRICS, "conditions": rows}, indent=2,
         default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),

@@ -15,7 +15,7 @@ from mdac.report import mean_ci, stable_episode
 
 ROOT = Path(__file__).resolve().parents[1]
 EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
-FIGURES = ("reward.png", "steps.png", "success.png", "routes.png", "speed.png")
+FIGURES = ("reward.png", "steps.png", "success.png", "routes.png", "speed.png", "routes_speed.png")
 
 
 @pytest.fixture(scope="module")
