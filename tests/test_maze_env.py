@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import math
+import re
 
 import numpy as np
 import pytest
@@ -22,11 +23,11 @@ from envs.reference import ReferenceMaze
 MAZES = ["maze1", "maze2", "maze3"]
 
 
-def actions(env: MazeEnv, steer, speed_cmd=None, speed_on=None) -> TensorDict:
+def actions(env: MazeEnv, steer, speed_cmd=None, speed_on=None, dtype=torch.float32):
     shape = (*env.batch_size, 1)
-    td = {"steer": torch.as_tensor(steer, dtype=torch.float32).reshape(shape)}
+    td = {"steer": torch.as_tensor(steer, dtype=dtype).reshape(shape)}
     if env.speed_control:
-        td["speed_cmd"] = torch.as_tensor(speed_cmd, dtype=torch.float32).reshape(shape)
+        td["speed_cmd"] = torch.as_tensor(speed_cmd, dtype=dtype).reshape(shape)
         td["speed_on"] = torch.as_tensor(speed_on, dtype=torch.bool).reshape(shape)
     return TensorDict(td, batch_size=env.batch_size)
 
@@ -345,3 +346,30 @@ def test_actions_that_require_grad_leave_no_autograd_history_in_the_env():
     assert not env._obs.requires_grad
     for key in ("observation", "reward", "pose", "speed"):
         assert not rollout["next", key].requires_grad, key
+
+
+def test_float64_actions_give_the_specs_float32_observations():
+    env = MazeEnv("maze1", batch_size=[2], speed_control=True)
+    env.reset()
+    out = step(env, steer=np.array([0.3, -0.2]), speed_cmd=np.array([0.5, 0.1]),
+               speed_on=np.array([True, False]), dtype=torch.float64)  # fmt: skip
+    for key in ("observation", "reward", "pose", "speed"):
+        assert out[key].dtype == torch.float32, key
+    assert env._state.dtype == torch.float32
+
+
+@pytest.mark.parametrize(
+    "mask, shown",
+    [
+        (torch.ones(4, 1), "torch.float32 of shape (4, 1)"),
+        (torch.ones(4, 1, dtype=torch.int64), "torch.int64 of shape (4, 1)"),
+        (torch.ones(4, 2, dtype=torch.bool), "torch.bool of shape (4, 2)"),
+    ],
+)
+def test_a_reset_mask_of_the_wrong_dtype_or_shape_is_refused_by_name(mask, shown):
+    env = MazeEnv("maze1", batch_size=[4])
+    env.reset()
+    with pytest.raises(
+        ValueError, match=rf"_reset must be a bool mask of shape \(4, 1\), got {re.escape(shown)}"
+    ):
+        env.reset(TensorDict({"_reset": mask}, batch_size=[4]))
