@@ -8,6 +8,8 @@ from pathlib import Path
 
 from torchrl.record.loggers import CSVLogger, Logger
 
+from mdac.episodes import write_atomic
+
 BACKENDS = ("csv", "wandb", "tensorboard", "none")
 
 
@@ -56,6 +58,25 @@ def make_logger(
     if config is not None:
         logger.log_hparams(config)
     return logger
+
+
+def rewind_logger(logger: Logger | None, last_episode: dict[str, int]) -> None:
+    """On resume, cut TorchRL's CSVLogger back to the checkpoint, as the run's own CSVs are
+    (every scalar is logged at its seed's episode number): ``last_episode[prefix]`` is the
+    last episode kept for the metrics under ``prefix`` (``""`` with one seed, ``"seed3"``).
+    A torn last line goes too. wandb and TensorBoard keep append-only event files: after a
+    resume they hold the replayed episodes twice (the later value is the run's)."""
+    if not isinstance(logger, CSVLogger):
+        return
+    root = Path(logger.experiment.log_dir) / "scalars"
+    for prefix, last in last_episode.items():
+        for path in sorted((root / prefix).rglob("*.csv")):
+            kept = []
+            for line in path.read_text().splitlines():
+                step, _, value = line.partition(",")
+                if step.isdigit() and value and int(step) <= last:
+                    kept.append(line + "\n")
+            write_atomic(path, "".join(kept))
 
 
 def close_logger(logger: Logger | None) -> None:

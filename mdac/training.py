@@ -47,6 +47,7 @@ from mdac.episodes import (
 )
 from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
 from mdac.learner import LearnerConfig, ModuleLearner
+from mdac.loggers import rewind_logger
 from mdac.population import Population
 from mdac.provenance import code_version, world_changes, world_record
 from mdac.runlock import run_lock
@@ -505,6 +506,11 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
         counters = restored["counters"]
         log.info("resuming from %s at step %d", checkpoint_path, counters["steps"])
     per_seed = counters["seeds"]
+    prefix = [""] if S == 1 else [f"seed{k}/" for k in s.seed_list]
+    if restored is not None:  # the logger's record is cut back to the checkpoint like the CSVs
+        rewind_logger(
+            logger, {p.rstrip("/"): c["episodes"] for p, c in zip(prefix, per_seed, strict=True)}
+        )
     episode_logs, eval_logs = [], []
     for d, c in zip(dirs, per_seed, strict=True):
         if c["episodes"] == 0:  # a fresh run owns its CSVs
@@ -532,7 +538,6 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     total = S * s.episodes
     bar = tqdm(total=total, initial=sum(c["episodes"] for c in per_seed), disable=not s.progress,
                desc=f"{agent.method.name} {Path(str(s.maze)).stem}", unit="ep")  # fmt: skip
-    prefix = [""] if S == 1 else [f"seed{k}/" for k in s.seed_list]
 
     def spent(c: dict) -> bool:
         return _spent(s, c)

@@ -110,6 +110,15 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path):
     run_train(killed, *args, "resume=true")
     assert rows(killed / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
     assert rows(killed / "eval.csv") == rows(tmp_path / "straight" / "eval.csv")
+    # One record: TorchRL's CSVLogger is cut back with the run's CSVs, not appended twice.
+    for scalars in (tmp_path / "straight" / "logs").glob("*/scalars"):
+        for path in scalars.rglob("*.csv"):
+            rel = path.relative_to(scalars)
+            (resumed,) = (killed / "logs").glob(f"*/scalars/{rel}")
+            steps = [int(line.split(",")[0]) for line in resumed.read_text().splitlines()]
+            assert steps == sorted(set(steps)), rel  # each episode once, in order
+            straight = [line.split(",")[0] for line in path.read_text().splitlines()]
+            assert [str(s) for s in steps] == straight, rel
 
 
 def test_wandb_offline_run_records_the_metrics(tmp_path):
