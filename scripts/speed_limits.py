@@ -10,7 +10,8 @@ values per step, drops those that collide, and keeps the states closest to the t
 the free space (a geodesic distance field on a 1-unit grid), one per small cell of position
 and heading so the beam stays diverse. A pass found is a real steering sequence (``--save``
 writes it as ``<maze>_v<speed>.npy``), replayable in ``MazeEnv`` and the float64 reference;
-no pass found within the beam is evidence, not proof, that none exists.
+no pass found within the beam is evidence, not proof, that none exists; a search cut short
+by ``--budget`` says so (``"complete": false`` in the JSON).
 
 Two bounds come with it (MAZES.md, "Facts to test against"):
 - turning radius: at full steer the robot turns ``max_turn`` per step of length ``v * dt``,
@@ -119,8 +120,10 @@ def search(
     actions: int = 9,
     cell: float = 2.0,
     heading_div: float = 2.0,
+    deadline: float = math.inf,
 ) -> list[float] | None:
-    """A steering sequence that reaches the target at constant ``speed``, or None."""
+    """A steering sequence that reaches the target at constant ``speed``, or None (also when
+    ``time.perf_counter()`` passes ``deadline``)."""
     layout = resolve_layout(layout, speed)
     physics = MazePhysics(layout)  # float32, as MazeEnv steps it
     xs, ys, dist = geodesic_field(layout)
@@ -132,6 +135,8 @@ def search(
     parents, steers = [], []  # per step: each kept state's parent row and its steer
     with torch.no_grad():
         for _ in range(layout.settings.max_steps):
+            if time.perf_counter() > deadline:
+                return None
             n = len(state)
             cand = state.repeat_interleave(actions, 0)
             steer = steer_values.repeat(n)
@@ -189,6 +194,12 @@ def main(argv: list[str] | None = None) -> list[dict]:
     )
     parser.add_argument("--beam", type=int, default=5000, help="states kept per step")
     parser.add_argument("--actions", type=int, default=9, help="steering values per state")
+    parser.add_argument(
+        "--budget",
+        type=float,
+        default=300.0,
+        help="seconds of search per speed before giving up (default 300)",
+    )
     parser.add_argument("--json", action="store_true", help="print only the JSON result list")
     parser.add_argument(
         "--save",
@@ -217,16 +228,22 @@ def main(argv: list[str] | None = None) -> list[dict]:
     results = []
     for speed in args.speeds:
         started = time.perf_counter()
-        steers = None
+        deadline = started + args.budget
+        steers, tried = None, 0
         for cell, heading_div in LADDER:
-            steers = search(layout, speed, args.beam, args.actions, cell, heading_div)
-            if steers is not None:
+            steers = search(layout, speed, args.beam, args.actions, cell, heading_div, deadline)
+            tried += time.perf_counter() <= deadline
+            if steers is not None or time.perf_counter() > deadline:
                 break
         seconds = time.perf_counter() - started
         passed = steers is not None
-        results.append({"speed": speed, "passed": passed, "steps": len(steers) if passed else None})
-        say(f"  speed {speed:g}: " + (f"passed in {len(steers)} steps" if passed else "no pass")
-            + f" ({seconds:.0f} s)")  # fmt: skip
+        complete = passed or tried == len(LADDER)  # every beam setting searched to its end
+        results.append({"speed": speed, "passed": passed, "steps": len(steers) if passed else None,
+                        "complete": complete})  # fmt: skip
+        verdict = f"passed in {len(steers)} steps" if passed else "no pass"
+        if not complete:
+            verdict += f" within the {args.budget:g} s budget (searched {tried}/{len(LADDER)})"
+        say(f"  speed {speed:g}: {verdict} ({seconds:.0f} s)")
         if passed and args.save is not None:
             args.save.mkdir(parents=True, exist_ok=True)
             np.save(args.save / f"{layout.name}_v{speed:g}.npy", np.asarray(steers, np.float32))

@@ -98,4 +98,4 @@ def test_speed_limits_prints_one_json_object_per_speed():
     result = __import__("json").loads(out.stdout)
     assert [r["speed"] for r in result] == [30.0, 70.0]
     assert result[0]["passed"] and 110 <= result[0]["steps"] <= 120  # spec: about 116-119
-    assert result[1] == {"speed": 70.0, "passed": False, "steps": None}
+    assert result[1] == {"speed": 70.0, "passed": False, "steps": None, "complete": True}
