@@ -121,12 +121,13 @@ def search(
     cell: float = 2.0,
     heading_div: float = 2.0,
     deadline: float = math.inf,
+    field: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> list[float] | None:
     """A steering sequence that reaches the target at constant ``speed``, or None (also when
     ``time.perf_counter()`` passes ``deadline``)."""
     layout = resolve_layout(layout, speed)
     physics = MazePhysics(layout)  # float32, as MazeEnv steps it
-    xs, ys, dist = geodesic_field(layout)
+    xs, ys, dist = field if field is not None else geodesic_field(layout)  # speed-independent
     dist_t = torch.as_tensor(np.where(np.isfinite(dist), dist, 1e9), dtype=torch.float32)
     x_lo, y_lo = xs[0], ys[0]
     steer_values = torch.linspace(-1.0, 1.0, actions)
@@ -225,13 +226,16 @@ def main(argv: list[str] | None = None) -> list[dict]:
     if turn:
         say(f"  turning-radius bound ({turn}): largest arc {turn_radius(turn):.1f}, "
             f"speed {radius_bound(turn, max_turn):.1f}")  # fmt: skip
+    field = geodesic_field(layout)  # the same for every speed and beam setting
     results = []
     for speed in args.speeds:
         started = time.perf_counter()
         deadline = started + args.budget
         steers, tried = None, 0
         for cell, heading_div in LADDER:
-            steers = search(layout, speed, args.beam, args.actions, cell, heading_div, deadline)
+            steers = search(
+                layout, speed, args.beam, args.actions, cell, heading_div, deadline, field
+            )
             tried += time.perf_counter() <= deadline
             if steers is not None or time.perf_counter() > deadline:
                 break
