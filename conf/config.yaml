@@ -31,9 +31,12 @@ learner:           # one set for every module (manager, steer worker, speed work
   tau: 0.1           # soft target update rate
   lr_actor: 1.0e-4   # Adam learning rate of the actors
   lr_critic: 1.0e-4  # Adam learning rate of the critics
+  adam_betas: [0.9, 0.999]  # Adam's decay rates of its gradient moments
+  adam_eps: 1.0e-8   # Adam's term added to the denominator
 
 network:
-  hidden: [100, 20]  # hidden widths of every actor and critic (ReLU; actor output tanh)
+  hidden: [100, 20]  # hidden widths of every actor and critic (actor output: tanh)
+  activation: relu   # hidden nonlinearity: relu, tanh, elu, leaky_relu, gelu or silu
 
 noise:               # Gaussian exploration noise on every module's action
   sigma_init: 0.5    # standard deviation at the start

@@ -15,15 +15,12 @@ Each module's action is noised *before* the gate reads it, so the manager explor
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
 
 import torch
 from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
-from torchrl.data import Bounded
-from torchrl.modules import AdditiveGaussianModule
 
-from mdac.modules import make_actor, make_critic
+from mdac.modules import NetworkConfig, make_actor, make_critic
 
 # The paper's module names, and the tensordict key each one writes.
 ACTION_KEYS = {"manager": "manager", "steer": "steer", "speed": "speed_cmd"}
@@ -103,42 +100,21 @@ def make_gate(method: Method) -> TensorDictModule | None:
 
 
 def make_actors(
-    method: Method, obs_dim: int, hidden: Sequence[int], device: torch.device | str = "cpu"
+    method: Method, obs_dim: int, network: NetworkConfig, device: torch.device | str = "cpu"
 ) -> dict[str, TensorDictModule]:
-    return {m: make_actor(obs_dim, ACTION_KEYS[m], hidden).to(device) for m in method.modules}
+    return {m: make_actor(obs_dim, ACTION_KEYS[m], network).to(device) for m in method.modules}
 
 
 def make_critics(
-    method: Method, obs_dim: int, hidden: Sequence[int], device: torch.device | str = "cpu"
+    method: Method, obs_dim: int, network: NetworkConfig, device: torch.device | str = "cpu"
 ) -> dict[str, TensorDictModule]:
-    return {m: make_critic(obs_dim, ACTION_KEYS[m], hidden).to(device) for m in method.modules}
-
-
-def make_noise(
-    method: Method,
-    sigma_init: float,
-    sigma_end: float,
-    anneal_steps: int,
-    device: torch.device | str = "cpu",
-) -> dict[str, AdditiveGaussianModule]:
-    """Gaussian noise per module, annealed linearly over ``anneal_steps`` calls of ``step``."""
-    return {
-        m: AdditiveGaussianModule(
-            spec=Bounded(-1.0, 1.0, shape=(1,), device=device),
-            sigma_init=float(sigma_init),
-            sigma_end=float(sigma_end),
-            annealing_num_steps=max(1, int(anneal_steps)),
-            action_key=ACTION_KEYS[m],
-            device=device,
-        )
-        for m in method.modules
-    }
+    return {m: make_critic(obs_dim, ACTION_KEYS[m], network).to(device) for m in method.modules}
 
 
 def make_policy(
     method: Method,
     actors: dict[str, TensorDictModule],
-    noise: dict[str, AdditiveGaussianModule] | None = None,
+    noise: dict[str, TensorDictModule] | None = None,
 ) -> TensorDictSequential:
     """Manager, then workers (each followed by its noise), then the speed gate.
 

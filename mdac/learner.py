@@ -20,6 +20,10 @@ from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
 
 from mdac.hierarchy import ACTION_KEYS, GATE_KEY
 
+# What an update returns, on both paths: per module, per loss name, one value per seed (S,),
+# NaN where that module did not learn for that seed. Tensors, so no device sync per step.
+Losses = dict[str, dict[str, torch.Tensor]]
+
 
 @dataclasses.dataclass(frozen=True)
 class LearnerConfig:
@@ -29,6 +33,8 @@ class LearnerConfig:
     tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
     lr_actor: float = 1e-4
     lr_critic: float = 1e-4
+    adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
+    adam_eps: float = 1e-8  # Adam's denominator term
 
     def check(self) -> None:
         """Refuse values that would train nothing or diverge, naming ``learner.<key>``."""
@@ -47,6 +53,12 @@ class LearnerConfig:
             lr = getattr(self, name)
             if not (math.isfinite(lr) and lr > 0):
                 raise ValueError(f"learner.{name} must be a finite number > 0, got {lr}")
+        if len(self.adam_betas) != 2 or not all(0 <= b < 1 for b in self.adam_betas):
+            raise ValueError(
+                f"learner.adam_betas must be two numbers in [0, 1), got {list(self.adam_betas)}"
+            )
+        if not (math.isfinite(self.adam_eps) and self.adam_eps > 0):
+            raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
 
 
 class ModuleLearner:
@@ -83,10 +95,16 @@ class ModuleLearner:
         self.loss.make_value_estimator(ValueEstimators.TD0, gamma=config.gamma)
         self.target_update = SoftUpdate(self.loss, tau=config.tau)
         self.actor_optim = torch.optim.Adam(
-            self.loss.actor_network_params.values(True, True), lr=config.lr_actor
+            self.loss.actor_network_params.values(True, True),
+            lr=config.lr_actor,
+            betas=config.adam_betas,
+            eps=config.adam_eps,
         )
         self.critic_optim = torch.optim.Adam(
-            self.loss.value_network_params.values(True, True), lr=config.lr_critic
+            self.loss.value_network_params.values(True, True),
+            lr=config.lr_critic,
+            betas=config.adam_betas,
+            eps=config.adam_eps,
         )
         self.updates = 0
 
@@ -104,7 +122,7 @@ class ModuleLearner:
     def ready(self) -> bool:
         return len(self.buffer) >= self.config.batch_size
 
-    def update(self, batch: TensorDictBase | None = None) -> dict[str, float]:
+    def update(self, batch: TensorDictBase | None = None) -> dict[str, torch.Tensor]:
         """One gradient step on actor and critic from a sampled (or the given) batch, then
         soft targets."""
         batch = self.buffer.sample() if batch is None else batch
@@ -116,10 +134,7 @@ class ModuleLearner:
         self.actor_optim.step()
         self.target_update.step()
         self.updates += 1
-        return {
-            "loss_actor": losses["loss_actor"].item(),
-            "loss_value": losses["loss_value"].item(),
-        }
+        return {k: losses[k].detach().reshape(1) for k in ("loss_actor", "loss_value")}
 
     def state_dict(self) -> dict:
         return {

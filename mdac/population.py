@@ -2,10 +2,11 @@
 
 A training step of the paper is tiny (batch 16, 100-20 networks), so its cost is per-call
 overhead, not arithmetic. This path pays that overhead once per step for every module of
-every seed: the K modules of the S seeds live as ``(S, K, ...)`` tensors, the hierarchical
-policy acts for all S robots with batched matmuls, every module's replay memory is one slice
-of a stacked ring buffer, and one ``fused_step`` updates all S x K modules. ``S = 1`` is a
-single run; ``S > 1`` is the seed-batched mode (``train.py seeds=16``).
+every seed: the parameters of the K modules of the S seeds live as ``(S, K, ...)`` tensors,
+the hierarchical policy acts for all S robots through the real actor modules under
+``torch.vmap``, every module's replay memory is one slice of a stacked ring buffer, and one
+``StackedDDPG.step`` updates all S x K modules. ``S = 1`` is a single run; ``S > 1`` is the
+seed-batched mode (``train.py seeds=16``).
 
 What keeps the S agents independent, and seed k of a batched run equal to a separate run of
 seed k (tested bitwise on the CPU):
@@ -30,91 +31,53 @@ with replacement); the reference path (``train.fused_update=false``) uses TorchR
 
 from __future__ import annotations
 
-import numpy as np
+import copy
+
 import torch
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModule
 from torch import nn
-from torchrl.envs.utils import ExplorationType, exploration_type
 
 from envs.physics import CompiledOrEager
-from mdac.fused import fused_step, mlp
+from mdac.exploration import Exploration, SeedStream
+from mdac.fused import Params, StackedDDPG, StackedModule, stack_parameters
 from mdac.hierarchy import ACTION_KEYS, GATE_KEY, Method, make_actors, make_critics, make_policy
-from mdac.learner import LearnerConfig
+from mdac.learner import LearnerConfig, Losses
+from mdac.modules import NetworkConfig
 
-# Salts of the per-seed random streams: one per (purpose, module).
-_NOISE_SALT, _SAMPLE_SALT = 1000, 2000
-
-
-class SeedStream:
-    """Random numbers per seed, drawn in chunks of steps from one generator per seed.
-
-    What seed s receives at step t depends on (s, salt, t) only, never on the other seeds
-    that share the process. Only the generators' states at the last refill and the step are
-    saved: a resumed stream regenerates its chunk and goes on identically.
-    """
-
-    def __init__(self, seeds, salt: int, shape: tuple[int, ...], kind: str, device, chunk=1024):
-        self.seeds, self.salt, self.shape, self.kind = list(seeds), salt, tuple(shape), kind
-        self.device, self.chunk = device, chunk
-        mixed = [int(np.random.SeedSequence([s, salt]).generate_state(1)[0]) for s in self.seeds]
-        self.generators = [torch.Generator().manual_seed(m) for m in mixed]
-        self.step = 0
-        self._states = None  # generator states before the current chunk was drawn
-        self._chunk = None
-
-    def _refill(self) -> None:
-        self._states = [g.get_state() for g in self.generators]
-        draw = torch.randn if self.kind == "normal" else torch.rand
-        chunk = [draw((self.chunk, *self.shape), generator=g) for g in self.generators]
-        self._chunk = torch.stack(chunk).to(self.device)  # (S, chunk, *shape)
-
-    def next(self) -> torch.Tensor:
-        """(S, *shape): this step's numbers for every seed."""
-        i = self.step % self.chunk
-        if self._chunk is None or (i == 0 and self.step > 0):
-            self._refill()
-        self.step += 1
-        return self._chunk[:, i]
-
-    def state_dict(self) -> dict:
-        return {"step": self.step, "states": self._states}
-
-    def load_state_dict(self, state: dict) -> None:
-        self.step, self._chunk = state["step"], None
-        if state["states"] is not None:  # regenerate the chunk the saved step is inside of;
-            for g, saved in zip(self.generators, state["states"], strict=True):
-                g.set_state(saved)
-            self._refill()  # the generators are then where the next chunk starts
+_SAMPLE_SALT = 2000  # salt of the batch-index stream (noise streams: mdac.exploration)
+GROUPS = ("actor", "critic")
 
 
 class StackedActor(nn.Module):
-    """Actor of one module for every seed: robots of seed s act with seed s's weights."""
+    """One module's actor for every seed: robots of seed s act with seed s's weights, the
+    real actor module called on each seed's slice under ``torch.vmap`` (``StackedModule``).
 
-    def __init__(self, weights: list[torch.Tensor]):
+    One exception, for speed: a single seed with compilation on acts through a copy of the
+    module itself whose parameters are views of the stacked ones (``param.data = view``, so
+    the update's in-place steps and a loaded checkpoint show through). At this size a plain
+    eager call (~50 us) beats any compiled call (~130 us of guards and wrappers), and
+    compiled kernels differ by shape anyway. Eager runs keep vmap also for one seed: seed k
+    of a batched run is bitwise a separate run of seed k only through the same kernels.
+    """
+
+    def __init__(self, module: nn.Module, weights: Params, compile: bool = False):
         super().__init__()
         self.weights = weights  # (S, ...) views into the stacked tensors; not copied
+        self.seeds = next(iter(weights.values())).shape[0]
+        self.single = None
+        if self.seeds == 1 and compile:
+            self.single = copy.deepcopy(module).requires_grad_(False)
+            for name, p in self.single.named_parameters():
+                p.data = weights[name][0]
+        stacked = StackedModule(module)
+        self.stacked = CompiledOrEager(stacked) if compile else stacked
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
-        seeds = self.weights[0].shape[0]
-        x = observation.reshape(seeds, -1, observation.shape[-1])  # (S, robots per seed, obs)
-        return torch.tanh(mlp(x, self.weights)).reshape(*observation.shape[:-1], 1)
-
-
-class SeedNoise(nn.Module):
-    """Gaussian exploration noise with its own sigma per seed (seeds anneal on their own
-    episodes), clipped to the action range as ``AdditiveGaussianModule`` does."""
-
-    def __init__(self, stream: SeedStream, sigma: torch.Tensor):
-        super().__init__()
-        self.stream, self.sigma = stream, sigma
-
-    def forward(self, action: torch.Tensor) -> torch.Tensor:
-        if exploration_type() not in (ExplorationType.RANDOM, None):
-            return action
-        eps = self.stream.next()  # (S, robots per seed, 1)
-        noisy = action.reshape(eps.shape) + self.sigma.view(-1, 1, 1) * eps
-        return noisy.clamp(-1.0, 1.0).reshape(action.shape)
+        if self.single is not None:
+            return self.single(observation)
+        x = observation.reshape(self.seeds, -1, observation.shape[-1])  # (S, robots, obs)
+        return self.stacked(self.weights, x).reshape(*observation.shape[:-1], -1)
 
 
 class StackedMemory:
@@ -178,21 +141,15 @@ class StackedMemory:
         self.size = state["size"].to(self.size.device)
 
 
-def _stack(per_seed: list[list[list[torch.Tensor]]]) -> list[torch.Tensor]:
-    """[seed][module][tensor] -> per tensor (S, K, ...)."""
-    by_tensor = zip(*[zip(*modules, strict=True) for modules in per_seed], strict=True)
-    return [torch.stack([torch.stack(mods) for mods in group]).contiguous() for group in by_tensor]
-
-
 class Population:
-    """S agents of one method: stacked modules, memories, noise and one fused update."""
+    """S agents of one method: stacked modules, memories, noise and one update."""
 
     def __init__(
         self,
         method: Method,
         seeds: list[int],
         obs_dim: int,
-        hidden,
+        network: NetworkConfig,
         learner: LearnerConfig,
         noise: dict,  # sigma_init, sigma_end, anneal_episodes
         robots_per_seed: int = 1,
@@ -203,69 +160,55 @@ class Population:
         self.modules = list(method.modules)
         self.robots = robots_per_seed
         self.device = torch.device(device)
-        self.hidden, self.obs_dim = tuple(hidden), obs_dim
+        self.network, self.obs_dim = network, obs_dim
         S, K = len(self.seeds), len(self.modules)
         actors, critics = [], []
         for seed in self.seeds:  # the same draws, in the same order, as a single run's
             torch.manual_seed(seed)
-            a = make_actors(method, obs_dim, hidden, device)
-            c = make_critics(method, obs_dim, hidden, device)
-            actors.append([[p.detach() for p in a[m].parameters()] for m in self.modules])
-            critics.append([[p.detach() for p in c[m].parameters()] for m in self.modules])
-        self.actor, self.critic = _stack(actors), _stack(critics)  # (S, K, ...)
-        self.target_actor = [p.clone() for p in self.actor]
-        self.target_critic = [p.clone() for p in self.critic]
-        live = self.actor + self.critic
-        self.adam = {
-            "exp_avg": [torch.zeros_like(p) for p in live],
-            "exp_avg_sq": [torch.zeros_like(p) for p in live],
-        }
+            a = make_actors(method, obs_dim, network, device)
+            c = make_critics(method, obs_dim, network, device)
+            actors += [a[m].module for m in self.modules]
+            critics += [c[m].module for m in self.modules]
+        # The networks are these modules: the update and the policy call them with stacked
+        # parameters; the modules themselves only lend their code (and initial weights).
+        self.ddpg = StackedDDPG(actors[0], critics[0], learner)
+        by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
+        self.params = {"actor": by_seed(stack_parameters(actors)),
+                       "critic": by_seed(stack_parameters(critics))}  # (S, K, ...)  # fmt: skip
+        self.target = _map(self.params, torch.clone)
+        self.adam = {k: _map(self.params, torch.zeros_like) for k in ("exp_avg", "exp_avg_sq")}
         self.updates = torch.zeros(S, K, dtype=torch.int64, device=self.device)  # Adam steps
         self.memory = StackedMemory(S, K, learner.buffer_size, obs_dim, self.device)
         self.live = torch.ones(S, dtype=torch.bool, device=self.device)  # not yet frozen
 
-        self.noise_init, self.noise_end = float(noise["sigma_init"]), float(noise["sigma_end"])
-        self.noise_episodes = max(1, int(noise["anneal_episodes"]))
-        self.episodes = [0] * S  # each seed's finished episodes (drives its annealing)
-        self.sigma = torch.full((S,), self.noise_init, device=self.device)
-        self.streams = {
-            f"noise/{m}": SeedStream(seeds, _NOISE_SALT + k, (robots_per_seed, 1), "normal", device)
-            for k, m in enumerate(self.modules)
-        }  # fmt: skip
-        self.streams["sample"] = SeedStream(
-            seeds, _SAMPLE_SALT, (K, learner.batch_size), "uniform", device
-        )
-        self.policy = make_policy(
-            method,
-            self._actor_modules(self.actor),
-            {
-                m: TensorDictModule(
-                    SeedNoise(self.streams[f"noise/{m}"], self.sigma),
-                    in_keys=[ACTION_KEYS[m]],
-                    out_keys=[ACTION_KEYS[m]],
-                )
-                for k, m in enumerate(self.modules)
-            },
-        )
+        action_keys = {m: ACTION_KEYS[m] for m in self.modules}
+        self.exploration = Exploration(action_keys, seeds, robots_per_seed, device=device, **noise)
+        self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, (K, learner.batch_size),
+                                             "uniform", device)}  # fmt: skip
+        self._actor_template, self._compile = actors[0], compile_update
+        self.policy = make_policy(method, self._actor_modules(self.params["actor"]),
+                                  self.exploration.modules)  # fmt: skip
         # Greedy evaluations are snapshots of a seed's actors at its evaluation episode, run
         # later as one batched rollout of S snapshots (the world and greedy policy are
         # deterministic and evaluation draws no random numbers, so the result is the same).
-        self.eval_actor = [torch.zeros_like(p) for p in self.actor]
+        self.eval_actor = {n: torch.zeros_like(p) for n, p in self.params["actor"].items()}
         self.eval_policy = make_policy(method, self._actor_modules(self.eval_actor), None)
-        self._step = CompiledOrEager(fused_step) if compile_update else fused_step
+        self._step = CompiledOrEager(self.ddpg.step) if compile_update else self.ddpg.step
         # The update sees every module of every seed as one (S*K, ...) stack: views, built
         # once (loading a checkpoint copies into the tensors, so they stay valid).
-        flat = lambda ps: [p.view(S * K, *p.shape[2:]) for p in ps]  # noqa: E731
+        flat = lambda ps: {n: p.view(S * K, *p.shape[2:]) for n, p in ps.items()}  # noqa: E731
         self._flat = {
-            "actor": flat(self.actor), "critic": flat(self.critic),
-            "target_actor": flat(self.target_actor), "target_critic": flat(self.target_critic),
-            "adam": {k: flat(v) for k, v in self.adam.items()},
-        }  # fmt: skip
+            "live": {g: flat(self.params[g]) for g in GROUPS},
+            "target": {g: flat(self.target[g]) for g in GROUPS},
+            "adam": {k: {g: flat(v[g]) for g in GROUPS} for k, v in self.adam.items()},
+        }
 
-    def _actor_modules(self, stacked: list[torch.Tensor]) -> dict[str, TensorDictModule]:
+    def _actor_modules(self, stacked: Params) -> dict[str, TensorDictModule]:
         return {
             m: TensorDictModule(
-                StackedActor([p[:, k] for p in stacked]),
+                StackedActor(
+                    self._actor_template, {n: p[:, k] for n, p in stacked.items()}, self._compile
+                ),  # fmt: skip
                 in_keys=["observation"],
                 out_keys=[ACTION_KEYS[m]],
             )
@@ -293,56 +236,37 @@ class Population:
             mask[:, self.modules.index("speed")] &= steps.get(GATE_KEY).view(S, E)
         self.memory.extend(rows, mask)
 
-    def update(self) -> tuple[torch.Tensor, torch.Tensor] | None:
-        """One gradient step of every module (of every live seed) whose memory holds a batch.
-        Returns (S, K) actor and value losses (NaN where a module did not learn)."""
+    def update(self) -> Losses:
+        """One gradient step of every module (of every live seed) whose memory holds a batch."""
         uniform = self.streams["sample"].next()  # drawn every step, ready or not
         ready = (self.memory.size >= self.config.batch_size) & self.live.unsqueeze(1)
         if not bool(ready.any()):
-            return None
-        batch = self.memory.sample(uniform)
-        return self.learn(batch, ready)
+            return {}
+        return self.learn(self.memory.sample(uniform), ready)
 
-    def learn(self, batch: dict[str, torch.Tensor], active: torch.Tensor):
-        """The fused DDPG step on given batches (S*K, B, ...) for the ``active`` (S, K) modules."""
-        S, K = active.shape
-        f, c = self._flat, self.config
+    def learn(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
+        """The stacked DDPG step on given batches (S*K, B, ...) for the ``active`` (S, K)
+        modules."""
+        f = self._flat
         loss_actor, loss_value = self._step(
-            f["actor"], f["critic"], f["target_actor"], f["target_critic"],
-            f["adam"], self.updates.view(-1), active.reshape(-1), batch["observation"],
-            batch["action"], batch["reward"], batch["next_observation"], batch["terminated"],
-            c.gamma, c.tau, c.lr_actor, c.lr_critic,
-        )  # fmt: skip
+            f["live"], f["target"], f["adam"], self.updates.view(-1), active.reshape(-1), batch
+        )
+        S, K = active.shape
         nan = torch.full_like(loss_actor, float("nan"))
         on = active.reshape(-1)
-        return torch.where(on, loss_actor, nan).view(S, K), torch.where(on, loss_value, nan).view(
-            S, K
-        )
+        actor = torch.where(on, loss_actor, nan).view(S, K)
+        value = torch.where(on, loss_value, nan).view(S, K)
+        return {m: {"loss_actor": actor[:, k], "loss_value": value[:, k]}
+                for k, m in enumerate(self.modules)}  # fmt: skip
 
     # -- per-seed bookkeeping -------------------------------------------------------------
 
-    def losses_of(self, i: int, losses) -> dict[str, dict[str, float]]:
-        """Seed i's modules' last losses (from ``update``'s result), for the logger."""
-        if losses is None:
-            return {}
-        actor, value = (x[i].tolist() for x in losses)
-        return {
-            m: {"loss_actor": a, "loss_value": v}
-            for m, a, v in zip(self.modules, actor, value, strict=True)
-            if a == a  # NaN: that module did not learn on this step
-        }
-
     def noise_scale(self, i: int) -> float:
-        return float(self.sigma[i])
+        return self.exploration.scale(i)
 
     def anneal(self, i: int) -> None:
         """Seed i finished an episode: its noise decays linearly towards sigma_end."""
-        self.episodes[i] += 1
-        self._set_sigma(i)
-
-    def _set_sigma(self, i: int) -> None:
-        frac = min(self.episodes[i] / self.noise_episodes, 1.0)
-        self.sigma[i] = self.noise_init + (self.noise_end - self.noise_init) * frac
+        self.exploration.anneal(i)
 
     def freeze(self, i: int) -> None:
         """Seed i spent its budget: it stores and learns nothing more."""
@@ -353,38 +277,62 @@ class Population:
 
     def snapshot(self, i: int, slot: int) -> None:
         """Copy seed i's current actors into evaluation slot ``slot``."""
-        for dst, src in zip(self.eval_actor, self.actor, strict=True):
-            dst[slot].copy_(src[i])
+        for name, dst in self.eval_actor.items():
+            dst[slot].copy_(self.params["actor"][name][i])
 
     def single_policy(self, i: int):
         """Seed i's greedy hierarchical actor as ordinary modules (for one robot)."""
-        actors = make_actors(self.method, self.obs_dim, self.hidden, self.device)
+        actors = make_actors(self.method, self.obs_dim, self.network, self.device)
         with torch.no_grad():
             for k, m in enumerate(self.modules):
-                for p, src in zip(actors[m].parameters(), self.actor, strict=True):
-                    p.copy_(src[i, k])
+                weights = {n: p[i, k] for n, p in self.params["actor"].items()}
+                actors[m].module.load_state_dict(weights)
         return make_policy(self.method, actors, None)
 
     def state_dict(self) -> dict:
         return {
-            "actor": self.actor, "critic": self.critic, "target_actor": self.target_actor,
-            "target_critic": self.target_critic, "adam": self.adam, "updates": self.updates,
-            "memory": self.memory.state_dict(), "live": self.live, "episodes": self.episodes,
+            "params": self.params, "target": self.target, "adam": self.adam,
+            "updates": self.updates, "memory": self.memory.state_dict(), "live": self.live,
+            "exploration": self.exploration.state_dict(),
             "streams": {k: v.state_dict() for k, v in self.streams.items()},
         }  # fmt: skip
 
     def load_state_dict(self, state: dict) -> None:
-        for key in ("actor", "critic", "target_actor", "target_critic"):
-            for mine, saved in zip(getattr(self, key), state[key], strict=True):
-                mine.copy_(saved)
-        for key in ("exp_avg", "exp_avg_sq"):
-            for mine, saved in zip(self.adam[key], state["adam"][key], strict=True):
-                mine.copy_(saved)
+        if "params" not in state:
+            state = _from_lists(state, self.params)
+        for mine, saved in ((self.params, state["params"]), (self.target, state["target"]),
+                            *((self.adam[k], state["adam"][k]) for k in self.adam)):  # fmt: skip
+            for g in GROUPS:
+                for name, p in mine[g].items():
+                    p.copy_(saved[g][name])
         self.updates.copy_(state["updates"])
         self.memory.load_state_dict(state["memory"])
         self.live.copy_(state["live"])
-        self.episodes = list(state["episodes"])
-        for i in range(len(self.episodes)):
-            self._set_sigma(i)
+        self.exploration.load_state_dict(state["exploration"])
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])
+
+
+def _map(groups: dict[str, Params], fn) -> dict[str, Params]:
+    return {g: {n: fn(p) for n, p in ps.items()} for g, ps in groups.items()}
+
+
+def _from_lists(state: dict, names: dict[str, Params]) -> dict:
+    """A checkpoint of the earlier layout (parameters as lists in module order, one noise
+    stream dict) in today's (by name): runs trained before 2026-12-14 stay loadable."""
+
+    def named(actor: list, critic: list) -> dict[str, Params]:
+        return {"actor": dict(zip(names["actor"], actor, strict=True)),
+                "critic": dict(zip(names["critic"], critic, strict=True))}  # fmt: skip
+
+    n = len(names["actor"])
+    streams = state["streams"]
+    return {
+        **state,
+        "params": named(state["actor"], state["critic"]),
+        "target": named(state["target_actor"], state["target_critic"]),
+        "adam": {k: named(v[:n], v[n:]) for k, v in state["adam"].items()},
+        "exploration": {"episodes": state["episodes"], "streams": {
+            k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")}},
+        "streams": {"sample": streams["sample"]},
+    }  # fmt: skip

@@ -37,6 +37,7 @@ from tqdm.auto import tqdm
 from envs import MazeEnv
 from envs.layout import MazeLayout, resolve_layout
 from envs.physics import N_RAYS
+from mdac.agent import Agent, TrainingAgent, losses_of
 from mdac.episodes import (
     EPISODE_FIELDS,
     EVAL_FIELDS,
@@ -45,9 +46,10 @@ from mdac.episodes import (
     truncate_csv,
     write_atomic,
 )
-from mdac.hierarchy import get_method, make_actors, make_critics, make_noise, make_policy
-from mdac.learner import LearnerConfig, ModuleLearner
+from mdac.hierarchy import get_method
+from mdac.learner import LearnerConfig, Losses
 from mdac.loggers import rewind_logger
+from mdac.modules import NetworkConfig
 from mdac.population import Population
 from mdac.provenance import code_version, world_changes, world_record
 from mdac.runlock import run_lock
@@ -89,7 +91,7 @@ class TrainSettings:
     num_envs: int = _field(1, "train.num_envs", True)  # robots collecting per seed
     env_overrides: dict = _field({}, "maze.settings", True)  # MazeSettings fields
     compile_physics: bool = _field(False, "train.compile_physics")
-    hidden: tuple[int, ...] = _field((100, 20), "network.hidden", True)
+    network: NetworkConfig = _field(NetworkConfig(), "network", True)
     learner: LearnerConfig = _field(LearnerConfig(), "learner", True)
     updates_per_step: int = _field(1, "train.updates_per_step")  # per module per env step
     fused_update: bool = _field(True, "train.fused_update", True)  # False: one DDPGLoss each
@@ -130,10 +132,6 @@ class TrainSettings:
             raise ConfigError(f"train.frames must be >= 1 or null, got {self.frames}")
         if self.speed is not None and not (math.isfinite(self.speed) and self.speed > 0):
             raise ConfigError(f"speed must be > 0, got {self.speed}")
-        if not self.hidden or any(h < 1 for h in self.hidden):
-            raise ConfigError(
-                f"network.hidden={list(self.hidden)}: need a non-empty list of positive widths"
-            )
         sigmas = (self.noise_sigma_init, self.noise_sigma_end)
         if not all(math.isfinite(x) for x in sigmas) or not 0 <= sigmas[1] <= sigmas[0]:
             raise ConfigError(
@@ -147,6 +145,7 @@ class TrainSettings:
             )
         try:
             self.learner.check()
+            self.network.check()
         except ValueError as err:
             raise ConfigError(str(err)) from None
 
@@ -258,95 +257,16 @@ def make_env(s: TrainSettings, batch: int | None = None, layout: MazeLayout | No
     )
 
 
-class Agent:
-    """The reference path (``fused_update=false``): one seed, each module a TorchRL
-    ``DDPGLoss`` with its own ``ReplayBuffer`` and optimizers. Same interface as
-    ``Population`` (seed index 0 only), so ``train`` drives either."""
-
-    def __init__(self, s: TrainSettings, obs_dim: int):
-        self.method = get_method(s.method)
-        actors = make_actors(self.method, obs_dim, s.hidden, s.device)
-        critics = make_critics(self.method, obs_dim, s.hidden, s.device)
-        self.noise = make_noise(
-            self.method, s.noise_sigma_init, s.noise_sigma_end, s.noise_anneal_episodes, s.device
-        )
-        self.policy = make_policy(self.method, actors, self.noise)
-        self.eval_policy = self.policy  # evaluation turns the noise modules off
-        self.learners = {
-            m: ModuleLearner(
-                m,
-                actors[m],
-                critics[m],
-                s.learner,
-                s.device,
-                gated=(m == "speed" and self.method.gate == "manager"),
-            )
-            for m in self.method.modules
-        }
-
-    def store(self, steps) -> None:
-        for learner in self.learners.values():
-            learner.store(steps)
-
-    def update(self) -> dict[str, dict[str, float]]:
-        """One gradient step of every module whose memory holds a batch."""
-        return {m: lrn.update() for m, lrn in self.learners.items() if lrn.ready()}
-
-    def losses_of(self, i: int, losses) -> dict[str, dict[str, float]]:
-        return losses or {}
-
-    def noise_scale(self, i: int = 0) -> float:
-        return float(self.noise["steer"].sigma)
-
-    def anneal(self, i: int = 0) -> None:
-        """An episode ended: every module's noise decays one step."""
-        for module in self.noise.values():
-            module.step(1)
-
-    def freeze(self, i: int) -> None:
-        """Nothing to do: a single run stops when its seed is done."""
-
-    def snapshot(self, i: int, slot: int) -> None:
-        """Nothing to copy: with one seed an evaluation runs at once, on the live policy."""
-
-    def module_updates(self, i: int = 0) -> dict[str, int]:
-        return {m: lrn.updates for m, lrn in self.learners.items()}
-
-    def single_policy(self, i: int = 0):
-        return self.policy
-
-    def state_dict(self) -> dict:
-        return {
-            "learners": {m: lrn.state_dict() for m, lrn in self.learners.items()},
-            "noise": {m: n.state_dict() for m, n in self.noise.items()},
-        }
-
-    def load_state_dict(self, state: dict) -> None:
-        for m, lrn in self.learners.items():
-            lrn.load_state_dict(state["learners"][m])
-        for m, n in self.noise.items():
-            n.load_state_dict(state["noise"][m])
-
-
-def make_agent(s: TrainSettings, obs_dim: int) -> Agent | Population:
+def make_agent(s: TrainSettings, obs_dim: int) -> TrainingAgent:
     """The fast stacked path (any number of seeds) or the reference path (one seed)."""
+    noise = dict(sigma_init=s.noise_sigma_init, sigma_end=s.noise_sigma_end,
+                 anneal_episodes=s.noise_anneal_episodes)  # fmt: skip
+    method = get_method(s.method)
     if not s.fused_update:
-        return Agent(s, obs_dim)
-    return Population(
-        get_method(s.method),
-        s.seed_list,
-        obs_dim,
-        s.hidden,
-        s.learner,
-        noise=dict(
-            sigma_init=s.noise_sigma_init,
-            sigma_end=s.noise_sigma_end,
-            anneal_episodes=s.noise_anneal_episodes,
-        ),
-        robots_per_seed=s.num_envs,
-        device=s.device,
-        compile_update=s.compile_update,
-    )
+        return Agent(method, s.seed, obs_dim, s.network, s.learner, noise, s.num_envs, s.device)
+    return Population(method, s.seed_list, obs_dim, s.network, s.learner, noise,
+                      robots_per_seed=s.num_envs, device=s.device,
+                      compile_update=s.compile_update)  # fmt: skip
 
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
@@ -488,43 +408,17 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
         if all(_spent(s, c) for c in restored["counters"]["seeds"]):
             log.info("%s has finished its budget: left as it is", run_dir)
             return json.loads(summary_path.read_text())
-    dirs = seed_dirs(s, run_dir)
-    for d in dirs:
-        d.mkdir(parents=True, exist_ok=True)
     seed_everything(s.seed)
-    S, E = s.seeds, s.num_envs
-
     env = make_env(s, layout=layout)
-    eval_env = make_env(s, batch=S, layout=layout)  # one evaluation slot per seed
+    eval_env = make_env(s, batch=s.seeds, layout=layout)  # one evaluation slot per seed
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(s, obs_dim)
-
-    fresh = {"episodes": 0, "frames": 0, "first_greedy_success": None}
-    counters = {"steps": 0, "seeds": [dict(fresh) for _ in range(S)]}
-    checkpoint_path = run_dir / CHECKPOINT
-    if restored is not None:
-        counters = restored["counters"]
-        log.info("resuming from %s at step %d", checkpoint_path, counters["steps"])
-    per_seed = counters["seeds"]
-    prefix = [""] if S == 1 else [f"seed{k}/" for k in s.seed_list]
-    if restored is not None:  # the logger's record is cut back to the checkpoint like the CSVs
-        rewind_logger(
-            logger, {p.rstrip("/"): c["episodes"] for p, c in zip(prefix, per_seed, strict=True)}
-        )
-    episode_logs, eval_logs = [], []
-    for d, c in zip(dirs, per_seed, strict=True):
-        if c["episodes"] == 0:  # a fresh run owns its CSVs
-            for name in (EPISODES_CSV, EVAL_CSV):
-                (d / name).unlink(missing_ok=True)
-        truncate_csv(d / EPISODES_CSV, c["episodes"])  # rows written after the checkpoint
-        truncate_csv(d / EVAL_CSV, c["episodes"])
-        episode_logs.append(CsvLog(d / EPISODES_CSV, EPISODE_FIELDS))
-        eval_logs.append(CsvLog(d / EVAL_CSV, EVAL_FIELDS))
-
+    run = Run(s, run_dir, agent, eval_env, logger, restored,
+              {"config": config, "world": world, "code": code, "obs_dim": obs_dim})  # fmt: skip
     collector = Collector(
         env,
         agent.policy,
-        frames_per_batch=S * E,  # one env step of every robot per iteration
+        frames_per_batch=s.seeds * s.num_envs,  # one env step of every robot per iteration
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
@@ -533,110 +427,174 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     if restored is not None:  # after the collector: its construction runs the policy once
         agent.load_state_dict(restored["agent"])  # (which draws exploration noise)
         _set_rng_state(restored["rng"])
-    tracker = EpisodeTracker(S * E, s.device)
-    recent = deque(maxlen=50)
-    total = S * s.episodes
-    bar = tqdm(total=total, initial=sum(c["episodes"] for c in per_seed), disable=not s.progress,
-               desc=f"{agent.method.name} {Path(str(s.maze)).stem}", unit="ep")  # fmt: skip
-
-    def spent(c: dict) -> bool:
-        return _spent(s, c)
-
-    # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as one
-    # batched rollout when every slot is taken, before a checkpoint and at the end.
-    pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
-
-    def run_evaluations() -> None:
-        if not pending:
-            return
-        runs = [greedy_episodes(agent.eval_policy, eval_env) for _ in range(s.eval_episodes)]
-        for slot, (i, episode, frames) in enumerate(pending):
-            result = summarize([run[slot] for run in runs])
-            eval_logs[i].write({**result, "episode": episode, "frames": frames})
-            if result["success_rate"] > 0 and per_seed[i]["first_greedy_success"] is None:
-                per_seed[i]["first_greedy_success"] = episode
-            if logger is not None:
-                for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
-                    logger.log_scalar(f"{prefix[i]}eval/{key}", result[key], step=episode)
-        pending.clear()
-
-    def checkpoint() -> None:
-        run_evaluations()  # their rows belong to episodes the checkpoint has counted
-        counters["seconds"] = seconds_before + time.perf_counter() - started
-        save_checkpoint(checkpoint_path, {
-            "kind": type(agent).__name__,
-            "agent": agent.state_dict(),
-            "counters": counters,
-            "rng": _rng_state(),
-            "config": config,
-            "settings": dataclasses.asdict(s),
-            "world": world,
-            "code": code,
-            "obs_dim": obs_dim,
-        })  # fmt: skip
-
-    for i, c in enumerate(per_seed):
-        if spent(c):
-            agent.freeze(i)
-    # Training time over all the processes of a run (a resumed run adds its own).
-    started, seconds_before = time.perf_counter(), counters.get("seconds", 0.0)
-    losses = None
+    run.freeze_spent()
     try:
-        finished_before = sum(c["episodes"] for c in per_seed)
-        for data in collector if not all(map(spent, per_seed)) else ():  # finished stays so
-            steps = data.reshape(-1)
-            counters["steps"] += 1
-            for c in per_seed:
-                if not spent(c):
-                    c["frames"] += E
-            agent.store(steps)
-            for _ in range(s.updates_per_step):
-                losses = agent.update()
-            for row in tracker.add(steps):
-                i = row.pop("robot") // E
-                c = per_seed[i]
-                if spent(c):  # a finished seed's robots drive on; nothing is recorded
-                    continue
-                c["episodes"] += 1
-                episode = c["episodes"]
-                row.update(episode=episode, frames=c["frames"], noise_scale=agent.noise_scale(i))
-                episode_logs[i].write(row)
-                agent.anneal(i)
-                recent.append(row["success"])
-                if logger is not None:
-                    for key in ("return", "steps", "success", "collision", "mean_speed",
-                                "speed_worker_fraction", "noise_scale"):  # fmt: skip
-                        logger.log_scalar(f"{prefix[i]}train/{key}", row[key], step=episode)
-                    for name, values in agent.losses_of(i, losses).items():
-                        for key, value in values.items():
-                            logger.log_scalar(f"{prefix[i]}{name}/{key}", value, step=episode)
-                if s.eval_interval and episode % s.eval_interval == 0:
-                    agent.snapshot(i, len(pending))
-                    pending.append((i, episode, c["frames"]))
-                    if len(pending) == S:
-                        run_evaluations()
-                bar.update(1)
-                bar.set_postfix(success=f"{np.mean(recent):.2f}", ret=f"{row['return']:.3f}")
-            for i, c in enumerate(per_seed):
-                if spent(c):
-                    agent.freeze(i)
-            if all(map(spent, per_seed)):
+        for data in collector if not run.finished() else ():  # a finished run stays so
+            steps = data.reshape(-1)  # seed after seed, robot after robot
+            losses = run.learn(steps)
+            run.record_episodes(steps, losses)
+            if run.finished():
                 break
-            finished = sum(c["episodes"] for c in per_seed)
-            interval = s.checkpoint_interval * S
-            if s.checkpoint_interval and finished // interval > finished_before // interval:
-                checkpoint()
-            finished_before = finished
+            run.checkpoint_if_due()
     finally:
-        bar.close()
+        run.bar.close()
         collector.shutdown()
-    checkpoint()  # counts the loop's time; the final greedy episode and summaries are not in it
-    for log_file in episode_logs + eval_logs:
-        log_file.close()
+    run.checkpoint()  # counts the loop's time; the final greedy episode and summaries are not in it
+    run.close()
     provenance = {"world": {k: world[k] for k in ("name", "digest", "settings")}, "code": code}
-    summary = _write_summaries(s, agent, eval_env, run_dir, counters, provenance)
+    summary = _write_summaries(s, agent, eval_env, run_dir, run.counters, provenance)
     log.info("finished: %s", summary)
     return summary
+
+
+class Run:
+    """What the steps of the training loop share: counters per seed, the CSVs and the
+    logger, the evaluation slots, the checkpoint. One method per step of the loop."""
+
+    def __init__(self, s: TrainSettings, run_dir: Path, agent: TrainingAgent, eval_env, logger,
+                 restored: dict | None, record: dict):  # fmt: skip
+        self.s, self.agent, self.eval_env, self.logger = s, agent, eval_env, logger
+        self.record = record  # config, world, code, obs_dim: saved with every checkpoint
+        self.checkpoint_path = run_dir / CHECKPOINT
+        fresh = {"episodes": 0, "frames": 0, "first_greedy_success": None}
+        self.counters = {"steps": 0, "seeds": [dict(fresh) for _ in range(s.seeds)]}
+        if restored is not None:
+            self.counters = restored["counters"]
+            log.info("resuming from %s at step %d", self.checkpoint_path, self.counters["steps"])
+        self.per_seed = self.counters["seeds"]
+        self.prefix = [""] if s.seeds == 1 else [f"seed{k}/" for k in s.seed_list]
+        if restored is not None:  # the logger's record is cut back to the checkpoint, as the CSVs
+            names = [p.rstrip("/") for p in self.prefix]
+            counts = [c["episodes"] for c in self.per_seed]
+            rewind_logger(logger, dict(zip(names, counts, strict=True)))
+        self.episode_logs, self.eval_logs = [], []
+        for d, c in zip(seed_dirs(s, run_dir), self.per_seed, strict=True):
+            d.mkdir(parents=True, exist_ok=True)
+            if c["episodes"] == 0:  # a fresh run owns its CSVs
+                for name in (EPISODES_CSV, EVAL_CSV):
+                    (d / name).unlink(missing_ok=True)
+            truncate_csv(d / EPISODES_CSV, c["episodes"])  # rows written after the checkpoint
+            truncate_csv(d / EVAL_CSV, c["episodes"])
+            self.episode_logs.append(CsvLog(d / EPISODES_CSV, EPISODE_FIELDS))
+            self.eval_logs.append(CsvLog(d / EVAL_CSV, EVAL_FIELDS))
+        self.tracker = EpisodeTracker(s.seeds * s.num_envs, s.device)
+        self.recent = deque(maxlen=50)  # training successes, for the progress bar
+        # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as
+        # one batched rollout when every slot is taken, before a checkpoint and at the end.
+        self.pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
+        self.bar = tqdm(total=s.seeds * s.episodes, initial=self.episodes(),
+                        disable=not s.progress, unit="ep",
+                        desc=f"{agent.method.name} {Path(str(s.maze)).stem}")  # fmt: skip
+        # Training time over all the processes of a run (a resumed run adds its own).
+        self.started, self.seconds_before = time.perf_counter(), self.counters.get("seconds", 0.0)
+        self.episodes_at_checkpoint = self.episodes()
+
+    def episodes(self) -> int:
+        return sum(c["episodes"] for c in self.per_seed)
+
+    def spent(self, i: int) -> bool:
+        return _spent(self.s, self.per_seed[i])
+
+    def finished(self) -> bool:
+        return all(self.spent(i) for i in range(self.s.seeds))
+
+    def freeze_spent(self) -> None:
+        for i in range(self.s.seeds):
+            if self.spent(i):
+                self.agent.freeze(i)
+
+    # -- the steps of one loop iteration -----------------------------------------------------
+
+    def learn(self, steps) -> Losses:
+        """Count the env step, let every module store its transitions, and update."""
+        self.counters["steps"] += 1
+        for i, c in enumerate(self.per_seed):
+            if not self.spent(i):
+                c["frames"] += self.s.num_envs
+        self.agent.store(steps)
+        losses = {}
+        for _ in range(self.s.updates_per_step):
+            losses = self.agent.update()
+        return losses
+
+    def record_episodes(self, steps, losses: Losses) -> None:
+        """Each episode that ended: its CSV row and logger scalars, the noise annealing, its
+        evaluation slot; then seeds that spent their budget are frozen."""
+        for row in self.tracker.add(steps):
+            i = row.pop("robot") // self.s.num_envs
+            c = self.per_seed[i]
+            if self.spent(i):  # a finished seed's robots drive on; nothing is recorded
+                continue
+            c["episodes"] += 1
+            episode = c["episodes"]
+            row.update(episode=episode, frames=c["frames"], noise_scale=self.agent.noise_scale(i))
+            self.episode_logs[i].write(row)
+            self.agent.anneal(i)
+            self.recent.append(row["success"])
+            self._log_episode(i, row, losses)
+            if self.s.eval_interval and episode % self.s.eval_interval == 0:
+                self.agent.snapshot(i, len(self.pending))
+                self.pending.append((i, episode, c["frames"]))
+                if len(self.pending) == self.s.seeds:
+                    self.run_evaluations()
+            self.bar.update(1)
+            self.bar.set_postfix(success=f"{np.mean(self.recent):.2f}", ret=f"{row['return']:.3f}")
+        self.freeze_spent()
+
+    def _log_episode(self, i: int, row: dict, losses: Losses) -> None:
+        if self.logger is None:
+            return
+        prefix, episode = self.prefix[i], row["episode"]
+        for key in ("return", "steps", "success", "collision", "mean_speed",
+                    "speed_worker_fraction", "noise_scale"):  # fmt: skip
+            self.logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
+        for name, values in losses_of(losses, i).items():
+            for key, value in values.items():
+                self.logger.log_scalar(f"{prefix}{name}/{key}", value, step=episode)
+
+    def run_evaluations(self) -> None:
+        """The greedy episodes of every taken slot, as one batched rollout; their rows."""
+        if not self.pending:
+            return
+        s = self.s
+        runs = [greedy_episodes(self.agent.eval_policy, self.eval_env)
+                for _ in range(s.eval_episodes)]  # fmt: skip
+        for slot, (i, episode, frames) in enumerate(self.pending):
+            result = summarize([run[slot] for run in runs])
+            self.eval_logs[i].write({**result, "episode": episode, "frames": frames})
+            if result["success_rate"] > 0 and self.per_seed[i]["first_greedy_success"] is None:
+                self.per_seed[i]["first_greedy_success"] = episode
+            if self.logger is not None:
+                for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
+                    self.logger.log_scalar(f"{self.prefix[i]}eval/{key}", result[key],
+                                           step=episode)  # fmt: skip
+        self.pending.clear()
+
+    # -- checkpoints ---------------------------------------------------------------------
+
+    def checkpoint_if_due(self) -> None:
+        """A checkpoint each ``checkpoint.interval`` episodes (per seed, on average)."""
+        interval = self.s.checkpoint_interval * self.s.seeds
+        finished = self.episodes()
+        if interval and finished // interval > self.episodes_at_checkpoint // interval:
+            self.checkpoint()
+        self.episodes_at_checkpoint = finished
+
+    def checkpoint(self) -> None:
+        self.run_evaluations()  # their rows belong to episodes the checkpoint has counted
+        self.counters["seconds"] = self.seconds_before + time.perf_counter() - self.started
+        save_checkpoint(self.checkpoint_path, {
+            "kind": type(self.agent).__name__,
+            "agent": self.agent.state_dict(),
+            "counters": self.counters,
+            "rng": _rng_state(),
+            "settings": dataclasses.asdict(self.s),
+            **self.record,
+        })  # fmt: skip
+
+    def close(self) -> None:
+        for log_file in self.episode_logs + self.eval_logs:
+            log_file.close()
 
 
 def _write_summaries(s, agent, eval_env, run_dir, counters, provenance) -> dict:
@@ -687,12 +645,11 @@ def _write_summaries(s, agent, eval_env, run_dir, counters, provenance) -> dict:
 
 
 def _check_same_run(saved: dict, s: TrainSettings) -> None:
-    now = dataclasses.asdict(s)
-    now["hidden"] = list(now["hidden"])
-    saved = {**saved, "hidden": list(saved["hidden"])}
-    changed = [k for k in RUN_IDENTITY if saved.get(k) != now[k]]
+    """Both read as settings (so defaults added since fill in alike), then compared."""
+    before, now = dataclasses.asdict(settings_from_dict(saved)), dataclasses.asdict(s)
+    changed = [k for k in RUN_IDENTITY if before[k] != now[k]]
     if changed:
-        detail = ", ".join(f"{k}: {saved.get(k)!r} -> {now[k]!r}" for k in changed)
+        detail = ", ".join(f"{k}: {before[k]!r} -> {now[k]!r}" for k in changed)
         raise ValueError(f"resume=true with settings that differ from the checkpoint's: {detail}")
 
 
@@ -711,13 +668,14 @@ def _check_same_world(saved: dict | None, now: dict) -> None:
 
 
 def settings_from_dict(raw: dict) -> TrainSettings:
-    """Plain dict (e.g. a resolved Hydra config section) -> TrainSettings; unknown keys are
-    refused here, values by ``TrainSettings.check``."""
+    """``dataclasses.asdict`` of settings (as a checkpoint stores them) -> TrainSettings.
+    Checkpoints from before ``network`` had ``hidden`` alone (ReLU)."""
     raw = dict(raw)
-    if "learner" in raw and not isinstance(raw["learner"], LearnerConfig):
-        raw["learner"] = LearnerConfig(**raw["learner"])
     if "hidden" in raw:
-        raw["hidden"] = tuple(int(h) for h in raw["hidden"])
+        raw["network"] = {"hidden": raw.pop("hidden")}
+    for name, cls in (("learner", LearnerConfig), ("network", NetworkConfig)):
+        if isinstance(raw.get(name), dict):
+            raw[name] = _dataclass_from(cls, raw[name], name)
     unknown = set(raw) - {f.name for f in dataclasses.fields(TrainSettings)}
     if unknown:
         raise ValueError(f"unknown training setting(s) {sorted(unknown)}")

@@ -3,12 +3,14 @@
     python scripts/bench_train.py                 # everything (about 25 minutes on 2 cores)
     python scripts/bench_train.py --skip-full     # without the three full maze1 runs
     python scripts/bench_train.py --mazes maze1 --paths fused --seeds 16 --no-peer
+    python scripts/bench_train.py --mazes maze1 --paths fused+compiled --seeds 16 \
+        --batched-methods ddpg double_ddpg mdac --no-peer --skip-full   # docs/performance.md
 
 Prints frames/s of ddpg, double_ddpg and mdac (1 robot, one gradient step per module per
-env step, batch 16) on each update path; of seed-batched mdac at S seeds (aggregate over
-the seeds, and its ratio to single-seed mdac); of Stable-Baselines3 DDPG on the same
-Gymnasium maze with the paper's hyperparameters (the peer, with every ratio to it); and the
-wall clock of one full maze1 run (1000 episodes, the default config) per method.
+env step, batch 16) on each update path; of seed-batched runs at S seeds (aggregate over
+the seeds, and the ratio to the single-seed run of that method); of Stable-Baselines3 DDPG
+on the same Gymnasium maze with the paper's hyperparameters (the peer, with every ratio to
+it); and the wall clock of one full maze1 run (1000 episodes, the default config) per method.
 
 Each frames/s figure is a real ``mdac.training.train`` run of ``--frames`` env steps
 (evaluation and checkpoints off) after a warm-up run that pays any compile.
@@ -71,8 +73,15 @@ def main() -> None:
     parser.add_argument("--mazes", nargs="+", default=["maze1", "maze3"])
     parser.add_argument("--methods", nargs="+", default=["ddpg", "double_ddpg", "mdac"])
     parser.add_argument("--paths", nargs="+", default=list(PATHS), choices=list(PATHS))
-    parser.add_argument("--seeds", nargs="*", type=int, default=[4, 16, 64],
-                        help="seed-batched mdac at these S (maze1, fast path)")  # fmt: skip
+    parser.add_argument(
+        "--seeds",
+        nargs="*",
+        type=int,
+        default=[4, 16, 64],
+        help="seed-batched runs at these S (maze1, fast path)",
+    )
+    parser.add_argument("--batched-methods", nargs="+", default=["mdac"],
+                        help="the methods of the seed-batched runs")  # fmt: skip
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
     parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
@@ -99,15 +108,16 @@ def main() -> None:
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
 
-    for seeds in args.seeds:
-        base = TrainSettings(
-            maze="maze1", method="mdac", seeds=seeds, progress=False, eval_interval=0,
-            checkpoint_interval=0, episodes=10**9, **PATHS[FAST],
-        )  # fmt: skip
-        f = fps(base, max(args.frames // seeds * 4, 500), args.warmup)
-        one = single.get(("maze1", "mdac", FAST))
-        ratio = f"{f / one:.2f}x single-seed mdac" if one else ""
-        print(f"{'maze1':6} {'mdac':12} {f'S={seeds} seeds':15} {f:9.1f}  {ratio}", flush=True)
+    for method in args.batched_methods:
+        for seeds in args.seeds:
+            base = TrainSettings(
+                maze="maze1", method=method, seeds=seeds, progress=False, eval_interval=0,
+                checkpoint_interval=0, episodes=10**9, **PATHS[FAST],
+            )  # fmt: skip
+            f = fps(base, max(args.frames // seeds * 4, 500), args.warmup)
+            one = single.get(("maze1", method, FAST))
+            ratio = f"{f / one:.2f}x single-seed {method}" if one else ""
+            print(f"{'maze1':6} {method:12} {f'S={seeds} seeds':15} {f:9.1f}  {ratio}", flush=True)
 
     if not args.skip_full:
         print("# full maze1 runs: 1000 episodes, the default config (eval every 10 episodes)")

@@ -33,7 +33,7 @@ def test_every_maze_and_method_composes_with_the_papers_budget(maze, method, epi
     assert (s.maze, get_method(s.method).name, s.episodes) == (maze, method, episodes)
     assert s.learner.buffer_size == 1000 and s.learner.batch_size == 16
     assert (s.learner.gamma, s.learner.tau, s.learner.lr_actor) == (0.9, 0.1, 1e-4)
-    assert s.hidden == (100, 20)
+    assert s.network.hidden == (100, 20) and s.network.activation == "relu"
     assert OmegaConf.select(c, "hydra.job.chdir") is None or not c.hydra.job.chdir
 
 
@@ -92,6 +92,11 @@ def test_method_configs_match_the_built_in_methods():
         (["learner.lr_actor=-1"], r"learner.lr_actor must be a finite number > 0, got -1"),
         (["learner.lr_critic=inf"], r"learner.lr_critic must be a finite number > 0"),
         (["learner.gamma=high"], r"learner.gamma='high': expected a number"),
+        (["learner.adam_betas=[0.9,1.5]"], r"learner.adam_betas must be two numbers in \[0, 1\)"),
+        (["learner.adam_betas=[0.9]"], r"learner.adam_betas must be two numbers"),
+        (["learner.adam_eps=0"], r"learner.adam_eps must be a finite number > 0"),
+        (["network.activation=sigmoid"], r"network.activation='sigmoid': expected one of"),
+        (["network.activation=1"], r"network.activation=1: expected a string"),
     ],
 )
 def test_invalid_configs_fail_naming_the_key(overrides, message):

@@ -9,9 +9,12 @@ import pytest
 import torch
 from tensordict import TensorDict
 
+from mdac.agent import Agent
+from mdac.exploration import SeedStream
 from mdac.hierarchy import get_method
-from mdac.population import Population, SeedStream
-from mdac.training import Agent, TrainSettings, make_agent, train
+from mdac.modules import NetworkConfig
+from mdac.population import Population
+from mdac.training import TrainSettings, make_agent, train
 
 NOISE = dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
 
@@ -39,28 +42,40 @@ def reference_params(agent: Agent) -> dict[str, list[torch.Tensor]]:
 
 
 def population_params(pop: Population, i: int) -> dict[str, list[torch.Tensor]]:
-    groups = {"actor_network_params": pop.actor, "value_network_params": pop.critic,
-              "target_actor_network_params": pop.target_actor,
-              "target_value_network_params": pop.target_critic}  # fmt: skip
+    groups = {"actor_network_params": pop.params["actor"],
+              "value_network_params": pop.params["critic"],
+              "target_actor_network_params": pop.target["actor"],
+              "target_value_network_params": pop.target["critic"]}  # fmt: skip
     return {
-        f"{m}/{g}": [p[i, k].clone() for p in stacked]
+        f"{m}/{g}": [p[i, k].clone() for p in stacked.values()]
         for k, m in enumerate(pop.modules)
         for g, stacked in groups.items()
     }
 
 
+NETWORKS = {
+    "relu-100-20": NetworkConfig((100, 20), "relu"),  # the paper's
+    "tanh-100-20": NetworkConfig((100, 20), "tanh"),
+    "relu-32": NetworkConfig((32,), "relu"),
+    "elu-64-32-16": NetworkConfig((64, 32, 16), "elu"),
+}
+
+
+@pytest.mark.parametrize("network", list(NETWORKS))
 @pytest.mark.parametrize("method", ["mdac", "double_ddpg", "ddpg"])
 @pytest.mark.parametrize("compile", [False, pytest.param(True, marks=pytest.mark.slow)])
-def test_stacked_update_equals_per_module_ddpg_loss(method, compile):
+def test_stacked_update_equals_per_module_ddpg_loss(method, compile, network):
     """Two seeds stacked vs two reference agents (DDPGLoss + torch Adam + SoftUpdate, TorchRL
-    buffers) fed the same transitions and the same batch indices, for 30 rounds."""
-    seeds = [0, 1]
+    buffers) fed the same transitions and the same batch indices, for 30 rounds; for
+    networks of several depths and activations (the fast path derives from the modules)."""
+    seeds, net = [0, 1], NETWORKS[network]
+    learner = TrainSettings().learner
     references = []
     for seed in seeds:
         torch.manual_seed(seed)
-        references.append(Agent(TrainSettings(method=method, fused_update=False), obs_dim=25))
-    pop = Population(get_method(method), seeds, 25, (100, 20), references[0].learners["steer"]
-                     .config, NOISE, robots_per_seed=4, compile_update=compile)  # fmt: skip
+        references.append(Agent(get_method(method), seed, 25, net, learner, NOISE, 4))
+    pop = Population(get_method(method), seeds, 25, net, learner, NOISE, robots_per_seed=4,
+                     compile_update=compile)  # fmt: skip
     initial = population_params(pop, 0)
     for i, ref in enumerate(references):
         start = population_params(pop, i)
@@ -103,7 +118,7 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile):
 
 
 def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
-    pop = Population(get_method("mdac"), [0, 1, 2], 25, (100, 20),
+    pop = Population(get_method("mdac"), [0, 1, 2], 25, NetworkConfig(),
                      TrainSettings().learner, NOISE, robots_per_seed=2)  # fmt: skip
     data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
     flat = torch.stack(data, 0).reshape(-1)
@@ -120,7 +135,9 @@ def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
 
 
 def test_memory_overwrites_its_oldest_transitions_like_a_ring():
-    pop = Population(get_method("ddpg"), [0], 25, (8,), TrainSettings().learner, NOISE, 3)
+    pop = Population(
+        get_method("ddpg"), [0], 25, NetworkConfig((8,)), TrainSettings().learner, NOISE, 3
+    )
     pop.memory = type(pop.memory)(1, 1, 5, 25, "cpu")
     batches = [transitions(3, 25, 1.0, seed=i) for i in range(3)]  # 9 rows into 5 slots
     for b in batches:
@@ -132,15 +149,18 @@ def test_memory_overwrites_its_oldest_transitions_like_a_ring():
 
 
 def test_a_frozen_seed_stores_and_learns_nothing():
-    pop = Population(get_method("ddpg"), [0, 1], 25, (8,), TrainSettings().learner, NOISE, 2)
+    pop = Population(
+        get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), TrainSettings().learner, NOISE, 2
+    )
     pop.freeze(1)
-    before = [p[1].clone() for p in pop.actor]
+    before = [p[1].clone() for p in pop.params["actor"].values()]
     for r in range(20):
         pop.store(torch.stack([transitions(2, 25, 1, seed=r)] * 2, 0).reshape(-1))
         pop.update()
     assert int(pop.memory.size[1, 0]) == 0 and pop.module_updates(1) == {"steer": 0}
     assert pop.module_updates(0)["steer"] > 0
-    assert all(torch.equal(a, p[1]) for a, p in zip(before, pop.actor, strict=True))
+    after = pop.params["actor"].values()
+    assert all(torch.equal(a, p[1]) for a, p in zip(before, after, strict=True))
 
 
 @pytest.mark.parametrize("steps_before", [0, 5, 8, 13])
@@ -184,11 +204,44 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
     assert rows(tmp_path / "batched" / "seed0" / "episodes.csv") != rows(seed2 / "episodes.csv")
     a = torch.load(tmp_path / "batched" / "checkpoint.pt", weights_only=False)["agent"]
     b = torch.load(tmp_path / "single" / "checkpoint.pt", weights_only=False)["agent"]
-    for x, y in zip(a["actor"] + a["critic"], b["actor"] + b["critic"], strict=True):
-        assert torch.equal(x[2], y[0])
+    for group in ("actor", "critic"):
+        for name, x in a["params"][group].items():
+            assert torch.equal(x[2], b["params"][group][name][0]), name
 
 
 def test_seeds_need_the_fast_path():
     with pytest.raises(ValueError, match="seeds=4 needs train.fused_update=true"):
         TrainSettings(seeds=4, fused_update=False).check()
     assert isinstance(make_agent(TrainSettings(seeds=4), 25), Population)
+
+
+@pytest.mark.parametrize("activation", ["tanh", "relu"])
+def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, activation):
+    """The stacked policy that trains and the ordinary modules ``mdac.evaluate`` rebuilds
+    from the checkpoint give the same actions and the same greedy episode (once they did
+    not: the fast path hard-coded ReLU)."""
+    from tensordict import TensorDict
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from mdac.evaluate import load_run
+    from mdac.training import evaluate
+
+    s = TrainSettings(method="mdac", seeds=2, frames=600, eval_interval=0, progress=False,
+                      network=NetworkConfig((32, 16), activation))  # fmt: skip
+    summary = train(s, tmp_path)
+    state = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
+    pop = make_agent(s, state["obs_dim"])
+    pop.load_state_dict(state["agent"])
+    obs = torch.rand(2, 25, generator=torch.Generator().manual_seed(0))
+    with set_exploration_type(ExplorationType.DETERMINISTIC):
+        stacked = pop.policy(TensorDict({"observation": obs}, batch_size=[2]))
+        for i in range(2):
+            _, policy, env, _ = load_run(tmp_path / f"seed{i}")
+            single = policy(TensorDict({"observation": obs[i : i + 1]}, batch_size=[1]))
+            for key in ("manager", "steer", "speed_cmd"):
+                torch.testing.assert_close(single[key][0], stacked[key][i], rtol=1e-5,
+                                           atol=1e-6)  # fmt: skip
+            greedy = evaluate(policy, env)["episodes"][0]
+            final = summary["per_seed"][i]["final_greedy"]
+            assert (greedy["steps"], greedy["success"]) == (final["steps"], final["success"])
+            assert greedy["return"] == pytest.approx(final["return"], abs=1e-5)

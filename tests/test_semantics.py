@@ -7,7 +7,7 @@ import torch
 from torchrl.collectors import Collector
 
 from mdac.hierarchy import GATE_KEY, get_method
-from mdac.training import Agent, TrainSettings, make_env
+from mdac.training import TrainSettings, make_agent, make_env
 
 
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
@@ -17,7 +17,7 @@ def rollout(method: str, steps: int = 120, num_envs: int = 4):
         method=method, num_envs=num_envs, progress=False, noise_sigma_init=0.8, fused_update=False
     )
     env = make_env(s)
-    agent = Agent(s, env.observation_spec["observation"].shape[-1])
+    agent = make_agent(s, env.observation_spec["observation"].shape[-1])
     collector = Collector(
         env,
         agent.policy,
@@ -84,7 +84,7 @@ def test_double_ddpg_buffers_grow_together_and_act_every_step():
 
 
 def test_each_module_is_the_papers_network():
-    agent = Agent(TrainSettings(method="mdac", fused_update=False), obs_dim=29)
+    agent = make_agent(TrainSettings(method="mdac", fused_update=False), 29)
     for lrn in agent.learners.values():
         actor, critic = lrn.loss.actor_network, lrn.loss.value_network
         shapes = [tuple(p.shape) for p in lrn.loss.actor_network_params.values(True, True)]
@@ -98,7 +98,7 @@ def test_each_module_is_the_papers_network():
 def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     from tensordict import TensorDict
 
-    agent = Agent(TrainSettings(method="ddpg", fused_update=False), obs_dim=25)
+    agent = make_agent(TrainSettings(method="ddpg", fused_update=False), 25)
     loss = agent.learners["steer"].loss
     obs, next_obs = torch.rand(1, 25), torch.rand(1, 25)
 

@@ -151,7 +151,9 @@ def test_evaluate_command_reports_and_draws(tmp_path):
         assert (run_dir / "eval" / name).stat().st_size > 0
     report = json.loads((run_dir / "eval" / "report.json").read_text())
     # The saved architecture, not today's default (100, 20), was rebuilt.
-    assert report["settings"]["hidden"] == [32, 8] and report["settings"]["maze"] == "maze3"
+    assert (
+        report["settings"]["network"]["hidden"] == [32, 8] and report["settings"]["maze"] == "maze3"
+    )
 
 
 def test_ddpg_learns_maze1_at_speed_20(tmp_path):

@@ -1,0 +1,124 @@
+"""Exploration noise, one implementation for both update paths.
+
+Each module's action gets Gaussian noise of scale sigma, clipped to the action range, and no
+noise at all under ``ExplorationType.DETERMINISTIC`` (evaluation): the semantics of TorchRL's
+``AdditiveGaussianModule``. It is not used itself because seeds batched in one process need
+what it cannot give: a sigma per seed (each seed anneals on its own episodes) and random
+numbers per seed that do not depend on the other seeds (``SeedStream``), so that seed k of a
+batched run is a separate run of seed k. A single run is the case S = 1.
+
+Sigma decays linearly from ``sigma_init`` to ``sigma_end`` over ``anneal_episodes`` of the
+seed's finished episodes (``sigma_at``, the one annealing formula).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from tensordict.nn import TensorDictModule
+from torch import nn
+from torchrl.envs.utils import ExplorationType, exploration_type
+
+_NOISE_SALT = 1000  # salts of the per-seed streams: one per (purpose, module)
+
+
+class SeedStream:
+    """Random numbers per seed, drawn in chunks of steps from one generator per seed.
+
+    What seed s receives at step t depends on (s, salt, t) only, never on the other seeds
+    that share the process. Only the generators' states at the last refill and the step are
+    saved: a resumed stream regenerates its chunk and goes on identically.
+    """
+
+    def __init__(self, seeds, salt: int, shape: tuple[int, ...], kind: str, device, chunk=1024):
+        self.seeds, self.salt, self.shape, self.kind = list(seeds), salt, tuple(shape), kind
+        self.device, self.chunk = device, chunk
+        mixed = [int(np.random.SeedSequence([s, salt]).generate_state(1)[0]) for s in self.seeds]
+        self.generators = [torch.Generator().manual_seed(m) for m in mixed]
+        self.step = 0
+        self._states = None  # generator states before the current chunk was drawn
+        self._chunk = None
+
+    def _refill(self) -> None:
+        self._states = [g.get_state() for g in self.generators]
+        draw = torch.randn if self.kind == "normal" else torch.rand
+        chunk = [draw((self.chunk, *self.shape), generator=g) for g in self.generators]
+        self._chunk = torch.stack(chunk).to(self.device)  # (S, chunk, *shape)
+
+    def next(self) -> torch.Tensor:
+        """(S, *shape): this step's numbers for every seed."""
+        i = self.step % self.chunk
+        if self._chunk is None or (i == 0 and self.step > 0):
+            self._refill()
+        self.step += 1
+        return self._chunk[:, i]
+
+    def state_dict(self) -> dict:
+        return {"step": self.step, "states": self._states}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.step, self._chunk = state["step"], None
+        if state["states"] is not None:  # regenerate the chunk the saved step is inside of;
+            for g, saved in zip(self.generators, state["states"], strict=True):
+                g.set_state(saved)
+            self._refill()  # the generators are then where the next chunk starts
+
+
+def sigma_at(episodes: int, sigma_init: float, sigma_end: float, anneal_episodes: int) -> float:
+    """The noise scale after ``episodes`` finished episodes: linear, then flat."""
+    frac = min(episodes / max(1, anneal_episodes), 1.0)
+    return sigma_init + (sigma_end - sigma_init) * frac
+
+
+class SeedNoise(nn.Module):
+    """action + sigma[s] * eps, clipped to [-1, 1], for the robots of every seed s."""
+
+    def __init__(self, stream: SeedStream, sigma: torch.Tensor):
+        super().__init__()
+        self.stream, self.sigma = stream, sigma
+
+    def forward(self, action: torch.Tensor) -> torch.Tensor:
+        if exploration_type() not in (ExplorationType.RANDOM, None):
+            return action
+        eps = self.stream.next()  # (S, robots per seed, 1)
+        noisy = action.reshape(eps.shape) + self.sigma.view(-1, 1, 1) * eps
+        return noisy.clamp(-1.0, 1.0).reshape(action.shape)
+
+
+class Exploration:
+    """The noise of every module of S seeds: one sigma per seed, one stream per module."""
+
+    def __init__(self, action_keys: dict[str, str], seeds: list[int], robots_per_seed: int,
+                 sigma_init: float, sigma_end: float, anneal_episodes: int, device):  # fmt: skip
+        self.schedule = (float(sigma_init), float(sigma_end), int(anneal_episodes))
+        self.episodes = [0] * len(seeds)  # each seed's finished episodes
+        self.sigma = torch.full((len(seeds),), float(sigma_init), device=device)
+        self.streams = {
+            m: SeedStream(seeds, _NOISE_SALT + k, (robots_per_seed, 1), "normal", device)
+            for k, m in enumerate(action_keys)
+        }
+        self.modules = {
+            m: TensorDictModule(
+                SeedNoise(self.streams[m], self.sigma), in_keys=[key], out_keys=[key]
+            )  # fmt: skip
+            for m, key in action_keys.items()
+        }
+
+    def scale(self, i: int) -> float:
+        return float(self.sigma[i])
+
+    def anneal(self, i: int) -> None:
+        """Seed i finished an episode."""
+        self.episodes[i] += 1
+        self.sigma[i] = sigma_at(self.episodes[i], *self.schedule)
+
+    def state_dict(self) -> dict:
+        return {"episodes": self.episodes, "streams": {m: s.state_dict() for m, s in
+                                                       self.streams.items()}}  # fmt: skip
+
+    def load_state_dict(self, state: dict) -> None:
+        self.episodes = list(state["episodes"])
+        for i, n in enumerate(self.episodes):
+            self.sigma[i] = sigma_at(n, *self.schedule)
+        for m, stream in self.streams.items():
+            stream.load_state_dict(state["streams"][m])
