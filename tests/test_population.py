@@ -245,3 +245,26 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
             final = summary["per_seed"][i]["final_greedy"]
             assert (greedy["steps"], greedy["success"]) == (final["steps"], final["success"])
             assert greedy["return"] == pytest.approx(final["return"], abs=1e-5)
+
+
+def test_both_paths_implement_the_training_agent_interface_with_the_same_return_types():
+    import inspect
+
+    from mdac.agent import TrainingAgent
+
+    wanted = [n for n, v in vars(TrainingAgent).items() if inspect.isfunction(v)
+              and not n.startswith("_")]  # fmt: skip
+    assert {"store", "update", "anneal", "snapshot", "state_dict"} <= set(wanted)
+    results = {}
+    for fused in (True, False):
+        agent = make_agent(TrainSettings(method="mdac", fused_update=fused), 25)
+        for name in wanted:
+            assert callable(getattr(agent, name)), (type(agent).__name__, name)
+        for r in range(20):
+            agent.store(transitions(1, 25, 1.0, seed=r))
+        results[fused] = agent.update()
+    for losses in results.values():
+        assert set(losses) == {"manager", "steer", "speed"}
+        for per_module in losses.values():
+            assert set(per_module) == {"loss_actor", "loss_value"}
+            assert all(v.shape == (1,) and torch.isfinite(v).all() for v in per_module.values())

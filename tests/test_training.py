@@ -252,13 +252,18 @@ def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path)
     assert ev.returncode != 0 and "evaluate one of" in ev.stderr
 
 
-def test_reference_path_trains_and_resumes(tmp_path):
+def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
+    """Its noise streams, TorchRL buffers, optimizers and RNG come back: 3 + 3 episodes give
+    the rows of 6 straight ones."""
     from mdac.training import TrainSettings, train
 
     settings = TrainSettings(method="mdac", episodes=6, fused_update=False, progress=False,
                              checkpoint_interval=3)  # fmt: skip
-    first = train(dataclasses.replace(settings, episodes=3), tmp_path)
+    first = train(dataclasses.replace(settings, episodes=3), tmp_path / "split")
     assert first["episodes"] == 3
-    resumed = train(settings, tmp_path, resume=True)
-    assert resumed["episodes"] == 6
-    assert [int(r["episode"]) for r in rows(tmp_path / "episodes.csv")] == list(range(1, 7))
+    resumed = train(settings, tmp_path / "split", resume=True)
+    straight = train(settings, tmp_path / "straight")
+    assert resumed["episodes"] == 6 and resumed["updates"] == straight["updates"]
+    split_rows = rows(tmp_path / "split" / "episodes.csv")
+    assert [int(r["episode"]) for r in split_rows] == list(range(1, 7))
+    assert split_rows == rows(tmp_path / "straight" / "episodes.csv")
