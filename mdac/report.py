@@ -5,7 +5,8 @@
 
 Every run under the directory (``episodes.csv`` beside or below a job's ``config.yaml``;
 single-seed jobs and seed-batched ``seed<k>/`` folders alike) is grouped by condition (maze,
-method, v0). Written into ``--out``:
+method, v0, and any other config value in which the jobs differ, e.g. ``learner.gamma=0.99``:
+runs of different settings are never pooled). Written into ``--out``:
 
 - ``reward.png``, ``steps.png``: per episode, every seed raw (light) and the mean over seeds
   of the ``--smooth``-episode moving average with its 95% bootstrap band;
@@ -124,10 +125,42 @@ class Run:
     evals: dict[str, np.ndarray]
     greedy: dict[str, np.ndarray] | None
     layout: object  # envs.layout.MazeLayout: the world the run trained in
+    variant: str = ""  # the config values that set this run apart from the others (find_runs)
 
     @property
-    def condition(self) -> tuple[str, str, float]:
-        return (self.maze, self.method, self.v0)
+    def condition(self) -> tuple[str, str, float, str]:
+        return (self.maze, self.method, self.v0, self.variant)
+
+
+# Config keys that do not make a different condition: the seed, where and how a job ran,
+# and what the condition already names (maze, method and its definition, v0). Everything
+# else that differs between the jobs of a report (learner.gamma, maze.settings.step_reward,
+# ...) does, so runs of different settings are never pooled.
+NOT_A_CONDITION = ("seed", "seeds", "resume", "threads", "device", "experiment", "code",
+                   "world", "logger", "hydra", "speed", "maze.name", "maze.layout",
+                   "method", "train.progress", "train.compile_physics",
+                   "train.compile_update")  # fmt: skip
+
+
+def _flat(node, prefix: str = "") -> dict[str, str]:
+    if isinstance(node, dict):
+        out = {}
+        for k, v in node.items():
+            out.update(_flat(v, f"{prefix}{k}."))
+        return out
+    return {prefix[:-1]: json.dumps(node)}
+
+
+def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
+    """Per job: ``key=value`` of every setting whose value differs between the jobs."""
+    flat = {job: _flat(cfg) for job, cfg in configs.items()}
+    keys = sorted({k for f in flat.values() for k in f})
+    keys = [k for k in keys if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]
+    # A key some jobs lack (written by code older than the setting) counts only where the
+    # jobs that have it disagree: those jobs ran with the default of their time.
+    differing = [k for k in keys if len({f[k] for f in flat.values() if k in f}) > 1]
+    return {job: ", ".join(f"{k}={json.loads(f[k])}" for k in differing if k in f)
+            for job, f in flat.items()}  # fmt: skip
 
 
 def _read_csv(path: Path) -> dict[str, np.ndarray]:
@@ -186,6 +219,11 @@ def find_runs(root: str | Path) -> list[Run]:
         ))  # fmt: skip
     if not runs:
         raise FileNotFoundError(f"no runs (episodes.csv) under {root}")
+    configs = {r.job: OmegaConf.to_container(OmegaConf.load(r.job / "config.yaml"))
+               for r in runs}  # fmt: skip
+    variants = _variants(configs)
+    for r in runs:
+        r.variant = variants[r.job]
     return runs
 
 
@@ -276,8 +314,8 @@ def _band(curves: np.ndarray, seed: int = 0, resamples: int = 1000):
 
 
 def _label(condition) -> str:
-    maze, method, v0 = condition
-    return f"{method}, v0 = {v0:g}"
+    maze, method, v0, variant = condition
+    return f"{method}, v0 = {v0:g}" + (f" ({variant})" if variant else "")
 
 
 def _plt():
@@ -380,7 +418,7 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
 
     plt, fig, axes = _panels(len(groups), 3.8, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
-        maze, _, v0 = condition
+        maze, _, v0, _ = condition
         _draw_maze(plt, ax, runs[0].layout)
         for cx, cy in TURN_CORNERS.get(maze, {}).get("tightest", []):
             ax.add_patch(plt.Circle((cx, cy), CORNER_RADIUS, fill=False, ls="--", lw=0.7,
@@ -468,6 +506,7 @@ def table(groups: dict) -> tuple[list[dict], str]:
             raise ValueError(f"{_label(condition)} mixes runs of turn rates {sorted(worlds)}")
         rows.append({
             "maze": condition[0], "method": condition[1], "v0": condition[2],
+            "variant": condition[3],
             "max_turn_deg": worlds.pop(),
             "seeds": sorted(r.seed for r in runs),
             "episodes": [int(r.episodes["episode"][-1]) for r in runs],
@@ -477,7 +516,7 @@ def table(groups: dict) -> tuple[list[dict], str]:
     lines = [header, "|" + "---|" * (len(COLUMNS) + 2)]
     for row in rows:
         cells = [_fmt(row["stats"][m], d) for m, _, d in COLUMNS]
-        name = _label((row["maze"], row["method"], row["v0"]))
+        name = _label((row["maze"], row["method"], row["v0"], row["variant"]))
         lines.append(f"| {name} | {len(row['seeds'])} | " + " | ".join(cells) + " |")
     notes = [
         "",
@@ -511,7 +550,7 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     if keep:
         keep_runs(runs, root, out / "runs")
     groups: dict = {}
-    for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.seed)):
+    for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.variant, r.seed)):
         groups.setdefault(run.condition, []).append(run)
     experiments = {OmegaConf.load(r.job / "config.yaml").get("experiment") for r in runs}
     title = title or (experiments.pop() if len(experiments) == 1 and None not in experiments

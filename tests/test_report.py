@@ -94,3 +94,24 @@ def test_mean_ci_counts_the_seeds_without_a_value():
     assert stat["n"] == 3 and stat["of"] == 4 and stat["mean"] == 200.0
     assert 100.0 <= stat["low"] < 200.0 < stat["high"] <= 300.0
     assert mean_ci([np.nan, np.nan])["n"] == 0
+
+
+def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
+    from mdac.report import _variants
+
+    def config(seed, gamma, method, commit):
+        return {"seed": seed, "speed": 40, "learner": {"gamma": gamma, "tau": 0.1},
+                "method": {"name": method, "modules": [method]}, "code": {"commit": commit},
+                "maze": {"name": "maze1", "settings": {"step_reward": None}}}  # fmt: skip
+
+    same = _variants({"a": config(0, 0.9, "mdac", "x"), "b": config(1, 0.9, "ddpg", "y")})
+    assert same == {"a": "", "b": ""}  # seed, method, code version: not a condition
+    apart = _variants({"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.99, "mdac", "x")})
+    assert apart == {"a": "learner.gamma=0.9", "b": "learner.gamma=0.99"}
+    both = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "x")}
+    both["b"]["maze"]["settings"]["step_reward"] = 0.0
+    assert _variants(both)["b"] == "maze.settings.step_reward=0.0"
+    assert _variants(both)["a"] == "maze.settings.step_reward=None"
+    older = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "y")}
+    older["b"]["network"] = {"activation": "relu"}  # a key the older job did not have yet
+    assert _variants(older) == {"a": "", "b": ""}
