@@ -150,7 +150,7 @@ world:
     max_turn_deg: 5.0
   world_size: 500.0
   source: /work/main/envs/layouts/maze3.yaml
-  digest: e69367c4c925ee61
+  digest: dd7a17968caf240f
 code:
-  commit: 9dd5e45da9017d791a83586d2da9272270ddd996
+  commit: 523d011a5e5dbaa05fd97969e2117667f38c876d
   dirty: false
