@@ -1,0 +1,6 @@
+- method=mdac
+- speed=50
+- +experiment=maze2_methods
+- threads=1
+- resume=True
+- train.progress=False
