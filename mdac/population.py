@@ -65,13 +65,14 @@ class StackedActor(nn.Module):
         super().__init__()
         self.weights = weights  # (S, ...) views into the stacked tensors; not copied
         self.seeds = next(iter(weights.values())).shape[0]
-        self.single = None
+        self.single = self.stacked = None
         if self.seeds == 1 and compile:
             self.single = copy.deepcopy(module).requires_grad_(False)
             for name, p in self.single.named_parameters():
                 p.data = weights[name][0]
-        stacked = StackedModule(module)
-        self.stacked = CompiledOrEager(stacked) if compile else stacked
+        else:
+            stacked = StackedModule(module)
+            self.stacked = CompiledOrEager(stacked) if compile else stacked
 
     def forward(self, observation: torch.Tensor) -> torch.Tensor:
         if self.single is not None:
