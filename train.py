@@ -16,29 +16,31 @@ with seeds > 1 each seed's CSVs and summary go to <run dir>/seed<k>/.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from pathlib import Path
 
 import hydra
 import torch
+from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
+from mdac.config import ConfigError, RunConfig
 from mdac.loggers import close_logger, make_logger
 from mdac.provenance import code_version, world_record
 from mdac.runlock import run_lock
-from mdac.training import (
-    ConfigError,
-    load_resume_point,
-    make_layout,
-    settings_from_config,
-    train,
-    typed_value,
-)
+from mdac.training import load_resume_point, make_layout, train
 
 log = logging.getLogger("train")
 
-OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else v, replace=True)
+# The schema conf/config.yaml is composed onto (its defaults list names it first): every key
+# with its type, default and help is in mdac/config.py.
+ConfigStore.instance().store(name="run_schema", node=RunConfig)
+
+# v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
+OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None else f"{v:g}",
+                                replace=True)  # fmt: skip
 OmegaConf.register_new_resolver("first", lambda *v: next((x for x in v if x is not None), None),
                                 replace=True)  # fmt: skip
 # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each seed in seeds0-15/seed<k>/)
@@ -52,31 +54,29 @@ OmegaConf.register_new_resolver(
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
 def main(cfg: DictConfig) -> dict:
     run_dir = Path(HydraConfig.get().runtime.output_dir)
-    config = OmegaConf.to_container(cfg, resolve=True)
-    # Everything is checked before anything of the run is written: the settings, the world
-    # (a bad layout file fails here), and that a resume continues the same run in the same
-    # world. Only then the config files and the logger (a wandb run) are created.
-    threads = typed_value(config["threads"], int | None, "threads")
-    resume = typed_value(config["resume"], bool, "resume")
-    if threads is not None and threads < 1:
-        raise ConfigError(f"threads must be >= 1 or null, got {threads}")
-    settings = settings_from_config(config)
-    settings.check()
-    world = world_record(make_layout(settings))
-    if threads is not None:
-        torch.set_num_threads(threads)
+    # Everything is checked before anything of the run is written: the types (by the schema,
+    # as Hydra composed), the ranges, the world (a bad layout file fails here), and that a
+    # resume continues the same run in the same world. Only then the config files and the
+    # logger (a wandb run) are created.
+    try:
+        config: RunConfig = OmegaConf.to_object(cfg)
+    except ValueError as err:  # a section's own validation, e.g. the method's modules
+        raise ConfigError(str(err)) from None
+    config.check()
+    world = world_record(make_layout(config))
+    if config.threads is not None:
+        torch.set_num_threads(config.threads)
     with run_lock(run_dir):
-        load_resume_point(run_dir, settings, world, resume)
-        resolved = {**config, "world": world, "code": code_version()}
+        load_resume_point(run_dir, config, world, config.resume)
+        resolved = {**dataclasses.asdict(config), "world": world, "code": code_version()}
         write_run_config(run_dir, cfg, resolved)
-        name = f"{cfg.maze.name}-{cfg.method.name}-{run_dir.name}"
-        lg = cfg.logger
+        lg = config.logger
         logger = make_logger(
-            lg.backend, run_dir, name, project=lg.get("project", "mdac"), group=lg.get("group"),
-            mode=lg.get("mode", "offline"), config=resolved,
+            lg.backend, run_dir, f"{config.maze.name}-{config.method.name}-{run_dir.name}",
+            project=lg.project, group=lg.group, mode=lg.mode, config=resolved,
         )  # fmt: skip
         try:
-            summary = train(settings, run_dir, logger=logger, resume=resume, config=resolved)
+            summary = train(config, run_dir, logger=logger, resume=config.resume, config=resolved)
         finally:
             close_logger(logger)
     log.info("run directory: %s", run_dir)

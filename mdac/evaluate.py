@@ -20,16 +20,10 @@ import numpy as np
 import torch
 
 from envs.layout import layout_digest
+from mdac.config import stored_config
 from mdac.hierarchy import get_method
 from mdac.provenance import world_from_record
-from mdac.training import (
-    CHECKPOINT,
-    evaluate,
-    make_agent,
-    make_env,
-    seed_dirs,
-    settings_from_dict,
-)
+from mdac.training import CHECKPOINT, evaluate, make_agent, make_env, seed_dirs
 
 log = logging.getLogger(__name__)
 
@@ -47,12 +41,9 @@ def load_run(run_dir: str | Path, device: str | None = None):
     if not path.exists():
         raise FileNotFoundError(f"no {CHECKPOINT} in {run_dir}: is it a training run directory?")
     state = torch.load(path, weights_only=False, map_location="cpu")  # copied to device below
-    raw = dict(state["settings"])
-    if device is not None:
-        raw["device"] = device
-    raw["compile_physics"] = False
-    raw["compile_update"] = False
-    settings = settings_from_dict(raw)
+    settings = stored_config(state["settings"])
+    settings.device = device or settings.device
+    settings.train.compile_physics = settings.train.compile_update = False
     dirs = seed_dirs(settings, path.parent)
     if run_dir not in dirs:
         seeds = ", ".join(str(d) for d in dirs)
@@ -115,7 +106,7 @@ def main(argv: list[str] | None = None) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     result = evaluate(policy, env, args.episodes)
     first = result["episodes"][0]
-    title = f"{method.name} on {Path(str(settings.maze)).stem}, v0 = {env.layout.settings.v0:g}"
+    title = f"{method.name} on {settings.maze.name}, v0 = {env.layout.settings.v0:g}"
 
     from PIL import Image
 

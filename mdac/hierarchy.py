@@ -30,7 +30,7 @@ GATE_KEY = "speed_on"
 GATES = ("none", "always", "manager")
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class Method:
     """What acts and what is stored (MAZES.md, "The three methods")."""
 
@@ -39,7 +39,7 @@ class Method:
     gate: str  # "none" (no speed actions), "always", or "manager" (m > 0)
 
     def __post_init__(self):
-        object.__setattr__(self, "modules", tuple(self.modules))
+        self.modules = tuple(self.modules)
         unknown = set(self.modules) - set(ACTION_KEYS)
         if unknown or "steer" not in self.modules or len(set(self.modules)) != len(self.modules):
             raise ValueError(

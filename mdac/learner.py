@@ -25,7 +25,7 @@ from mdac.hierarchy import ACTION_KEYS, GATE_KEY
 Losses = dict[str, dict[str, torch.Tensor]]
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class LearnerConfig:
     buffer_size: int = 1000  # replay memory per module (transitions)
     batch_size: int = 16  # transitions per gradient step
@@ -35,6 +35,9 @@ class LearnerConfig:
     lr_critic: float = 1e-4
     adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
     adam_eps: float = 1e-8  # Adam's denominator term
+
+    def __post_init__(self):
+        self.adam_betas = tuple(self.adam_betas)
 
     def check(self) -> None:
         """Refuse values that would train nothing or diverge, naming ``learner.<key>``."""

@@ -20,10 +20,13 @@ ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn
                "gelu": nn.GELU, "silu": nn.SiLU}  # fmt: skip
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class NetworkConfig:
     hidden: tuple[int, ...] = (100, 20)  # hidden widths of every actor and critic
     activation: str = "relu"  # hidden nonlinearity, one of ACTIVATIONS
+
+    def __post_init__(self):
+        self.hidden = tuple(self.hidden)
 
     def check(self) -> None:
         if not self.hidden or any(h < 1 for h in self.hidden):
@@ -36,13 +39,14 @@ class NetworkConfig:
             )
 
 
-def _mlp(in_features: int, network: NetworkConfig) -> MLP:
+def _mlp(in_features: int, network: NetworkConfig | None) -> MLP:
+    network = network or NetworkConfig()
     return MLP(in_features=in_features, out_features=1, num_cells=list(network.hidden),
                activation_class=ACTIVATIONS[network.activation])  # fmt: skip
 
 
 def make_actor(
-    obs_dim: int, action_key: str, network: NetworkConfig = NetworkConfig(),
+    obs_dim: int, action_key: str, network: NetworkConfig | None = None,
     obs_key: str = "observation",
 ) -> TensorDictModule:  # fmt: skip
     """obs -> hidden... -> 1, tanh output: one action in [-1, 1]."""
@@ -64,7 +68,7 @@ class QNet(nn.Module):
 def make_critic(
     obs_dim: int,
     action_key: str,
-    network: NetworkConfig = NetworkConfig(),
+    network: NetworkConfig | None = None,
     obs_key: str = "observation",
     value_key: str = "state_action_value",
 ) -> ValueOperator:

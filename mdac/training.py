@@ -1,7 +1,7 @@
 """Training one method on one maze: env, modules, collector, buffers, losses, loop.
 
 Reads top to bottom like TorchRL's ``sota-implementations/ddpg``. Everything comes in as
-plain arguments (``TrainSettings``); ``train.py`` fills them from Hydra.
+one typed config (``mdac.config.RunConfig``); ``train.py`` composes it with Hydra.
 
 One training step, for every robot of the batched env:
 1. the collector runs the hierarchical policy (manager -> workers -> speed gate, each with
@@ -23,8 +23,6 @@ import math
 import os
 import random
 import time
-import types
-import typing
 from collections import deque
 from pathlib import Path
 
@@ -38,6 +36,7 @@ from envs import MazeEnv
 from envs.layout import MazeLayout, resolve_layout
 from envs.physics import N_RAYS
 from mdac.agent import Agent, TrainingAgent, losses_of
+from mdac.config import RunConfig, identity_keys, select, stored_config
 from mdac.episodes import (
     EPISODE_FIELDS,
     EVAL_FIELDS,
@@ -47,9 +46,8 @@ from mdac.episodes import (
     write_atomic,
 )
 from mdac.hierarchy import get_method
-from mdac.learner import LearnerConfig, Losses
+from mdac.learner import Losses
 from mdac.loggers import rewind_logger
-from mdac.modules import NetworkConfig
 from mdac.population import Population
 from mdac.provenance import code_version, world_changes, world_record
 from mdac.runlock import run_lock
@@ -62,211 +60,31 @@ EVAL_CSV = "eval.csv"
 GREEDY_CSV = "greedy_episode.csv"  # the final greedy episode, step by step
 
 
-class ConfigError(ValueError):
-    """A bad config value, named by its key as a user types it (``train.frames``)."""
-
-
-def _field(default, key: str, identity: bool = False):
-    """A setting and the config key it comes from; ``identity``: a resumed run must share it
-    with the run that wrote the checkpoint. A mutable default is copied for each instance."""
-    metadata = {"key": key, "identity": identity}
-    if isinstance(default, dict):
-        return dataclasses.field(default_factory=lambda: dict(default), metadata=metadata)
-    return dataclasses.field(default=default, metadata=metadata)
-
-
-@dataclasses.dataclass(frozen=True)
-class TrainSettings:
-    """Everything a run needs, as plain values. Each field names the config key it is read
-    from (``settings_from_config``), so an error can name the key the user typed."""
-
-    maze: str = _field("maze1", "maze.layout", True)  # maze name or layout file
-    method: str | dict = _field("mdac", "method", True)  # ddpg|double_ddpg|mdac or the mapping
-    speed: float | None = _field(None, "speed", True)  # v0; None: the maze's default
-    seed: int = _field(0, "seed", True)
-    seeds: int = _field(1, "seeds", True)  # seeds seed..seed+seeds-1: one env, one update
-    device: str = _field("cpu", "device")
-    episodes: int = _field(1000, "train.episodes")  # finished episodes per seed
-    frames: int | None = _field(None, "train.frames")  # or env steps x robots, if first
-    num_envs: int = _field(1, "train.num_envs", True)  # robots collecting per seed
-    env_overrides: dict = _field({}, "maze.settings", True)  # MazeSettings fields
-    compile_physics: bool = _field(False, "train.compile_physics")
-    network: NetworkConfig = _field(NetworkConfig(), "network", True)
-    learner: LearnerConfig = _field(LearnerConfig(), "learner", True)
-    updates_per_step: int = _field(1, "train.updates_per_step")  # per module per env step
-    fused_update: bool = _field(True, "train.fused_update", True)  # False: one DDPGLoss each
-    compile_update: bool = _field(False, "train.compile_update")
-    noise_sigma_init: float = _field(0.5, "noise.sigma_init")
-    noise_sigma_end: float = _field(0.0, "noise.sigma_end")
-    noise_anneal_episodes: int = _field(800, "noise.anneal_episodes")
-    eval_interval: int = _field(10, "eval.interval")  # greedy evaluation every N episodes
-    eval_episodes: int = _field(1, "eval.episodes")  # world and greedy policy deterministic
-    checkpoint_interval: int = _field(50, "checkpoint.interval")  # and one at the end
-    progress: bool = _field(True, "train.progress")  # tqdm bar
-
-    @property
-    def seed_list(self) -> list[int]:
-        return [self.seed + i for i in range(self.seeds)]
-
-    @staticmethod
-    def key(name: str) -> str:
-        return SETTING_KEYS[name]
-
-    def check(self) -> None:
-        """Ranges and combinations (types are checked when the settings are read)."""
-        key = self.key
-        try:
-            get_method(self.method)
-        except ValueError as err:
-            raise ConfigError(f"method: {err}") from None
-        for name in ("episodes", "num_envs", "eval_episodes", "seeds"):
-            if getattr(self, name) < 1:
-                raise ConfigError(f"{key(name)} must be >= 1, got {getattr(self, name)}")
-        for name in ("updates_per_step", "eval_interval", "checkpoint_interval",
-                     "noise_anneal_episodes"):  # fmt: skip
-            if getattr(self, name) < 0:
-                raise ConfigError(f"{key(name)} must be >= 0, got {getattr(self, name)}")
-        if not 0 <= self.seed < 2**32 - self.seeds:
-            raise ConfigError(f"seed must be in [0, 2^32 - seeds), got {self.seed}")
-        if self.frames is not None and self.frames < 1:
-            raise ConfigError(f"train.frames must be >= 1 or null, got {self.frames}")
-        if self.speed is not None and not (math.isfinite(self.speed) and self.speed > 0):
-            raise ConfigError(f"speed must be > 0, got {self.speed}")
-        sigmas = (self.noise_sigma_init, self.noise_sigma_end)
-        if not all(math.isfinite(x) for x in sigmas) or not 0 <= sigmas[1] <= sigmas[0]:
-            raise ConfigError(
-                f"noise: need 0 <= sigma_end <= sigma_init, got sigma_init="
-                f"{self.noise_sigma_init}, sigma_end={self.noise_sigma_end}"
-            )
-        if self.seeds > 1 and not self.fused_update:
-            raise ConfigError(
-                f"seeds={self.seeds} needs train.fused_update=true (the reference path "
-                "trains one seed per process)"
-            )
-        try:
-            self.learner.check()
-            self.network.check()
-        except ValueError as err:
-            raise ConfigError(str(err)) from None
-
-
-SETTING_KEYS = {f.name: f.metadata["key"] for f in dataclasses.fields(TrainSettings)}
-# What a resumed run must share with the run that wrote the checkpoint.
-RUN_IDENTITY = tuple(f.name for f in dataclasses.fields(TrainSettings) if f.metadata["identity"])
-
-
-def typed_value(value, hint, key: str):
-    """``value`` as the type ``hint`` says, or a ConfigError naming ``key``."""
-    origin, args = typing.get_origin(hint), typing.get_args(hint)
-    if origin in (typing.Union, types.UnionType):
-        if value is None and type(None) in args:
-            return None
-        options = [a for a in args if a is not type(None)]
-        for option in options:
-            try:
-                return typed_value(value, option, key)
-            except ConfigError:
-                continue
-        raise ConfigError(f"{key}={value!r}: expected {_describe(hint)}")
-    if hint is bool:
-        if isinstance(value, bool):
-            return value
-    elif hint is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-    elif hint is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return float(value) if isinstance(value, float) else value
-    elif hint is str:
-        if isinstance(value, str):
-            return value
-    elif origin is tuple:
-        if isinstance(value, (list, tuple)):
-            return tuple(typed_value(v, args[0], f"{key}[{i}]") for i, v in enumerate(value))
-    elif hint is dict:
-        if isinstance(value, dict):
-            return value
-    elif dataclasses.is_dataclass(hint):
-        if isinstance(value, hint):
-            return value
-        if isinstance(value, dict):
-            return _dataclass_from(hint, value, key)
-    raise ConfigError(f"{key}={value!r}: expected {_describe(hint)}")
-
-
-def _describe(hint) -> str:
-    names = {bool: "true or false", int: "an integer", float: "a number", str: "a string",
-             dict: "a mapping", type(None): "null"}  # fmt: skip
-    if typing.get_origin(hint) in (typing.Union, types.UnionType):
-        return " or ".join(_describe(a) for a in typing.get_args(hint))
-    if typing.get_origin(hint) is tuple:
-        return f"a list of {_describe(typing.get_args(hint)[0])}s"
-    return names.get(hint, getattr(hint, "__name__", str(hint)))
-
-
-def _dataclass_from(cls, raw: dict, prefix: str):
-    hints = typing.get_type_hints(cls)
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(raw) - names)
-    if unknown:
-        raise ConfigError(f"unknown key(s) {[f'{prefix}.{k}' for k in unknown]}")
-    return cls(**{k: typed_value(v, hints[k], f"{prefix}.{k}") for k, v in raw.items()})
-
-
-def settings_from_config(config: dict) -> TrainSettings:
-    """A resolved run config (nested plain dict, as ``conf/`` composes it) -> settings, each
-    value read from its field's key and type-checked there, so a bad value is refused by
-    the key the user typed. A relative layout path is made absolute (to the working
-    directory), so the run records where its maze came from."""
-    hints = typing.get_type_hints(TrainSettings)
-    values = {}
-    for f in dataclasses.fields(TrainSettings):
-        node = config
-        for part in f.metadata["key"].split("."):
-            if not isinstance(node, dict) or part not in node:
-                node = dataclasses.MISSING
-                break
-            node = node[part]
-        if node is dataclasses.MISSING:
-            continue
-        if f.name == "env_overrides":  # null keeps the layout's own value
-            if not isinstance(node, dict):
-                raise ConfigError(f"maze.settings={node!r}: expected a mapping")
-            node = {k: v for k, v in node.items() if v is not None}
-        values[f.name] = typed_value(node, hints[f.name], f.metadata["key"])
-    maze = values.get("maze")
-    if maze is not None and Path(maze).suffix in (".yaml", ".yml"):
-        values["maze"] = str(Path(maze).resolve())
-    return TrainSettings(**values)
-
-
-def make_layout(s: TrainSettings) -> MazeLayout:
+def make_layout(s: RunConfig) -> MazeLayout:
     """The world of a run: the maze's layout with the run's speed and setting overrides."""
-    return resolve_layout(s.maze, s.speed, overrides_key="maze.settings", **s.env_overrides)
+    return resolve_layout(s.maze.layout, s.speed, overrides_key="maze.settings", **s.maze.settings)
 
 
-def make_env(s: TrainSettings, batch: int | None = None, layout: MazeLayout | None = None):
+def make_env(s: RunConfig, batch: int | None = None, layout: MazeLayout | None = None):
     """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots),
     in ``layout`` (already resolved, e.g. the world a run stored) or the settings' world."""
     return MazeEnv(
         layout or make_layout(s),
-        batch_size=[batch or s.num_envs * s.seeds],
+        batch_size=[batch or s.train.num_envs * s.seeds],
         speed_control=get_method(s.method).speed_control,
         device=s.device,
-        compile_physics=s.compile_physics,
+        compile_physics=s.train.compile_physics,
     )
 
 
-def make_agent(s: TrainSettings, obs_dim: int) -> TrainingAgent:
+def make_agent(s: RunConfig, obs_dim: int) -> TrainingAgent:
     """The fast stacked path (any number of seeds) or the reference path (one seed)."""
-    noise = dict(sigma_init=s.noise_sigma_init, sigma_end=s.noise_sigma_end,
-                 anneal_episodes=s.noise_anneal_episodes)  # fmt: skip
-    method = get_method(s.method)
-    if not s.fused_update:
-        return Agent(method, s.seed, obs_dim, s.network, s.learner, noise, s.num_envs, s.device)
+    noise, method, robots = dataclasses.asdict(s.noise), get_method(s.method), s.train.num_envs
+    if not s.train.fused_update:
+        return Agent(method, s.seed, obs_dim, s.network, s.learner, noise, robots, s.device)
     return Population(method, s.seed_list, obs_dim, s.network, s.learner, noise,
-                      robots_per_seed=s.num_envs, device=s.device,
-                      compile_update=s.compile_update)  # fmt: skip
+                      robots_per_seed=s.train.num_envs, device=s.device,
+                      compile_update=s.train.compile_update)  # fmt: skip
 
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
@@ -355,7 +173,7 @@ def save_checkpoint(path: Path, payload: dict) -> None:
     os.replace(tmp, path)
 
 
-def load_resume_point(run_dir: Path, s: TrainSettings, world: dict, resume: bool) -> dict | None:
+def load_resume_point(run_dir: Path, s: RunConfig, world: dict, resume: bool) -> dict | None:
     """The checkpoint to continue from (None: start fresh), once it is known to be the same
     run in the same world. Refuses to start over a run that exists unless ``resume``."""
     path = Path(run_dir) / CHECKPOINT
@@ -375,17 +193,18 @@ def load_resume_point(run_dir: Path, s: TrainSettings, world: dict, resume: bool
     return restored
 
 
-def _spent(s: TrainSettings, c: dict) -> bool:
+def _spent(s: RunConfig, c: dict) -> bool:
     """Has a seed (its counters ``c``) used its episode or frame budget?"""
-    return c["episodes"] >= s.episodes or (s.frames is not None and c["frames"] >= s.frames)
+    frames = s.train.frames
+    return c["episodes"] >= s.train.episodes or (frames is not None and c["frames"] >= frames)
 
 
-def seed_dirs(s: TrainSettings, run_dir: Path) -> list[Path]:
+def seed_dirs(s: RunConfig, run_dir: Path) -> list[Path]:
     """Where each seed's CSVs go: the run directory itself for one seed, else ``seed<k>/``."""
     return [run_dir] if s.seeds == 1 else [run_dir / f"seed{k}" for k in s.seed_list]
 
 
-def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = False,
+def train(s: RunConfig, run_dir: str | Path, logger=None, resume: bool = False,
           config: dict | None = None) -> dict:  # fmt: skip
     """Train one method for ``s.seeds`` seeds; each seed's directory gets episodes.csv,
     eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
@@ -399,7 +218,7 @@ def train(s: TrainSettings, run_dir: str | Path, logger=None, resume: bool = Fal
         return _train(s, run_dir, logger, resume, config)
 
 
-def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict | None) -> dict:
+def _train(s: RunConfig, run_dir: Path, logger, resume: bool, config: dict | None) -> dict:
     layout = make_layout(s)
     world, code = world_record(layout), code_version()
     restored = load_resume_point(run_dir, s, world, resume)  # refuses before any write
@@ -418,7 +237,7 @@ def _train(s: TrainSettings, run_dir: Path, logger, resume: bool, config: dict |
     collector = Collector(
         env,
         agent.policy,
-        frames_per_batch=s.seeds * s.num_envs,  # one env step of every robot per iteration
+        frames_per_batch=s.seeds * s.train.num_envs,  # one env step of every robot per iteration
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
@@ -451,7 +270,7 @@ class Run:
     """What the steps of the training loop share: counters per seed, the CSVs and the
     logger, the evaluation slots, the checkpoint. One method per step of the loop."""
 
-    def __init__(self, s: TrainSettings, run_dir: Path, agent: TrainingAgent, eval_env, logger,
+    def __init__(self, s: RunConfig, run_dir: Path, agent: TrainingAgent, eval_env, logger,
                  restored: dict | None, record: dict):  # fmt: skip
         self.s, self.agent, self.eval_env, self.logger = s, agent, eval_env, logger
         self.record = record  # config, world, code, obs_dim: saved with every checkpoint
@@ -477,14 +296,14 @@ class Run:
             truncate_csv(d / EVAL_CSV, c["episodes"])
             self.episode_logs.append(CsvLog(d / EPISODES_CSV, EPISODE_FIELDS))
             self.eval_logs.append(CsvLog(d / EVAL_CSV, EVAL_FIELDS))
-        self.tracker = EpisodeTracker(s.seeds * s.num_envs, s.device)
+        self.tracker = EpisodeTracker(s.seeds * s.train.num_envs, s.device)
         self.recent = deque(maxlen=50)  # training successes, for the progress bar
         # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as
         # one batched rollout when every slot is taken, before a checkpoint and at the end.
         self.pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
-        self.bar = tqdm(total=s.seeds * s.episodes, initial=self.episodes(),
-                        disable=not s.progress, unit="ep",
-                        desc=f"{agent.method.name} {Path(str(s.maze)).stem}")  # fmt: skip
+        self.bar = tqdm(total=s.seeds * s.train.episodes, initial=self.episodes(),
+                        disable=not s.train.progress, unit="ep",
+                        desc=f"{agent.method.name} {s.maze.name}")  # fmt: skip
         # Training time over all the processes of a run (a resumed run adds its own).
         self.started, self.seconds_before = time.perf_counter(), self.counters.get("seconds", 0.0)
         self.episodes_at_checkpoint = self.episodes()
@@ -510,10 +329,10 @@ class Run:
         self.counters["steps"] += 1
         for i, c in enumerate(self.per_seed):
             if not self.spent(i):
-                c["frames"] += self.s.num_envs
+                c["frames"] += self.s.train.num_envs
         self.agent.store(steps)
         losses = {}
-        for _ in range(self.s.updates_per_step):
+        for _ in range(self.s.train.updates_per_step):
             losses = self.agent.update()
         return losses
 
@@ -521,7 +340,7 @@ class Run:
         """Each episode that ended: its CSV row and logger scalars, the noise annealing, its
         evaluation slot; then seeds that spent their budget are frozen."""
         for row in self.tracker.add(steps):
-            i = row.pop("robot") // self.s.num_envs
+            i = row.pop("robot") // self.s.train.num_envs
             c = self.per_seed[i]
             if self.spent(i):  # a finished seed's robots drive on; nothing is recorded
                 continue
@@ -532,7 +351,7 @@ class Run:
             self.agent.anneal(i)
             self.recent.append(row["success"])
             self._log_episode(i, row, losses)
-            if self.s.eval_interval and episode % self.s.eval_interval == 0:
+            if self.s.eval.interval and episode % self.s.eval.interval == 0:
                 self.agent.snapshot(i, len(self.pending))
                 self.pending.append((i, episode, c["frames"]))
                 if len(self.pending) == self.s.seeds:
@@ -558,7 +377,7 @@ class Run:
             return
         s = self.s
         runs = [greedy_episodes(self.agent.eval_policy, self.eval_env)
-                for _ in range(s.eval_episodes)]  # fmt: skip
+                for _ in range(s.eval.episodes)]  # fmt: skip
         for slot, (i, episode, frames) in enumerate(self.pending):
             result = summarize([run[slot] for run in runs])
             self.eval_logs[i].write({**result, "episode": episode, "frames": frames})
@@ -574,7 +393,7 @@ class Run:
 
     def checkpoint_if_due(self) -> None:
         """A checkpoint each ``checkpoint.interval`` episodes (per seed, on average)."""
-        interval = self.s.checkpoint_interval * self.s.seeds
+        interval = self.s.checkpoint.interval * self.s.seeds
         finished = self.episodes()
         if interval and finished // interval > self.episodes_at_checkpoint // interval:
             self.checkpoint()
@@ -644,12 +463,13 @@ def _write_summaries(s, agent, eval_env, run_dir, counters, provenance) -> dict:
     return summary
 
 
-def _check_same_run(saved: dict, s: TrainSettings) -> None:
-    """Both read as settings (so defaults added since fill in alike), then compared."""
-    before, now = dataclasses.asdict(settings_from_dict(saved)), dataclasses.asdict(s)
-    changed = [k for k in RUN_IDENTITY if before[k] != now[k]]
+def _check_same_run(saved: dict, s: RunConfig) -> None:
+    """Both read as today's config (so keys added since fill in alike), then compared on
+    the keys that make a run what it is (``identity_keys``)."""
+    before = stored_config(saved)
+    changed = [k for k in identity_keys() if select(before, k) != select(s, k)]
     if changed:
-        detail = ", ".join(f"{k}: {before[k]!r} -> {now[k]!r}" for k in changed)
+        detail = ", ".join(f"{k}: {select(before, k)!r} -> {select(s, k)!r}" for k in changed)
         raise ValueError(f"resume=true with settings that differ from the checkpoint's: {detail}")
 
 
@@ -665,18 +485,3 @@ def _check_same_world(saved: dict | None, now: dict) -> None:
             f"resume=true in a different world than the checkpoint's ({saved['source']}): "
             + "; ".join(changes)
         )
-
-
-def settings_from_dict(raw: dict) -> TrainSettings:
-    """``dataclasses.asdict`` of settings (as a checkpoint stores them) -> TrainSettings.
-    Checkpoints from before ``network`` had ``hidden`` alone (ReLU)."""
-    raw = dict(raw)
-    if "hidden" in raw:
-        raw["network"] = {"hidden": raw.pop("hidden")}
-    for name, cls in (("learner", LearnerConfig), ("network", NetworkConfig)):
-        if isinstance(raw.get(name), dict):
-            raw[name] = _dataclass_from(cls, raw[name], name)
-    unknown = set(raw) - {f.name for f in dataclasses.fields(TrainSettings)}
-    if unknown:
-        raise ValueError(f"unknown training setting(s) {sorted(unknown)}")
-    return TrainSettings(**raw)

@@ -19,31 +19,34 @@ Each frames/s figure is a real ``mdac.training.train`` run of ``--frames`` env s
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import platform
 import tempfile
 import time
 
 import torch
 
-from mdac.training import TrainSettings, train
+from mdac.config import RunConfig, make_config
+from mdac.training import train
 
+EAGER = ("train.compile_update=false", "train.compile_physics=false")
 PATHS = {
-    "reference": dict(fused_update=False),
-    "fused": dict(fused_update=True),
-    "fused+compiled": dict(fused_update=True, compile_update=True, compile_physics=True),
+    "reference": ("train.fused_update=false", *EAGER),
+    "fused": ("train.fused_update=true", *EAGER),
+    "fused+compiled": ("train.fused_update=true",),  # the default: both compiled
 }
+TIMED = ("train.progress=false", "eval.interval=0", "checkpoint.interval=0",
+         "train.episodes=1000000000")  # fmt: skip
 FAST = "fused+compiled"
 
 
-def run(settings: TrainSettings) -> dict:
+def run(settings: RunConfig) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         return train(settings, tmp)
 
 
-def fps(base: TrainSettings, frames: int, warmup: int) -> float:
-    run(dataclasses.replace(base, frames=warmup))
-    return run(dataclasses.replace(base, frames=frames))["frames_per_second"]
+def fps(base: tuple[str, ...], frames: int, warmup: int) -> float:
+    run(make_config(*base, f"train.frames={warmup}"))
+    return run(make_config(*base, f"train.frames={frames}"))["frames_per_second"]
 
 
 def sb3_ddpg_fps(maze: str, frames: int, warmup: int) -> float:
@@ -100,20 +103,15 @@ def main() -> None:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
             for path in args.paths:
-                base = TrainSettings(
-                    maze=maze, method=method, progress=False, eval_interval=0,
-                    checkpoint_interval=0, episodes=10**9, **PATHS[path],
-                )  # fmt: skip
+                base = (f"maze.layout={maze}", f"maze.name={maze}", f"method={method}", *TIMED,
+                        *PATHS[path])  # fmt: skip
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
 
     for method in args.batched_methods:
         for seeds in args.seeds:
-            base = TrainSettings(
-                maze="maze1", method=method, seeds=seeds, progress=False, eval_interval=0,
-                checkpoint_interval=0, episodes=10**9, **PATHS[FAST],
-            )  # fmt: skip
+            base = (f"method={method}", f"seeds={seeds}", *TIMED, *PATHS[FAST])
             f = fps(base, max(args.frames // seeds * 4, 500), args.warmup)
             one = single.get(("maze1", method, FAST))
             ratio = f"{f / one:.2f}x single-seed {method}" if one else ""
@@ -122,7 +120,7 @@ def main() -> None:
     if not args.skip_full:
         print("# full maze1 runs: 1000 episodes, the default config (eval every 10 episodes)")
         for method in args.methods:
-            s = TrainSettings(maze="maze1", method=method, progress=False, **PATHS[FAST])
+            s = make_config(f"method={method}", "train.progress=false", *PATHS[FAST])
             start = time.perf_counter()
             summary = run(s)
             wall = time.perf_counter() - start

@@ -1,4 +1,5 @@
-"""Hydra config: every maze x method composes; bad values fail before training, by name."""
+"""Hydra config: every maze x method composes onto the one schema (mdac/config.py); bad
+values fail before training, by the key the user typed."""
 
 from __future__ import annotations
 
@@ -6,11 +7,13 @@ import dataclasses
 
 import pytest
 from hydra import compose, initialize_config_dir
+from hydra.errors import HydraException
 from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
 import train
+from mdac.config import ConfigError, RunConfig, identity_keys, make_config
 from mdac.hierarchy import get_method
-from mdac.training import ConfigError, TrainSettings, settings_from_config
 
 CONF = str((__import__("pathlib").Path(train.__file__).parent / "conf").resolve())
 
@@ -20,8 +23,17 @@ def cfg(*overrides):
         return compose("config", overrides=list(overrides))
 
 
-def settings(*overrides) -> TrainSettings:
-    return settings_from_config(OmegaConf.to_container(cfg(*overrides), resolve=True))
+def settings(*overrides) -> RunConfig:
+    """What train.py does: compose with Hydra, then the typed config (a section's own
+    validation, e.g. the method's, raises ConfigError as train.py reports it)."""
+    try:
+        composed = cfg(*overrides)
+    except (HydraException, OmegaConfBaseException) as err:  # a type, refused by the schema
+        raise ConfigError(f"{err}\n{err.__cause__ or ''}") from None  # as Hydra prints it
+    try:
+        return OmegaConf.to_object(composed)
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
 
 
 @pytest.mark.parametrize("maze, episodes", [("maze1", 1000), ("maze2", 1000), ("maze3", 3000)])
@@ -29,8 +41,8 @@ def settings(*overrides) -> TrainSettings:
 def test_every_maze_and_method_composes_with_the_papers_budget(maze, method, episodes):
     c = cfg(f"maze={maze}", f"method={method}")
     s = settings(f"maze={maze}", f"method={method}")
-    assert isinstance(s, TrainSettings)
-    assert (s.maze, get_method(s.method).name, s.episodes) == (maze, method, episodes)
+    assert isinstance(s, RunConfig)
+    assert (s.maze.layout, s.method.name, s.train.episodes) == (maze, method, episodes)
     assert s.learner.buffer_size == 1000 and s.learner.batch_size == 16
     assert (s.learner.gamma, s.learner.tau, s.learner.lr_actor) == (0.9, 0.1, 1e-4)
     assert s.network.hidden == (100, 20) and s.network.activation == "relu"
@@ -46,7 +58,7 @@ def test_overrides_select_speed_seed_and_shorten_the_run():
         "train.episodes=7",
         "maze.settings.max_steps=50",
     )
-    assert (s.speed, s.seed, s.episodes, s.env_overrides) == (60, 3, 7, {"max_steps": 50})
+    assert (s.speed, s.seed, s.train.episodes, s.maze.settings) == (60, 3, 7, {"max_steps": 50})
 
 
 def test_method_configs_match_the_built_in_methods():
@@ -66,13 +78,16 @@ def test_method_configs_match_the_built_in_methods():
         (["noise.sigma_init=0.1", "noise.sigma_end=0.5"], "sigma_end <= sigma_init"),
         (["method.gate=sometimes"], r"gate='sometimes', expected one of"),
         (["method.modules=[steer]"], r"gate 'manager' goes with modules"),
-        # Types, named by the key as typed (each was a bare TypeError before).
-        (["speed=fast"], r"speed='fast': expected a number or null"),
-        (["speed='60'"], r"speed='60': expected a number or null"),
-        (["train.frames=abc"], r"train.frames='abc': expected an integer or null"),
-        (["train.episodes=2.5"], r"train.episodes=2.5: expected an integer"),
-        (["network.hidden=[100,x]"], r"network.hidden\[1\]='x': expected an integer"),
-        (["train.progress=maybe"], r"train.progress='maybe': expected true or false"),
+        # Types, refused by the schema as Hydra composes, naming the key as typed.
+        (["speed=fast"], r"(?s)'fast'.*could not be converted to Float.*full_key: speed"),
+        (["train.frames=abc"], r"(?s)'abc'.*converted to Integer.*full_key: train.frames"),
+        (["train.episodes=2.5"], r"(?s)'2.5'.*converted to Integer.*full_key: train.episodes"),
+        (["network.hidden=[100,x]"], r"(?s)'x'.*Integer.*full_key: network.hidden\[1\]"),
+        (["train.progress=maybe"], r"(?s)'maybe' is not a valid bool.*full_key: train.progress"),
+        (["threads=two"], r"(?s)'two'.*converted to Integer.*full_key: threads"),
+        (["resume=perhaps"], r"(?s)'perhaps' is not a valid bool.*full_key: resume"),
+        (["train.bogus=1"], r"(?s)Key 'bogus' not in 'TrainConfig'.*full_key: train.bogus"),
+        (["threads=0"], r"^threads must be >= 1 or null, got 0"),
         # Ranges, by the config key (not the settings field).
         (["seeds=0"], r"^seeds must be >= 1, got 0"),
         (["eval.interval=-1"], r"^eval.interval must be >= 0, got -1"),
@@ -91,12 +106,12 @@ def test_method_configs_match_the_built_in_methods():
         (["learner.tau=0"], r"learner.tau must be in \(0, 1\]"),
         (["learner.lr_actor=-1"], r"learner.lr_actor must be a finite number > 0, got -1"),
         (["learner.lr_critic=inf"], r"learner.lr_critic must be a finite number > 0"),
-        (["learner.gamma=high"], r"learner.gamma='high': expected a number"),
+        (["learner.gamma=high"], r"(?s)'high'.*converted to Float.*full_key: learner.gamma"),
         (["learner.adam_betas=[0.9,1.5]"], r"learner.adam_betas must be two numbers in \[0, 1\)"),
         (["learner.adam_betas=[0.9]"], r"learner.adam_betas must be two numbers"),
         (["learner.adam_eps=0"], r"learner.adam_eps must be a finite number > 0"),
         (["network.activation=sigmoid"], r"network.activation='sigmoid': expected one of"),
-        (["network.activation=1"], r"network.activation=1: expected a string"),
+        (["network.activation=1"], r"network.activation='1': expected one of"),
     ],
 )
 def test_invalid_configs_fail_naming_the_key(overrides, message):
@@ -104,19 +119,53 @@ def test_invalid_configs_fail_naming_the_key(overrides, message):
         settings(*overrides).check()
 
 
-def test_every_setting_names_a_key_that_the_config_has():
-    """The settings' field metadata is the one list of config keys they are read from."""
-    c = OmegaConf.to_container(cfg(), resolve=True)
-    for f in dataclasses.fields(TrainSettings):
-        assert OmegaConf.select(OmegaConf.create(c), f.metadata["key"]) is not None or (
-            f.metadata["key"] in ("speed", "train.frames")  # null by default
-        ), f.metadata["key"]
+def test_the_schemas_defaults_are_the_default_run_that_conf_composes():
+    """One declaration of each default: composing conf/ with no overrides gives exactly the
+    schema's defaults (conf/ only picks the maze1, mdac and csv options), so code and tests
+    that build ``RunConfig()`` without Hydra run what ``python train.py`` runs."""
+    assert settings() == RunConfig() == make_config()
+    assert settings().train.compile_update and settings().train.compile_physics
+
+
+def test_every_group_option_fills_its_whole_section():
+    """A maze or method option that left a key out would inherit maze1's or mdac's value
+    from the schema without a word."""
+    for group, section in (("maze", "maze"), ("method", "method"), ("logger", "logger")):
+        options = sorted(p.stem for p in (__import__("pathlib").Path(CONF) / group).glob("*.yaml"))
+        for name in options:
+            keys = set(OmegaConf.load(f"{CONF}/{group}/{name}.yaml")) - {"defaults"}
+            fields = {f.name for f in dataclasses.fields(type(getattr(RunConfig(), section)))}
+            if group == "logger":  # a backend's own keys; the rest have no meaning there
+                assert keys <= fields and "backend" in keys, name
+            else:
+                assert keys == fields, (group, name, fields - keys)
+
+
+def test_what_a_resume_must_share_is_marked_in_the_schema():
+    assert identity_keys() == ["seed", "seeds", "speed", "maze.layout", "maze.settings",
+                               "method", "train.num_envs", "train.fused_update", "learner",
+                               "network"]  # fmt: skip
+
+
+def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema():
+    from mdac.config import stored_config
+
+    old = {"maze": "maze3", "method": "ddpg", "speed": None, "seed": 0, "seeds": 5,
+           "device": "cpu", "episodes": 3000, "frames": None, "num_envs": 1,
+           "env_overrides": {}, "compile_physics": True, "hidden": (100, 20),
+           "learner": {"gamma": 0.9}, "noise_anneal_episodes": 2400, "eval_interval": 10,
+           "checkpoint_interval": 50, "progress": False}  # fmt: skip
+    s = stored_config(old)
+    assert (s.maze.layout, s.maze.name, s.method.name, s.seeds) == ("maze3", "maze3", "ddpg", 5)
+    assert (s.train.episodes, s.noise.anneal_episodes, s.network.hidden) == (3000, 2400, (100, 20))
+    with pytest.raises(ConfigError, match="unknown training setting 'colour'"):
+        stored_config({**old, "colour": 1})
 
 
 def test_a_relative_layout_path_is_stored_absolute(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     s = settings("maze.layout=mine.yaml")
-    assert s.maze == str(tmp_path / "mine.yaml")
+    assert s.maze.layout == str(tmp_path / "mine.yaml")
 
 
 def test_unknown_maze_or_method_lists_the_options():

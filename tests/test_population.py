@@ -7,14 +7,16 @@ import csv
 
 import pytest
 import torch
+from configs import config
 from tensordict import TensorDict
 
 from mdac.agent import Agent
 from mdac.exploration import SeedStream
 from mdac.hierarchy import get_method
+from mdac.learner import LearnerConfig
 from mdac.modules import NetworkConfig
 from mdac.population import Population
-from mdac.training import TrainSettings, make_agent, train
+from mdac.training import make_agent, train
 
 NOISE = dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
 
@@ -69,7 +71,7 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile, network):
     buffers) fed the same transitions and the same batch indices, for 30 rounds; for
     networks of several depths and activations (the fast path derives from the modules)."""
     seeds, net = [0, 1], NETWORKS[network]
-    learner = TrainSettings().learner
+    learner = LearnerConfig()
     references = []
     for seed in seeds:
         torch.manual_seed(seed)
@@ -119,7 +121,7 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile, network):
 
 def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
     pop = Population(get_method("mdac"), [0, 1, 2], 25, NetworkConfig(),
-                     TrainSettings().learner, NOISE, robots_per_seed=2)  # fmt: skip
+                     LearnerConfig(), NOISE, robots_per_seed=2)  # fmt: skip
     data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
     flat = torch.stack(data, 0).reshape(-1)
     pop.store(flat)
@@ -135,9 +137,7 @@ def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
 
 
 def test_memory_overwrites_its_oldest_transitions_like_a_ring():
-    pop = Population(
-        get_method("ddpg"), [0], 25, NetworkConfig((8,)), TrainSettings().learner, NOISE, 3
-    )
+    pop = Population(get_method("ddpg"), [0], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 3)
     pop.memory = type(pop.memory)(1, 1, 5, 25, "cpu")
     batches = [transitions(3, 25, 1.0, seed=i) for i in range(3)]  # 9 rows into 5 slots
     for b in batches:
@@ -149,9 +149,7 @@ def test_memory_overwrites_its_oldest_transitions_like_a_ring():
 
 
 def test_a_frozen_seed_stores_and_learns_nothing():
-    pop = Population(
-        get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), TrainSettings().learner, NOISE, 2
-    )
+    pop = Population(get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 2)
     pop.freeze(1)
     before = [p[1].clone() for p in pop.params["actor"].values()]
     for r in range(20):
@@ -192,9 +190,9 @@ def rows(path):
 def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, method):
     """Bitwise on the CPU: every episode row, every evaluation, the final greedy route,
     the update counts and the trained weights."""
-    common = dict(method=method, frames=1200, eval_interval=4, progress=False)
-    batched = train(TrainSettings(seed=0, seeds=3, **common), tmp_path / "batched")
-    single = train(TrainSettings(seed=2, **common), tmp_path / "single")
+    common = (f"method={method}", "train.frames=1200", "eval.interval=4")
+    batched = train(config("seed=0", "seeds=3", *common), tmp_path / "batched")
+    single = train(config("seed=2", *common), tmp_path / "single")
     seed2 = tmp_path / "batched" / "seed2"
     for name in ("episodes.csv", "eval.csv", "greedy_episode.csv"):
         assert rows(seed2 / name) == rows(tmp_path / "single" / name), name
@@ -211,8 +209,8 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
 
 def test_seeds_need_the_fast_path():
     with pytest.raises(ValueError, match="seeds=4 needs train.fused_update=true"):
-        TrainSettings(seeds=4, fused_update=False).check()
-    assert isinstance(make_agent(TrainSettings(seeds=4), 25), Population)
+        config("seeds=4", "train.fused_update=false").check()
+    assert isinstance(make_agent(config("seeds=4"), 25), Population)
 
 
 @pytest.mark.parametrize("activation", ["tanh", "relu"])
@@ -226,8 +224,8 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     from mdac.evaluate import load_run
     from mdac.training import evaluate
 
-    s = TrainSettings(method="mdac", seeds=2, frames=600, eval_interval=0, progress=False,
-                      network=NetworkConfig((32, 16), activation))  # fmt: skip
+    s = config("method=mdac", "seeds=2", "train.frames=600", "eval.interval=0",
+               "network.hidden=[32,16]", f"network.activation={activation}")  # fmt: skip
     summary = train(s, tmp_path)
     state = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
     pop = make_agent(s, state["obs_dim"])
@@ -257,7 +255,7 @@ def test_both_paths_implement_the_training_agent_interface_with_the_same_return_
     assert {"store", "update", "anneal", "snapshot", "state_dict"} <= set(wanted)
     results = {}
     for fused in (True, False):
-        agent = make_agent(TrainSettings(method="mdac", fused_update=fused), 25)
+        agent = make_agent(config("method=mdac", f"train.fused_update={fused}"), 25)
         for name in wanted:
             assert callable(getattr(agent, name)), (type(agent).__name__, name)
         for r in range(20):

@@ -4,7 +4,6 @@ refused or repeated command leaves it as it was, and a torn row does not survive
 from __future__ import annotations
 
 import csv
-import dataclasses
 import json
 import os
 import signal
@@ -15,13 +14,14 @@ from pathlib import Path
 import pytest
 import torch
 import yaml
+from configs import config
 
 from mdac.runlock import LOCK_FILE, RunDirectoryBusy, run_lock
-from mdac.training import TrainSettings, train
+from mdac.training import train
 
 ROOT = Path(__file__).resolve().parents[1]
 EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
-TINY = TrainSettings(method="ddpg", episodes=3, progress=False)
+TINY = config("method=ddpg", "train.episodes=3")
 
 
 def train_py(run_dir, *overrides, cwd=ROOT, timeout=300):
@@ -68,7 +68,7 @@ def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
     assert train_py(tmp_path, "method=ddpg", "speed=60", "train.episodes=2").returncode == 0
     before = snapshot(tmp_path)
     out = train_py(tmp_path, "method=ddpg", "speed=70", "train.episodes=2", "resume=true")
-    assert out.returncode != 0 and "speed: 60 -> 70" in out.stderr
+    assert out.returncode != 0 and "speed: 60.0 -> 70.0" in out.stderr
     assert snapshot(tmp_path) == before  # config.yaml and .hydra/* still say 60
 
 
@@ -76,7 +76,7 @@ def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
     "override, message",
     [
         ("seed=-1", "seed must be in"),
-        ("speed=fast", "speed='fast'"),
+        ("speed=fast", "Value 'fast' of type 'str' could not be converted to Float"),
         ("learner.tau=5", "learner.tau must be in"),
         ("maze.settings.max_steps=0", "maze.settings.max_steps must be a positive integer"),
     ],
@@ -99,7 +99,7 @@ def test_an_edited_layout_file_is_refused_on_resume_and_evaluation_uses_the_stor
                    cwd=layout.parent)  # fmt: skip
     assert out.returncode == 0, out.stderr[-2000:]
     ckpt = torch.load(run_dir / "checkpoint.pt", weights_only=False)
-    assert ckpt["settings"]["maze"] == str(layout)
+    assert ckpt["settings"]["maze"]["layout"] == str(layout)
     layout.write_text(layout.read_text().replace("step_reward: 0.001", "step_reward: 0.5"))
     before = snapshot(run_dir)
     out = train_py(run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}",
@@ -176,8 +176,8 @@ def test_resuming_a_finished_run_leaves_its_summary_alone(tmp_path):
 
 
 def test_a_resumed_run_reports_the_time_of_all_its_processes(tmp_path):
-    settings = TrainSettings(method="ddpg", episodes=6, checkpoint_interval=3, progress=False)
-    first = train(dataclasses.replace(settings, episodes=3), tmp_path)
+    settings = config("method=ddpg", "train.episodes=6", "checkpoint.interval=3")
+    first = train(config("method=ddpg", "train.episodes=3", "checkpoint.interval=3"), tmp_path)
     second = train(settings, tmp_path, resume=True)
     assert second["seconds"] > first["seconds"]
     assert second["frames_per_second"] == pytest.approx(second["frames"] / second["seconds"], 0.01)

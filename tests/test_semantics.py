@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import pytest
 import torch
+from configs import config
 from torchrl.collectors import Collector
 
 from mdac.hierarchy import GATE_KEY, get_method
-from mdac.training import TrainSettings, make_agent, make_env
+from mdac.training import make_agent, make_env
 
 
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
     # The reference path: TorchRL ReplayBuffers one can read (the fast path's memories are
     # checked against the same rule in test_population.py).
-    s = TrainSettings(
-        method=method, num_envs=num_envs, progress=False, noise_sigma_init=0.8, fused_update=False
-    )
+    s = config(f"method={method}", f"train.num_envs={num_envs}", "noise.sigma_init=0.8",
+               "train.fused_update=false")  # fmt: skip
     env = make_env(s)
     agent = make_agent(s, env.observation_spec["observation"].shape[-1])
     collector = Collector(
@@ -84,7 +84,7 @@ def test_double_ddpg_buffers_grow_together_and_act_every_step():
 
 
 def test_each_module_is_the_papers_network():
-    agent = make_agent(TrainSettings(method="mdac", fused_update=False), 29)
+    agent = make_agent(config("method=mdac", "train.fused_update=false"), 29)
     for lrn in agent.learners.values():
         actor, critic = lrn.loss.actor_network, lrn.loss.value_network
         shapes = [tuple(p.shape) for p in lrn.loss.actor_network_params.values(True, True)]
@@ -98,7 +98,7 @@ def test_each_module_is_the_papers_network():
 def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     from tensordict import TensorDict
 
-    agent = make_agent(TrainSettings(method="ddpg", fused_update=False), 25)
+    agent = make_agent(config("method=ddpg", "train.fused_update=false"), 25)
     loss = agent.learners["steer"].loss
     obs, next_obs = torch.rand(1, 25), torch.rand(1, 25)
 
@@ -131,8 +131,8 @@ def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_upda
 
     from mdac.training import make_agent
 
-    s = TrainSettings(method="mdac", noise_sigma_init=0.5, noise_sigma_end=0.0,
-                      noise_anneal_episodes=4, fused_update=fused_update)  # fmt: skip
+    s = config("method=mdac", "noise.sigma_init=0.5", "noise.sigma_end=0.0",
+               "noise.anneal_episodes=4", f"train.fused_update={fused_update}")  # fmt: skip
     agent = make_agent(s, obs_dim=25)
     td = TensorDict({"observation": torch.rand(1, 25)}, batch_size=[1])
     with set_exploration_type(ExplorationType.DETERMINISTIC):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import csv
-import dataclasses
 import glob
 import json
 import signal
@@ -14,6 +13,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from configs import config
 
 from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS
 
@@ -152,7 +152,8 @@ def test_evaluate_command_reports_and_draws(tmp_path):
     report = json.loads((run_dir / "eval" / "report.json").read_text())
     # The saved architecture, not today's default (100, 20), was rebuilt.
     assert (
-        report["settings"]["network"]["hidden"] == [32, 8] and report["settings"]["maze"] == "maze3"
+        report["settings"]["network"]["hidden"] == [32, 8]
+        and report["settings"]["maze"]["layout"] == "maze3"
     )
 
 
@@ -207,19 +208,17 @@ def test_unknown_logger_backend_lists_the_choices(tmp_path):
 
 
 def test_resuming_with_other_settings_is_refused(tmp_path):
-    from mdac.training import TrainSettings, train
+    from mdac.training import train
 
-    train(TrainSettings(method="ddpg", episodes=3, progress=False), tmp_path)
-    with pytest.raises(ValueError, match=r"differ from the checkpoint's: method: 'ddpg' -> "):
-        train(
-            TrainSettings(method="double_ddpg", episodes=3, progress=False), tmp_path, resume=True
-        )
+    train(config("method=ddpg", "train.episodes=3"), tmp_path)
+    with pytest.raises(ValueError, match=r"differ from the checkpoint's: method: \{'name': 'ddpg'"):
+        train(config("method=double_ddpg", "train.episodes=3"), tmp_path, resume=True)
 
 
 def test_resuming_a_finished_run_changes_nothing(tmp_path):
-    from mdac.training import TrainSettings, train
+    from mdac.training import train
 
-    settings = TrainSettings(method="ddpg", episodes=4, progress=False)
+    settings = config("method=ddpg", "train.episodes=4")
     first = train(settings, tmp_path)
     before = rows(tmp_path / "episodes.csv")
     again = train(settings, tmp_path, resume=True)
@@ -255,11 +254,11 @@ def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path)
 def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
     """Its noise streams, TorchRL buffers, optimizers and RNG come back: 3 + 3 episodes give
     the rows of 6 straight ones."""
-    from mdac.training import TrainSettings, train
+    from mdac.training import train
 
-    settings = TrainSettings(method="mdac", episodes=6, fused_update=False, progress=False,
-                             checkpoint_interval=3)  # fmt: skip
-    first = train(dataclasses.replace(settings, episodes=3), tmp_path / "split")
+    args = ("method=mdac", "train.fused_update=false", "checkpoint.interval=3")
+    settings = config(*args, "train.episodes=6")
+    first = train(config(*args, "train.episodes=3"), tmp_path / "split")
     assert first["episodes"] == 3
     resumed = train(settings, tmp_path / "split", resume=True)
     straight = train(settings, tmp_path / "straight")

@@ -1,0 +1,12 @@
+"""Run configs for tests: the schema's defaults with Hydra-style overrides, eager and quiet."""
+
+from __future__ import annotations
+
+from mdac.config import RunConfig, make_config
+
+EAGER = ("train.compile_physics=false", "train.compile_update=false", "train.progress=false")
+
+
+def config(*overrides: str) -> RunConfig:
+    """``make_config`` with compilation and the progress bar off (later overrides win)."""
+    return make_config(*EAGER, *overrides)
