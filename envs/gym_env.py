@@ -3,7 +3,8 @@
 It steps the same ``MazePhysics`` as ``MazeEnv`` on a batch of one, so for equal actions it
 gives exactly what the TorchRL env gives for one robot (a test pins this down).
 
-Spaces: observation ``Box(0, 1, (25,) or (29,), float32)``; action ``Box(-1, 1, (1,))``
+Spaces: observation ``Box(0, 1, (25,) or (29,), float32)`` (3 more with
+``target_in_obs=True``: the target's bearing and distance); action ``Box(-1, 1, (1,))``
 (steer) or, with ``speed_control=True``, ``Box(-1, 1, (2,))`` (steer, speed command u of
 MAZES.md, applied every step). ``info`` carries success, collision, x, y, theta, speed and
 steps.
@@ -32,6 +33,7 @@ class MazeGymEnv(gym.Env):
         render_mode: str | None = None,
         render_size: int = 500,
         compile_physics: bool = False,
+        target_in_obs: bool = False,
         **overrides,
     ):
         self.layout = resolve_layout(maze, speed, **overrides)
@@ -43,7 +45,7 @@ class MazeGymEnv(gym.Env):
         self.render_mode = render_mode
         self.render_size = render_size
         self.speed_control = bool(speed_control)
-        self.physics = MazePhysics(self.layout)
+        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs)
         self._step_fn = (
             CompiledOrEager(self.physics.forward) if compile_physics else self.physics.forward
         )

@@ -383,3 +383,32 @@ def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
             f"from the start {list(layout.start[:2])} "
             f"by a disk of radius {ROBOT_RADIUS}"
         )
+
+
+def geodesic_field(layout: MazeLayout) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Distance to the target through the robot's free space (a disk of ROBOT_RADIUS) at every
+    node of a 1-unit grid, ``xs`` (nx,), ``ys`` (ny,), ``dist`` (nx, ny): inf where walled.
+    8-neighbour Dijkstra from every free node inside the target rectangle. The constant-speed
+    search (scripts/speed_limits.py) and the progress reward (``MazePhysics``) use it."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    xs, ys, free = free_space_grid(layout, 1.0)
+    nx, ny = free.shape
+    index = np.arange(nx * ny).reshape(nx, ny)
+    rows, cols, weights = [], [], []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):  # 8-neighbourhood, each edge once
+        js = slice(max(0, -dj), ny - max(0, dj))  # node (i, j) -> neighbour (i + di, j + dj)
+        a = (slice(0, nx - di), js)
+        b = (slice(di, nx), slice(js.start + dj, js.stop + dj))
+        both = free[a] & free[b]
+        rows.append(index[a][both])
+        cols.append(index[b][both])
+        weights.append(np.full(both.sum(), math.hypot(di, dj)))
+    rows, cols, weights = map(np.concatenate, (rows, cols, weights))
+    graph = coo_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny)).tocsr()
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    tx0, ty0, tx1, ty1 = layout.target
+    sources = index[free & (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)]
+    dist = dijkstra(graph, directed=False, indices=sources, min_only=True)
+    return xs, ys, dist.reshape(nx, ny)

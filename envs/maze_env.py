@@ -13,9 +13,12 @@ Action keys (each of shape ``(*B, 1)``):
   how MDAC's hierarchical actor writes "the speed worker did not act this step".
 
 Observation keys: ``observation`` (the normalized readings, plus the pose where the maze
-observes it, in [0, 1]); ``pose`` (x, y, theta); ``speed``; ``success`` and ``collision``
-flags. The episode step count is in ``env.state`` (TorchRL's ``StepCounter`` transform
-adds it as a key where a pipeline wants one).
+observes it, plus the target's bearing and distance with ``target_in_obs=True``, in [0, 1]);
+``pose`` (x, y, theta); ``speed``; ``success`` and ``collision`` flags; with
+``progress=True`` also ``progress``, the step's progress along the geodesic to the target
+(``MazePhysics``; a measurement a learner may reward, not part of the maze's reward). The
+episode step count is in ``env.state`` (TorchRL's ``StepCounter`` transform adds it as a key
+where a pipeline wants one).
 """
 
 from __future__ import annotations
@@ -50,6 +53,9 @@ class MazeEnv(EnvBase):
             ``step_and_maybe_reset``) can be combined with it.
         validate_actions: check action shapes and finiteness on each step (a host sync
             per step on GPU; switch off for maximum throughput once a pipeline is trusted).
+        target_in_obs: append the target's bearing (cos, sin) and distance to the
+            observation (3 more values in [0, 1]; the spec follows).
+        progress: also report ``progress`` on every step (geodesic, see ``MazePhysics``).
         **overrides: any ``MazeSettings`` field (step_reward, collision_reward,
             success_divisor, max_steps, v0, pose_in_obs).
     """
@@ -65,6 +71,8 @@ class MazeEnv(EnvBase):
         device: torch.device | str | None = None,
         compile_physics: bool = False,
         validate_actions: bool = True,
+        target_in_obs: bool = False,
+        progress: bool = False,
         **overrides,
     ):
         super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
@@ -73,7 +81,8 @@ class MazeEnv(EnvBase):
         self.validate_actions = bool(validate_actions)
         self.n_robots = self.batch_size.numel()
         self._flat_batch = len(self.batch_size) == 1
-        self.physics = MazePhysics(self.layout).to(self.device)
+        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs,
+                                   progress=progress).to(self.device)  # fmt: skip
         # A plain callable, not a submodule attribute (nn.Module would register it). The bound
         # forward is what gets compiled: compiling the module ran ~15x slower at B=4096 here.
         forward = self.physics.forward
@@ -97,6 +106,8 @@ class MazeEnv(EnvBase):
             shape=b,
             device=d,
         )
+        if self.physics.progress:
+            self.observation_spec["progress"] = Unbounded(shape=(*b, 1), device=d)
         actions = {"steer": Bounded(-1.0, 1.0, shape=(*b, 1), device=d)}
         if self.speed_control:
             actions["speed_cmd"] = Bounded(-1.0, 1.0, shape=(*b, 1), device=d)
@@ -169,6 +180,8 @@ class MazeEnv(EnvBase):
         self._obs.copy_(out.observation)
         values = out._asdict()
         del values["state"], values["actions_finite"]
+        if values["progress"] is None:
+            del values["progress"]
         return self._shaped(values)
 
     def _reset(self, td: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -187,18 +200,19 @@ class MazeEnv(EnvBase):
             self._state.copy_(torch.where(rows, self.physics.start_state, self._state))
             self._obs.copy_(torch.where(rows, self._start_obs, self._obs))
         no = torch.zeros(self.n_robots, 1, dtype=torch.bool, device=self.device)
-        return self._shaped(
-            {
-                "observation": self._obs.clone(),
-                "pose": self._state[:, X : THETA + 1].clone(),
-                "speed": self._state[:, V : V + 1].clone(),
-                "success": no,
-                "collision": no,
-                "terminated": no,
-                "truncated": no,
-                "done": no,
-            }
-        )
+        values = {
+            "observation": self._obs.clone(),
+            "pose": self._state[:, X : THETA + 1].clone(),
+            "speed": self._state[:, V : V + 1].clone(),
+            "success": no,
+            "collision": no,
+            "terminated": no,
+            "truncated": no,
+            "done": no,
+        }
+        if self.physics.progress:
+            values["progress"] = torch.zeros(self.n_robots, 1, device=self.device)
+        return self._shaped(values)
 
     def _set_seed(self, seed: int | None) -> None:
         # The world is deterministic: a seed changes nothing here (randomness lives in policies).

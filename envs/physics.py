@@ -15,10 +15,11 @@ import logging
 import math
 from typing import NamedTuple
 
+import numpy as np
 import torch
 from torch import nn
 
-from envs.layout import ROBOT_RADIUS, MazeLayout
+from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field
 
 log = logging.getLogger(__name__)
 
@@ -30,6 +31,7 @@ SPEED_RATE_MIN = 0.4  # u = -1 -> 0.4 v0; u = +1 -> 1.4 v0
 SPEED_RATE_SPAN = 1.0
 SPEED_RATE_MAX = SPEED_RATE_MIN + SPEED_RATE_SPAN
 POSE_DIM = 4  # x, y, theta, v appended to the readings when pose is observed
+TARGET_DIM = 3  # the target's bearing (cos, sin) and distance, when it is observed
 X, Y, THETA, V, STEPS = range(5)
 STATE_DIM = 5
 TWO_PI = 2 * math.pi
@@ -56,12 +58,23 @@ class StepOutput(NamedTuple):
     success: torch.Tensor  # (N, 1) bool
     collision: torch.Tensor  # (N, 1) bool
     actions_finite: torch.Tensor  # () bool: False if any steer or speed command was NaN/inf
+    progress: torch.Tensor | None  # (N, 1) geodesic progress of the step; None when not asked
 
 
 class MazePhysics(nn.Module):
-    """The world of one layout: walls as buffers, the step as ``forward``."""
+    """The world of one layout: walls as buffers, the step as ``forward``.
 
-    def __init__(self, layout: MazeLayout, dtype: torch.dtype = torch.float32):
+    Two measurements beyond MAZES.md, both off by default (the paper's robot has neither):
+    ``target_in_obs`` appends the target's bearing in the robot's frame, as (cos + 1) / 2
+    and (sin + 1) / 2, and its straight-line distance / world size, to the observation (the
+    target's centre; all in [0, 1]). ``progress`` reports each step's progress along the
+    free-space geodesic to the target, (g(p_t) - g(p_t+1)) / g(start), with g the geodesic
+    distance (``geodesic_field``, looked up at the nearest 1-unit grid node): an episode
+    that reaches the target sums to about 1, a collision step (the robot stays) to 0.
+    """
+
+    def __init__(self, layout: MazeLayout, dtype: torch.dtype = torch.float32,
+                 target_in_obs: bool = False, progress: bool = False):  # fmt: skip
         super().__init__()
         s = layout.settings
         self.v0 = float(s.v0)
@@ -72,7 +85,9 @@ class MazePhysics(nn.Module):
         self.pose_in_obs = bool(s.pose_in_obs)
         self.max_turn = math.radians(s.max_turn_deg)  # per step, at |steer| = 1
         self.world_size = float(layout.world_size)
+        self.target_in_obs, self.progress = bool(target_in_obs), bool(progress)
         self.obs_dim = N_RAYS + (POSE_DIM if self.pose_in_obs else 0)
+        self.obs_dim += TARGET_DIM if self.target_in_obs else 0
         segs = torch.as_tensor(layout.segments, dtype=dtype)
         self.register_buffer("wall_a", segs[:, :2].contiguous())  # (S, 2) segment starts
         self.register_buffer("wall_e", (segs[:, 2:] - segs[:, :2]).contiguous())  # (S, 2) edges
@@ -83,6 +98,15 @@ class MazePhysics(nn.Module):
         x, y, heading = layout.start
         start = torch.tensor([x, y, math.radians(heading) % TWO_PI, s.v0, 0.0], dtype=dtype)
         self.register_buffer("start_state", start)
+        tx0, ty0, tx1, ty1 = layout.target
+        self.register_buffer("target_centre", torch.tensor([(tx0 + tx1) / 2, (ty0 + ty1) / 2],
+                                                           dtype=dtype))  # fmt: skip
+        if self.progress:
+            xs, ys, dist = geodesic_field(layout)
+            dist = _fill_walled(dist)
+            i0, j0 = int(np.argmin(np.abs(xs - x))), int(np.argmin(np.abs(ys - y)))
+            self.register_buffer("geodesic", torch.as_tensor(dist / dist[i0, j0], dtype=dtype))
+            self.grid_origin = (float(xs[0]), float(ys[0]))  # 1-unit grid
 
     def speed_from_command(self, u: torch.Tensor) -> torch.Tensor:
         """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0)."""
@@ -147,7 +171,21 @@ class MazePhysics(nn.Module):
                 dim=-1,
             )
             obs = torch.cat([obs, pose.clamp(0, 1)], dim=-1)
+        if self.target_in_obs:
+            to_target = self.target_centre - state[:, X:THETA]  # (N, 2)
+            bearing = torch.atan2(to_target[:, 1], to_target[:, 0]) - state[:, THETA]
+            distance = torch.linalg.vector_norm(to_target, dim=-1) / self.world_size
+            target = torch.stack([(torch.cos(bearing) + 1) / 2, (torch.sin(bearing) + 1) / 2,
+                                  distance.clamp(0, 1)], dim=-1)  # fmt: skip
+            obs = torch.cat([obs, target], dim=-1)
         return obs
+
+    def geodesic_fraction(self, xy: torch.Tensor) -> torch.Tensor:
+        """g(p) / g(start) at each position (N, 2), from the nearest grid node."""
+        nx, ny = self.geodesic.shape
+        i = torch.round(xy[:, 0] - self.grid_origin[0]).long().clamp(0, nx - 1)
+        j = torch.round(xy[:, 1] - self.grid_origin[1]).long().clamp(0, ny - 1)
+        return self.geodesic[i, j]
 
     def forward(
         self,
@@ -202,7 +240,20 @@ class MazePhysics(nn.Module):
             success=success[:, None],
             collision=collision[:, None],
             actions_finite=actions_finite,
+            progress=(self.geodesic_fraction(p0) - self.geodesic_fraction(p))[:, None]
+            if self.progress
+            else None,
         )
+
+
+def _fill_walled(dist: np.ndarray) -> np.ndarray:
+    """Walled nodes (inf) take the value of their nearest free node: a robot's centre near a
+    wall can round to one of them."""
+    from scipy import ndimage
+
+    walled = ~np.isfinite(dist)
+    _, (i, j) = ndimage.distance_transform_edt(walled, return_indices=True)
+    return dist[i, j]
 
 
 class CompiledOrEager:

@@ -18,7 +18,7 @@ from tensordict.nn import TensorDictSequential
 
 from mdac.exploration import Exploration
 from mdac.hierarchy import ACTION_KEYS, Method, make_actors, make_critics, make_policy
-from mdac.learner import LearnerConfig, Losses, ModuleLearner
+from mdac.learner import LearnerConfig, Losses, ModuleLearner, WorkerConfig
 from mdac.modules import NetworkConfig
 
 
@@ -60,14 +60,16 @@ class Agent:
     """The reference path: one seed, one ``ModuleLearner`` per module."""
 
     def __init__(self, method: Method, seed: int, obs_dim: int, network: NetworkConfig,
-                 learner: LearnerConfig, noise: dict, robots_per_seed: int = 1,
-                 device: str | torch.device = "cpu"):  # fmt: skip
-        self.method = method
+                 learner: LearnerConfig, noise: dict[str, dict], robots_per_seed: int = 1,
+                 device: str | torch.device = "cpu", worker: WorkerConfig | None = None,
+                 progress_weights: dict[str, float] | None = None):  # fmt: skip
+        self.method, worker = method, worker or WorkerConfig()
         actors = make_actors(method, obs_dim, network, device)
         critics = make_critics(method, obs_dim, network, device)
+        # TD3's second critics are drawn last (as the fast path draws them).
+        critics2 = make_critics(method, obs_dim, network, device) if worker.twin_critics else {}
         action_keys = {m: ACTION_KEYS[m] for m in method.modules}
-        self.exploration = Exploration(action_keys, [seed], robots_per_seed, device=device,
-                                       **noise)  # fmt: skip
+        self.exploration = Exploration(action_keys, [seed], robots_per_seed, noise, device)
         self.policy = make_policy(method, actors, self.exploration.modules)
         self.eval_policy = self.policy  # evaluation turns the noise modules off
         self.learners = {
@@ -78,6 +80,9 @@ class Agent:
                 learner,
                 device,
                 gated=(m == "speed" and method.gate == "manager"),
+                worker=worker,
+                critic2=critics2.get(m),
+                progress_weight=(progress_weights or {}).get(m, 0.0),
             )  # fmt: skip
             for m in method.modules
         }

@@ -23,7 +23,7 @@ from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from mdac.hierarchy import METHODS, Method
-from mdac.learner import LearnerConfig
+from mdac.learner import LearnerConfig, WorkerConfig
 from mdac.modules import NetworkConfig
 
 
@@ -74,10 +74,58 @@ class TrainConfig:
 
 
 @dataclasses.dataclass
+class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma_init, ...)
+    sigma_init: float | None = None
+    sigma_end: float | None = None
+    anneal_episodes: int | None = None
+
+
+@dataclasses.dataclass
+class PerModuleNoise:
+    manager: ModuleNoise = _section(ModuleNoise)  # M0's gate decisions
+    steer: ModuleNoise = _section(ModuleNoise)  # M1, the steering worker
+    speed: ModuleNoise = _section(ModuleNoise)  # M2, the speed worker
+
+
+@dataclasses.dataclass
 class NoiseConfig:  # Gaussian exploration noise on every module's action
     sigma_init: float = 0.5  # standard deviation at the start
     sigma_end: float = 0.0  # ... decaying linearly to this
     anneal_episodes: int | None = None  # over this many episodes; null: the maze's
+    # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
+    per_module: PerModuleNoise = _section(PerModuleNoise)
+
+    def schedule(self, module: str) -> dict:
+        """``module``'s sigma_init, sigma_end and anneal_episodes."""
+        own = dataclasses.asdict(getattr(self.per_module, module))
+        return {k: getattr(self, k) if v is None else v for k, v in own.items()}
+
+
+@dataclasses.dataclass
+class ObsConfig:
+    target: bool = _identity(False)  # append the target's bearing and distance (3 values)
+
+
+@dataclasses.dataclass
+class ModuleWeights:
+    manager: float = 0.0
+    steer: float = 0.0
+    speed: float = 0.0
+
+
+REWARDS = ("shared", "per_module")
+
+
+@dataclasses.dataclass
+class RewardConfig:
+    # shared: every module learns from the maze's reward (the paper); per_module: each module
+    # also gets its own term, ``progress.<module>`` x the step's geodesic progress toward the
+    # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
+    name: str = "shared"
+    progress: ModuleWeights = _section(ModuleWeights)
+
+    def weights(self) -> dict[str, float]:
+        return dataclasses.asdict(self.progress)
 
 
 @dataclasses.dataclass
@@ -112,6 +160,9 @@ class RunConfig:
     method: Method = _identity(factory=lambda: METHODS["mdac"])  # conf/method/: what acts
     train: TrainConfig = _section(TrainConfig)
     learner: LearnerConfig = _identity(factory=LearnerConfig)  # one set for every module
+    worker: WorkerConfig = _identity(factory=WorkerConfig)  # conf/worker/: ddpg or td3
+    reward: RewardConfig = _identity(factory=RewardConfig)  # conf/reward/: shared, per_module
+    obs: ObsConfig = _section(ObsConfig)  # what the robot senses beyond the paper's rays
     network: NetworkConfig = _identity(factory=NetworkConfig)  # every actor and critic
     noise: NoiseConfig = _section(NoiseConfig)
     eval: EvalConfig = _section(EvalConfig)
@@ -142,8 +193,7 @@ class RunConfig:
                 raise ConfigError(f"{key} must be >= 1, got {value}")
         for key, value in (("train.updates_per_step", t.updates_per_step),
                            ("eval.interval", self.eval.interval),
-                           ("checkpoint.interval", self.checkpoint.interval),
-                           ("noise.anneal_episodes", self.noise.anneal_episodes)):  # fmt: skip
+                           ("checkpoint.interval", self.checkpoint.interval)):  # fmt: skip
             if value < 0:
                 raise ConfigError(f"{key} must be >= 0, got {value}")
         if self.threads is not None and self.threads < 1:
@@ -154,14 +204,8 @@ class RunConfig:
             raise ConfigError(f"train.frames must be >= 1 or null, got {t.frames}")
         if self.speed is not None and not (math.isfinite(self.speed) and self.speed > 0):
             raise ConfigError(f"speed must be > 0, got {self.speed}")
-        n = self.noise
-        if not all(map(math.isfinite, (n.sigma_init, n.sigma_end))) or not (
-            0 <= n.sigma_end <= n.sigma_init
-        ):
-            raise ConfigError(
-                f"noise: need 0 <= sigma_end <= sigma_init, got sigma_init={n.sigma_init}, "
-                f"sigma_end={n.sigma_end}"
-            )
+        self._check_noise()
+        self._check_reward()
         if self.seeds > 1 and not t.fused_update:
             raise ConfigError(
                 f"seeds={self.seeds} needs train.fused_update=true (the reference path "
@@ -169,10 +213,56 @@ class RunConfig:
             )
         try:
             self.learner.check()
+            self.worker.check()
             self.network.check()
         except ValueError as err:
             raise ConfigError(str(err)) from None
         return self
+
+    def _check_reward(self) -> None:
+        r = self.reward
+        if r.name not in REWARDS:
+            raise ConfigError(f"reward.name={r.name!r}: expected one of {list(REWARDS)}")
+        weighted = {m: w for m, w in r.weights().items() if w != 0}
+        for m, w in r.weights().items():
+            if not math.isfinite(w):
+                raise ConfigError(f"reward.progress.{m} must be finite, got {w}")
+        if r.name == "shared" and weighted:
+            keys = ", ".join(f"reward.progress.{m}={w}" for m, w in weighted.items())
+            raise ConfigError(f"{keys} needs reward=per_module (reward=shared is the paper's)")
+        if r.name == "per_module" and not weighted:
+            raise ConfigError("reward=per_module needs a reward.progress.<module> weight != 0")
+        for m in weighted:
+            if m not in self.method.modules:
+                raise ConfigError(
+                    f"reward.progress.{m} is set, but method {self.method.name} has no {m} "
+                    f"module (its modules: {list(self.method.modules)})"
+                )
+
+    def _check_noise(self) -> None:
+        for module in dataclasses.asdict(self.noise.per_module):
+            own = dataclasses.asdict(getattr(self.noise.per_module, module))
+            where = (
+                f"noise.per_module.{module}"
+                if any(v is not None for v in own.values())
+                else "noise"
+            )
+            if where != "noise" and module not in self.method.modules:
+                raise ConfigError(
+                    f"{where} is set, but method {self.method.name} has no {module} module "
+                    f"(its modules: {list(self.method.modules)})"
+                )
+            n = self.noise.schedule(module)
+            sigmas = (n["sigma_init"], n["sigma_end"])
+            if not all(map(math.isfinite, sigmas)) or not 0 <= sigmas[1] <= sigmas[0]:
+                raise ConfigError(
+                    f"{where}: need 0 <= sigma_end <= sigma_init, got sigma_init="
+                    f"{sigmas[0]}, sigma_end={sigmas[1]}"
+                )
+            if n["anneal_episodes"] < 0:
+                raise ConfigError(
+                    f"{where}.anneal_episodes must be >= 0, got {n['anneal_episodes']}"
+                )
 
 
 def identity_keys(cls=RunConfig, prefix: str = "") -> list[str]:

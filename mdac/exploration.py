@@ -8,7 +8,8 @@ numbers per seed that do not depend on the other seeds (``SeedStream``), so that
 batched run is a separate run of seed k. A single run is the case S = 1.
 
 Sigma decays linearly from ``sigma_init`` to ``sigma_end`` over ``anneal_episodes`` of the
-seed's finished episodes (``sigma_at``, the one annealing formula).
+seed's finished episodes (``sigma_at``, the one annealing formula); each module has its own
+schedule (the same for all by default; ``noise.per_module`` sets them apart).
 """
 
 from __future__ import annotations
@@ -86,31 +87,39 @@ class SeedNoise(nn.Module):
 
 
 class Exploration:
-    """The noise of every module of S seeds: one sigma per seed, one stream per module."""
+    """The noise of every module of S seeds: per module a schedule, a sigma per seed and a
+    stream. ``schedules``: module -> {sigma_init, sigma_end, anneal_episodes}."""
 
     def __init__(self, action_keys: dict[str, str], seeds: list[int], robots_per_seed: int,
-                 sigma_init: float, sigma_end: float, anneal_episodes: int, device):  # fmt: skip
-        self.schedule = (float(sigma_init), float(sigma_end), int(anneal_episodes))
+                 schedules: dict[str, dict], device):  # fmt: skip
+        self.schedules = {
+            m: (float(schedules[m]["sigma_init"]), float(schedules[m]["sigma_end"]),
+                int(schedules[m]["anneal_episodes"]))
+            for m in action_keys
+        }  # fmt: skip
         self.episodes = [0] * len(seeds)  # each seed's finished episodes
-        self.sigma = torch.full((len(seeds),), float(sigma_init), device=device)
+        self.sigma = {m: torch.full((len(seeds),), self.schedules[m][0], device=device)
+                      for m in action_keys}  # fmt: skip
         self.streams = {
             m: SeedStream(seeds, _NOISE_SALT + k, (robots_per_seed, 1), "normal", device)
             for k, m in enumerate(action_keys)
         }
         self.modules = {
             m: TensorDictModule(
-                SeedNoise(self.streams[m], self.sigma), in_keys=[key], out_keys=[key]
+                SeedNoise(self.streams[m], self.sigma[m]), in_keys=[key], out_keys=[key]
             )  # fmt: skip
             for m, key in action_keys.items()
         }
 
-    def scale(self, i: int) -> float:
-        return float(self.sigma[i])
+    def scale(self, i: int, module: str = "steer") -> float:
+        """Seed i's noise scale of ``module`` (the CSVs' ``noise_scale``: the steering's)."""
+        return float(self.sigma[module][i])
 
     def anneal(self, i: int) -> None:
         """Seed i finished an episode."""
         self.episodes[i] += 1
-        self.sigma[i] = sigma_at(self.episodes[i], *self.schedule)
+        for m, sigma in self.sigma.items():
+            sigma[i] = sigma_at(self.episodes[i], *self.schedules[m])
 
     def state_dict(self) -> dict:
         return {"episodes": self.episodes, "streams": {m: s.state_dict() for m, s in
@@ -119,6 +128,7 @@ class Exploration:
     def load_state_dict(self, state: dict) -> None:
         self.episodes = list(state["episodes"])
         for i, n in enumerate(self.episodes):
-            self.sigma[i] = sigma_at(n, *self.schedule)
+            for m, sigma in self.sigma.items():
+                sigma[i] = sigma_at(n, *self.schedules[m])
         for m, stream in self.streams.items():
             stream.load_state_dict(state["streams"][m])

@@ -34,7 +34,7 @@ import torch
 from torch import nn
 from torch.func import functional_call, grad, stack_module_state, vmap
 
-from mdac.learner import LearnerConfig
+from mdac.learner import LearnerConfig, WorkerConfig
 
 Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
 
@@ -66,25 +66,41 @@ class StackedModule:
 
 
 class StackedDDPG:
-    """The DDPG losses, gradients and update of K stacked actor-critic modules."""
+    """The DDPG (or TD3) losses, gradients and update of K stacked actor-critic modules.
 
-    def __init__(self, actor: nn.Module, critic: nn.Module, config: LearnerConfig):
+    TD3 is this same update with ``WorkerConfig``'s switches on, as ``TD3Loss`` has them:
+    twin critics (the target takes the smaller target value; the value loss is the sum of
+    both critics' MSE; the actor ascends the first critic), target policy smoothing (noise
+    ``batch["smoothing"]`` (K, B, 1), standard normal, scaled by ``policy_noise`` and clipped),
+    and delayed updates (the actor, its Adam step and all soft target updates only on every
+    ``policy_delay``-th critic step of each module).
+    """
+
+    def __init__(self, actor: nn.Module, critic: nn.Module, config: LearnerConfig,
+                 worker: WorkerConfig | None = None):  # fmt: skip
         self.actor, self.critic = StackedModule(actor), StackedModule(critic)
-        self.config = config
+        self.config, self.worker = config, worker or WorkerConfig()
+        self.critic_groups = ("critic", "critic2") if self.worker.twin_critics else ("critic",)
         # d(loss)/d(actor params, critic params), per module; the critic enters the actor's
         # loss as a separate, undifferentiated argument (DDPGLoss holds it fixed there).
         self._grads = vmap(grad(self.losses, argnums=(0, 1), has_aux=True))
 
-    def losses(self, actor: Params, critic: Params, fixed_critic: Params,
-               target_actor: Params, target_critic: Params, batch: dict):  # fmt: skip
-        """One module's summed loss and (actor loss, value loss), as ``DDPGLoss`` has them."""
-        q, mu = self.critic.one, self.actor.one
+    def losses(self, actor: Params, critics: tuple[Params, ...], fixed_critic: Params,
+               target_actor: Params, target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+        """One module's summed loss and (actor loss, value loss), as ``DDPGLoss`` (one
+        critic) or ``TD3Loss`` (two) have them."""
+        q, mu, w = self.critic.one, self.actor.one, self.worker
         next_obs = batch["next_observation"]
-        next_q = q(target_critic, next_obs, mu(target_actor, next_obs))
+        next_action = mu(target_actor, next_obs)
+        if w.policy_noise > 0:  # target policy smoothing
+            smoothing = (batch["smoothing"] * w.policy_noise).clamp(-w.noise_clip, w.noise_clip)
+            next_action = (next_action + smoothing).clamp(-1.0, 1.0)
+        next_q = torch.stack([q(c, next_obs, next_action) for c in target_critics]).amin(0)
         alive = (~batch["terminated"]).to(next_q.dtype)
         target = batch["reward"] + self.config.gamma * alive * next_q
-        loss_value = (q(critic, batch["observation"], batch["action"]) - target).pow(2).mean()
-        loss_actor = -q(fixed_critic, batch["observation"], mu(actor, batch["observation"])).mean()
+        obs, action = batch["observation"], batch["action"]
+        loss_value = sum((q(c, obs, action) - target).pow(2).mean() for c in critics)
+        loss_actor = -q(fixed_critic, obs, mu(actor, obs)).mean()
         return loss_actor + loss_value, (loss_actor, loss_value)
 
     def step(
@@ -96,31 +112,36 @@ class StackedDDPG:
         active: torch.Tensor,
         batch: dict[str, torch.Tensor],
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """One DDPG step of every active module; in place. Returns per-module (actor, value)
-        losses. Everything is (K, ...): ``live``/``target`` {"actor", "critic"} parameters,
-        ``adam`` {"exp_avg", "exp_avg_sq"} of the same, ``steps`` (K,) Adam step counts,
-        ``active`` (K,) bool, batches (K, B, ...)."""
-        c = self.config
-        (grad_actor, grad_critic), (loss_actor, loss_value) = self._grads(
-            live["actor"], live["critic"], live["critic"], target["actor"], target["critic"], batch
-        )
-        grads = {"actor": grad_actor, "critic": grad_critic}
-        lrs = {"actor": c.lr_actor, "critic": c.lr_critic}
+        """One step of every active module; in place. Returns per-module (actor, value)
+        losses. Everything is (K, ...): ``live``/``target`` {"actor", "critic"[, "critic2"]}
+        parameters, ``adam`` {"exp_avg", "exp_avg_sq"} of the same, ``steps`` (K,) critic
+        step counts, ``active`` (K,) bool, batches (K, B, ...)."""
+        c, groups = self.config, self.critic_groups
+        (grad_actor, grad_critics), (loss_actor, loss_value) = self._grads(
+            live["actor"], tuple(live[g] for g in groups), live["critic"], target["actor"],
+            tuple(target[g] for g in groups), batch,
+        )  # fmt: skip
+        grads = {"actor": grad_actor, **dict(zip(groups, grad_critics, strict=True))}
+        lrs = {"actor": c.lr_actor, **{g: c.lr_critic for g in groups}}
         beta1, beta2 = c.adam_betas
         steps += active.to(steps.dtype)
-        t = steps.clamp_min(1).to(loss_actor.dtype)
-        bias1, bias2 = 1 - beta1**t, 1 - beta2**t
+        delayed = active & (steps % self.worker.policy_delay == 0)  # the actor's and targets'
+        ons = {"actor": delayed, **{g: active for g in groups}}
+        counts = {"actor": steps // self.worker.policy_delay, **{g: steps for g in groups}}
         for group, params in live.items():
+            on_k = ons[group]
+            t = counts[group].clamp_min(1).to(loss_actor.dtype)  # this group's Adam steps
+            bias1, bias2 = 1 - beta1**t, 1 - beta2**t
             for name, p in params.items():
                 g = grads[group][name]
                 shape = (-1,) + (1,) * (p.dim() - 1)
-                on = active.view(shape)
+                on = on_k.view(shape)
                 m, v = adam["exp_avg"][group][name], adam["exp_avg_sq"][group][name]
                 m.copy_(torch.where(on, m * beta1 + g * (1 - beta1), m))
                 v.copy_(torch.where(on, v * beta2 + g * g * (1 - beta2), v))
                 denom = v.sqrt() / bias2.sqrt().view(shape) + c.adam_eps
                 update = (lrs[group] / bias1).view(shape) * m / denom
                 p.sub_(torch.where(on, update, torch.zeros_like(update)))
-                weight = c.tau * active.to(p.dtype).view(shape)
+                weight = c.tau * delayed.to(p.dtype).view(shape)
                 target[group][name].lerp_(p, weight)  # soft target update
         return loss_actor, loss_value

@@ -3,7 +3,9 @@ networks with soft updates and its optimizers.
 
 What a module stores is the paper's rule: every acting module stores the transition with
 its own action, under the shared reward; the speed worker of MDAC stores only the steps on
-which it acted (``speed_on``), as (s_t, a2_t, r_t, s_t+1, done).
+which it acted (``speed_on``), as (s_t, a2_t, r_t, s_t+1, done). With ``reward=per_module``
+a module's stored reward is the shared one plus its ``progress_weight`` x the env's
+``progress`` of that step.
 """
 
 from __future__ import annotations
@@ -12,11 +14,11 @@ import dataclasses
 import math
 
 import torch
-from tensordict import TensorDictBase
+from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictModule
-from torchrl.data import LazyTensorStorage, ReplayBuffer
+from torchrl.data import Bounded, LazyTensorStorage, ReplayBuffer
 from torchrl.data.replay_buffers import RandomSampler
-from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
+from torchrl.objectives import DDPGLoss, SoftUpdate, TD3Loss, ValueEstimators
 
 from mdac.hierarchy import ACTION_KEYS, GATE_KEY
 
@@ -64,6 +66,30 @@ class LearnerConfig:
             raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
 
 
+@dataclasses.dataclass
+class WorkerConfig:
+    """What every module learns with: DDPG (the paper) or TD3, which is DDPG with three
+    tricks switched on (Fujimoto et al. 2018); each is a switch of its own."""
+
+    name: str = "ddpg"  # ddpg | td3 (conf/worker/): a label; the switches below decide
+    twin_critics: bool = False  # two critics; the target takes the smaller of their values
+    policy_noise: float = 0.0  # std of the noise on the target action (target smoothing)
+    noise_clip: float = 0.5  # ... clipped to +-noise_clip, then the action to [-1, 1]
+    policy_delay: int = 1  # the actor and the targets update every policy_delay critic steps
+
+    @property
+    def is_ddpg(self) -> bool:
+        return not self.twin_critics and self.policy_noise == 0
+
+    def check(self) -> None:
+        if self.policy_delay < 1:
+            raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")
+        for key in ("policy_noise", "noise_clip"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"worker.{key} must be a finite number >= 0, got {value}")
+
+
 class ModuleLearner:
     """One module (manager, steer or speed): memory, loss, targets, optimizers."""
 
@@ -75,8 +101,13 @@ class ModuleLearner:
         config: LearnerConfig,
         device: torch.device | str = "cpu",
         gated: bool = False,
+        worker: WorkerConfig | None = None,
+        critic2: TensorDictModule | None = None,
+        progress_weight: float = 0.0,
     ):
         self.name = name
+        self.worker = worker = worker or WorkerConfig()
+        self.progress_weight = float(progress_weight)
         self.action_key = ACTION_KEYS[name]
         self.gated = gated  # store only the steps where the speed gate was open
         self.config = config
@@ -93,8 +124,13 @@ class ModuleLearner:
             sampler=RandomSampler(),
             batch_size=config.batch_size,
         )
-        # Standard DDPG: target copies of both actor and critic, soft-updated.
-        self.loss = DDPGLoss(actor, critic, delay_actor=True, delay_value=True)
+        # Target copies of both actor and critic(s), soft-updated.
+        if worker.is_ddpg:
+            self.loss = DDPGLoss(actor, critic, delay_actor=True, delay_value=True)
+            critic_params = self.loss.value_network_params
+        else:
+            self.loss = _td3_loss(actor, critic, critic2, worker, self.action_key)
+            critic_params = self.loss.qvalue_network_params
         self.loss.make_value_estimator(ValueEstimators.TD0, gamma=config.gamma)
         self.target_update = SoftUpdate(self.loss, tau=config.tau)
         self.actor_optim = torch.optim.Adam(
@@ -104,7 +140,7 @@ class ModuleLearner:
             eps=config.adam_eps,
         )
         self.critic_optim = torch.optim.Adam(
-            self.loss.value_network_params.values(True, True),
+            critic_params.values(True, True),
             lr=config.lr_critic,
             betas=config.adam_betas,
             eps=config.adam_eps,
@@ -114,6 +150,10 @@ class ModuleLearner:
     def store(self, steps: TensorDictBase) -> int:
         """Add the transitions this module must remember from a flat batch of steps."""
         data = steps.select(*self.keys)
+        if self.progress_weight:  # this module's own reward term
+            reward = data.get(("next", "reward"))
+            progress = steps.get(("next", "progress"))
+            data.set(("next", "reward"), reward + self.progress_weight * progress)
         if self.gated:
             data = data[steps.get(GATE_KEY).reshape(-1)]
         rows = data.batch_size[0]  # not numel(): a TensorDict reports at least 1
@@ -126,18 +166,21 @@ class ModuleLearner:
         return len(self.buffer) >= self.config.batch_size
 
     def update(self, batch: TensorDictBase | None = None) -> dict[str, torch.Tensor]:
-        """One gradient step on actor and critic from a sampled (or the given) batch, then
-        soft targets."""
+        """One gradient step on the critic(s) from a sampled (or the given) batch; on every
+        ``policy_delay``-th one (every one for DDPG) also on the actor, then soft targets."""
         batch = self.buffer.sample() if batch is None else batch
         losses = self.loss(batch)
+        loss_value = losses["loss_value" if self.worker.is_ddpg else "loss_qvalue"]
         self.critic_optim.zero_grad(set_to_none=True)
         self.actor_optim.zero_grad(set_to_none=True)
-        (losses["loss_value"] + losses["loss_actor"]).backward()
+        (loss_value + losses["loss_actor"]).backward()
         self.critic_optim.step()
-        self.actor_optim.step()
-        self.target_update.step()
         self.updates += 1
-        return {k: losses[k].detach().reshape(1) for k in ("loss_actor", "loss_value")}
+        if self.updates % self.worker.policy_delay == 0:
+            self.actor_optim.step()
+            self.target_update.step()
+        return {"loss_actor": losses["loss_actor"].detach().reshape(1),
+                "loss_value": loss_value.detach().reshape(1)}  # fmt: skip
 
     def state_dict(self) -> dict:
         return {
@@ -154,3 +197,24 @@ class ModuleLearner:
         self.critic_optim.load_state_dict(state["critic_optim"])
         self.buffer.load_state_dict(state["buffer"])
         self.updates = state["updates"]
+
+
+def _td3_loss(actor, critic, critic2, worker: WorkerConfig, action_key: str) -> TD3Loss:
+    """TorchRL's ``TD3Loss`` (MSE, as the paper's DDPG) with its critics set to the modules'
+    own initial weights: ``TD3Loss`` makes its copies by resampling each tensor uniformly
+    between its min and max, which would give the two paths different starting critics."""
+    twin = worker.twin_critics
+    loss = TD3Loss(
+        actor, critic, action_spec=Bounded(-1.0, 1.0, shape=(1,)),
+        num_qvalue_nets=2 if twin else 1, policy_noise=worker.policy_noise,
+        noise_clip=worker.noise_clip, loss_function="l2", delay_actor=True, delay_qvalue=True,
+    )  # fmt: skip
+    loss.set_keys(action=action_key)
+    critics = [critic, critic2] if twin else [critic]
+    if twin and critic2 is None:
+        raise ValueError("twin critics need the second critic module")
+    with torch.no_grad():
+        for params in (loss.qvalue_network_params, loss.target_qvalue_network_params):
+            for i, module in enumerate(critics):
+                params[i].update_(TensorDict.from_module(module))
+    return loss

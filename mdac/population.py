@@ -42,11 +42,11 @@ from envs.physics import CompiledOrEager
 from mdac.exploration import Exploration, SeedStream
 from mdac.fused import Params, StackedDDPG, StackedModule, stack_parameters
 from mdac.hierarchy import ACTION_KEYS, GATE_KEY, Method, make_actors, make_critics, make_policy
-from mdac.learner import LearnerConfig, Losses
+from mdac.learner import LearnerConfig, Losses, WorkerConfig
 from mdac.modules import NetworkConfig
 
 _SAMPLE_SALT = 2000  # salt of the batch-index stream (noise streams: mdac.exploration)
-GROUPS = ("actor", "critic")
+_SMOOTHING_SALT = 3000  # salt of TD3's target-smoothing noise stream
 
 
 class StackedActor(nn.Module):
@@ -99,15 +99,15 @@ class StackedMemory:
         self.size = torch.zeros(seeds, modules, dtype=torch.int64, device=device)
 
     def extend(self, rows: dict[str, torch.Tensor], mask: torch.Tensor) -> None:
-        """``rows``: per field (S, E, ...) with ``action`` (S, E, K); ``mask`` (S, K, E):
-        which robot's transition each module stores."""
+        """``rows``: per field (S, E, ...) with ``action`` and ``reward`` (S, E, K) (each
+        module's own); ``mask`` (S, K, E): which robot's transition each module stores."""
         seeds, modules, robots = mask.shape
         s, k, e = mask.nonzero(as_tuple=True)
         if s.numel() == 0:
             return
         shared = lambda x: x.unsqueeze(2).expand(seeds, robots, modules, x.shape[-1])  # noqa: E731
         transitions = torch.cat([
-            shared(rows["observation"]), rows["action"].unsqueeze(-1), shared(rows["reward"]),
+            shared(rows["observation"]), rows["action"].unsqueeze(-1), rows["reward"].unsqueeze(-1),
             shared(rows["next_observation"]), shared(rows["terminated"].to(self.table.dtype)),
         ], -1)  # (S, E, K, F)  # fmt: skip
         rank = (mask.cumsum(-1) - 1)[s, k, e]  # order within this step, as an extend writes
@@ -152,30 +152,38 @@ class Population:
         obs_dim: int,
         network: NetworkConfig,
         learner: LearnerConfig,
-        noise: dict,  # sigma_init, sigma_end, anneal_episodes
+        noise: dict[str, dict],  # per module: sigma_init, sigma_end, anneal_episodes
         robots_per_seed: int = 1,
         device: str | torch.device = "cpu",
         compile_update: bool = False,
+        worker: WorkerConfig | None = None,
+        progress_weights: dict[str, float] | None = None,
     ):
         self.method, self.seeds, self.config = method, list(seeds), learner
+        self.worker = worker = worker or WorkerConfig()
+        weights = [(progress_weights or {}).get(m, 0.0) for m in method.modules]
+        # reward=per_module: each module's weight of the env's progress in its own reward
+        self.progress_weights = torch.tensor(weights, device=device) if any(weights) else None
         self.modules = list(method.modules)
         self.robots = robots_per_seed
         self.device = torch.device(device)
         self.network, self.obs_dim = network, obs_dim
         S, K = len(self.seeds), len(self.modules)
-        actors, critics = [], []
+        nets = {"actor": [], "critic": [], "critic2": []}
         for seed in self.seeds:  # the same draws, in the same order, as a single run's
             torch.manual_seed(seed)
-            a = make_actors(method, obs_dim, network, device)
-            c = make_critics(method, obs_dim, network, device)
-            actors += [a[m].module for m in self.modules]
-            critics += [c[m].module for m in self.modules]
+            for group, make in (("actor", make_actors), ("critic", make_critics),
+                                ("critic2", make_critics)):  # fmt: skip
+                if group != "critic2" or worker.twin_critics:  # TD3's second critic last
+                    made = make(method, obs_dim, network, device)
+                    nets[group] += [made[m].module for m in self.modules]
         # The networks are these modules: the update and the policy call them with stacked
         # parameters; the modules themselves only lend their code (and initial weights).
-        self.ddpg = StackedDDPG(actors[0], critics[0], learner)
+        self.ddpg = StackedDDPG(nets["actor"][0], nets["critic"][0], learner, worker)
+        self.groups = ("actor", *self.ddpg.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
-        self.params = {"actor": by_seed(stack_parameters(actors)),
-                       "critic": by_seed(stack_parameters(critics))}  # (S, K, ...)  # fmt: skip
+        self.params = {g: by_seed(stack_parameters(nets[g])) for g in self.groups}  # (S, K, .)
+        actors = nets["actor"]
         self.target = _map(self.params, torch.clone)
         self.adam = {k: _map(self.params, torch.zeros_like) for k in ("exp_avg", "exp_avg_sq")}
         self.updates = torch.zeros(S, K, dtype=torch.int64, device=self.device)  # Adam steps
@@ -183,9 +191,12 @@ class Population:
         self.live = torch.ones(S, dtype=torch.bool, device=self.device)  # not yet frozen
 
         action_keys = {m: ACTION_KEYS[m] for m in self.modules}
-        self.exploration = Exploration(action_keys, seeds, robots_per_seed, device=device, **noise)
-        self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, (K, learner.batch_size),
-                                             "uniform", device)}  # fmt: skip
+        self.exploration = Exploration(action_keys, seeds, robots_per_seed, noise, device)
+        batch_shape = (K, learner.batch_size)
+        self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, batch_shape, "uniform", device)}
+        if worker.policy_noise > 0:
+            self.streams["smoothing"] = SeedStream(seeds, _SMOOTHING_SALT, (*batch_shape, 1),
+                                                   "normal", device)  # fmt: skip
         self._actor_template, self._compile = actors[0], compile_update
         self.policy = make_policy(method, self._actor_modules(self.params["actor"]),
                                   self.exploration.modules)  # fmt: skip
@@ -199,9 +210,9 @@ class Population:
         # once (loading a checkpoint copies into the tensors, so they stay valid).
         flat = lambda ps: {n: p.view(S * K, *p.shape[2:]) for n, p in ps.items()}  # noqa: E731
         self._flat = {
-            "live": {g: flat(self.params[g]) for g in GROUPS},
-            "target": {g: flat(self.target[g]) for g in GROUPS},
-            "adam": {k: {g: flat(v[g]) for g in GROUPS} for k, v in self.adam.items()},
+            "live": {g: flat(self.params[g]) for g in self.groups},
+            "target": {g: flat(self.target[g]) for g in self.groups},
+            "adam": {k: {g: flat(v[g]) for g in self.groups} for k, v in self.adam.items()},
         }
 
     def _actor_modules(self, stacked: Params) -> dict[str, TensorDictModule]:
@@ -228,10 +239,13 @@ class Population:
             "action": torch.cat([steps.get(ACTION_KEYS[m]) for m in self.modules], -1).view(
                 S, E, K
             ),
-            "reward": nxt.get("reward").view(S, E, 1),
+            "reward": nxt.get("reward").view(S, E, 1).expand(S, E, K),
             "next_observation": nxt.get("observation").view(S, E, -1),
             "terminated": nxt.get("terminated").view(S, E, 1),
         }
+        if self.progress_weights is not None:  # each module's own reward term
+            progress = nxt.get("progress").view(S, E, 1)
+            rows["reward"] = rows["reward"] + self.progress_weights * progress
         mask = self.live.view(S, 1, 1).expand(S, K, E).clone()
         if self.method.gate == "manager":
             mask[:, self.modules.index("speed")] &= steps.get(GATE_KEY).view(S, E)
@@ -240,10 +254,14 @@ class Population:
     def update(self) -> Losses:
         """One gradient step of every module (of every live seed) whose memory holds a batch."""
         uniform = self.streams["sample"].next()  # drawn every step, ready or not
+        smoothing = self.streams["smoothing"].next() if "smoothing" in self.streams else None
         ready = (self.memory.size >= self.config.batch_size) & self.live.unsqueeze(1)
         if not bool(ready.any()):
             return {}
-        return self.learn(self.memory.sample(uniform), ready)
+        batch = self.memory.sample(uniform)
+        if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
+            batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
+        return self.learn(batch, ready)
 
     def learn(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
         """The stacked DDPG step on given batches (S*K, B, ...) for the ``active`` (S, K)
@@ -293,7 +311,7 @@ class Population:
     def state_dict(self) -> dict:
         return {
             "params": self.params, "target": self.target, "adam": self.adam,
-            "updates": self.updates, "memory": self.memory.state_dict(), "live": self.live,
+            "updates": self.updates, "memory": self.memory.state_dict(),
             "exploration": self.exploration.state_dict(),
             "streams": {k: v.state_dict() for k, v in self.streams.items()},
         }  # fmt: skip
@@ -303,12 +321,14 @@ class Population:
             state = _from_lists(state, self.params)
         for mine, saved in ((self.params, state["params"]), (self.target, state["target"]),
                             *((self.adam[k], state["adam"][k]) for k in self.adam)):  # fmt: skip
-            for g in GROUPS:
+            for g in self.groups:
                 for name, p in mine[g].items():
                     p.copy_(saved[g][name])
         self.updates.copy_(state["updates"])
         self.memory.load_state_dict(state["memory"])
-        self.live.copy_(state["live"])
+        # Which seeds still learn is not restored: the run decides it from the counters and
+        # the budget it resumes with (``Run.freeze_spent``), so a finished run given more
+        # episodes learns again (it once stayed frozen, silently).
         self.exploration.load_state_dict(state["exploration"])
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])

@@ -74,17 +74,22 @@ def make_env(s: RunConfig, batch: int | None = None, layout: MazeLayout | None =
         speed_control=get_method(s.method).speed_control,
         device=s.device,
         compile_physics=s.train.compile_physics,
+        target_in_obs=s.obs.target,
+        progress=any(s.reward.weights().values()),  # a module is rewarded for it
     )
 
 
 def make_agent(s: RunConfig, obs_dim: int) -> TrainingAgent:
     """The fast stacked path (any number of seeds) or the reference path (one seed)."""
-    noise, method, robots = dataclasses.asdict(s.noise), get_method(s.method), s.train.num_envs
+    method, robots = get_method(s.method), s.train.num_envs
+    noise = {m: s.noise.schedule(m) for m in method.modules}
+    extra = dict(worker=s.worker, progress_weights=s.reward.weights())
     if not s.train.fused_update:
-        return Agent(method, s.seed, obs_dim, s.network, s.learner, noise, robots, s.device)
+        return Agent(method, s.seed, obs_dim, s.network, s.learner, noise, robots, s.device,
+                     **extra)  # fmt: skip
     return Population(method, s.seed_list, obs_dim, s.network, s.learner, noise,
-                      robots_per_seed=s.train.num_envs, device=s.device,
-                      compile_update=s.train.compile_update)  # fmt: skip
+                      robots_per_seed=robots, device=s.device,
+                      compile_update=s.train.compile_update, **extra)  # fmt: skip
 
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:

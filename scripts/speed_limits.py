@@ -36,7 +36,7 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from envs.layout import ROBOT_RADIUS, MazeLayout, free_space_grid, resolve_layout  # noqa: E402
+from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field, resolve_layout  # noqa: E402
 from envs.physics import DT, RAY_RANGE, MazePhysics, X, Y  # noqa: E402
 
 # Beam settings tried in turn until one passes: (position cell, heading bins per max_turn).
@@ -85,32 +85,6 @@ def turn_radius(turn: str, r: float = ROBOT_RADIUS) -> float:
 def radius_bound(turn: str, max_turn_deg: float) -> float:
     """The speed whose full-steer radius equals the turn's largest arc."""
     return turn_radius(turn) * math.radians(max_turn_deg) / DT
-
-
-def geodesic_field(layout: MazeLayout) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Distance to the target through free space at every grid node (inf where walled)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    xs, ys, free = free_space_grid(layout, 1.0)
-    nx, ny = free.shape
-    index = np.arange(nx * ny).reshape(nx, ny)
-    rows, cols, weights = [], [], []
-    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):  # 8-neighbourhood, each edge once
-        js = slice(max(0, -dj), ny - max(0, dj))  # node (i, j) -> neighbour (i + di, j + dj)
-        a = (slice(0, nx - di), js)
-        b = (slice(di, nx), slice(js.start + dj, js.stop + dj))
-        both = free[a] & free[b]
-        rows.append(index[a][both])
-        cols.append(index[b][both])
-        weights.append(np.full(both.sum(), math.hypot(di, dj)))
-    rows, cols, weights = map(np.concatenate, (rows, cols, weights))
-    graph = coo_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny)).tocsr()
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    tx0, ty0, tx1, ty1 = layout.target
-    sources = index[free & (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)]
-    dist = dijkstra(graph, directed=False, indices=sources, min_only=True)
-    return xs, ys, dist.reshape(nx, ny)
 
 
 def search(

@@ -13,12 +13,13 @@ from tensordict import TensorDict
 from mdac.agent import Agent
 from mdac.exploration import SeedStream
 from mdac.hierarchy import get_method
-from mdac.learner import LearnerConfig
+from mdac.learner import LearnerConfig, WorkerConfig
 from mdac.modules import NetworkConfig
 from mdac.population import Population
 from mdac.training import make_agent, train
 
-NOISE = dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
+NOISE = {m: dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
+         for m in ("manager", "steer", "speed")}  # fmt: skip
 
 
 def transitions(n: int, obs_dim: int, gate_p: float, seed: int) -> TensorDict:
@@ -34,24 +35,28 @@ def transitions(n: int, obs_dim: int, gate_p: float, seed: int) -> TensorDict:
 
 
 def reference_params(agent: Agent) -> dict[str, list[torch.Tensor]]:
-    groups = ("actor_network_params", "value_network_params",
-              "target_actor_network_params", "target_value_network_params")  # fmt: skip
-    return {
-        f"{m}/{g}": [p.detach().clone() for p in getattr(lrn.loss, g).values(True, True)]
-        for m, lrn in agent.learners.items()
-        for g in groups
-    }
+    """Per module: actor, critic(s), and their targets; TD3Loss's (2, ...) critics as two."""
+    out = {}
+    for m, lrn in agent.learners.items():
+        for kind in ("", "target_"):
+            actor = getattr(lrn.loss, f"{kind}actor_network_params").values(True, True)
+            out[f"{m}/{kind}actor"] = [p.detach().clone() for p in actor]
+            if lrn.worker.is_ddpg:
+                critic = getattr(lrn.loss, f"{kind}value_network_params").values(True, True)
+                out[f"{m}/{kind}critic"] = [p.detach().clone() for p in critic]
+            else:
+                critics = list(getattr(lrn.loss, f"{kind}qvalue_network_params").values(True, True))
+                for j, group in enumerate(("critic", "critic2")[: critics[0].shape[0]]):
+                    out[f"{m}/{kind}{group}"] = [p[j].detach().clone() for p in critics]
+    return out
 
 
 def population_params(pop: Population, i: int) -> dict[str, list[torch.Tensor]]:
-    groups = {"actor_network_params": pop.params["actor"],
-              "value_network_params": pop.params["critic"],
-              "target_actor_network_params": pop.target["actor"],
-              "target_value_network_params": pop.target["critic"]}  # fmt: skip
     return {
-        f"{m}/{g}": [p[i, k].clone() for p in stacked.values()]
+        f"{m}/{kind}{g}": [p[i, k].clone() for p in stacked[g].values()]
         for k, m in enumerate(pop.modules)
-        for g, stacked in groups.items()
+        for kind, stacked in (("", pop.params), ("target_", pop.target))
+        for g in pop.groups
     }
 
 
@@ -63,21 +68,34 @@ NETWORKS = {
 }
 
 
-@pytest.mark.parametrize("network", list(NETWORKS))
+WORKERS = {
+    "ddpg": WorkerConfig(),
+    "td3": WorkerConfig(
+        "td3", twin_critics=True, policy_noise=0.2, noise_clip=0.5, policy_delay=2
+    ),  # conf/worker/td3.yaml  # fmt: skip
+}
+# Every network with DDPG; TD3 with the paper's network and a deeper Tanh one.
+CASES = [(n, "ddpg") for n in NETWORKS] + [("relu-100-20", "td3"), ("elu-64-32-16", "td3")]
+
+
+@pytest.mark.parametrize("network, worker", CASES)
 @pytest.mark.parametrize("method", ["mdac", "double_ddpg", "ddpg"])
 @pytest.mark.parametrize("compile", [False, pytest.param(True, marks=pytest.mark.slow)])
-def test_stacked_update_equals_per_module_ddpg_loss(method, compile, network):
-    """Two seeds stacked vs two reference agents (DDPGLoss + torch Adam + SoftUpdate, TorchRL
-    buffers) fed the same transitions and the same batch indices, for 30 rounds; for
-    networks of several depths and activations (the fast path derives from the modules)."""
-    seeds, net = [0, 1], NETWORKS[network]
+def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network, worker,
+                                                       monkeypatch):  # fmt: skip
+    """Two seeds stacked vs two reference agents (DDPGLoss, or TD3Loss for worker=td3, +
+    torch Adam + SoftUpdate, TorchRL buffers) fed the same transitions, the same batch
+    indices and (TD3) the same target-smoothing noise, for 30 rounds; for networks of
+    several depths and activations (the fast path derives from the modules)."""
+    seeds, net, work = [0, 1], NETWORKS[network], WORKERS[worker]
     learner = LearnerConfig()
     references = []
     for seed in seeds:
         torch.manual_seed(seed)
-        references.append(Agent(get_method(method), seed, 25, net, learner, NOISE, 4))
+        references.append(Agent(get_method(method), seed, 25, net, learner, NOISE, 4,
+                                worker=work))  # fmt: skip
     pop = Population(get_method(method), seeds, 25, net, learner, NOISE, robots_per_seed=4,
-                     compile_update=compile)  # fmt: skip
+                     compile_update=compile, worker=work)  # fmt: skip
     initial = population_params(pop, 0)
     for i, ref in enumerate(references):
         start = population_params(pop, i)
@@ -92,15 +110,22 @@ def test_stacked_update_equals_per_module_ddpg_loss(method, compile, network):
         for i, ref in enumerate(references):
             ref.store(data[i])
         uniform = pop.streams["sample"].next()
+        smoothing = pop.streams["smoothing"].next() if worker == "td3" else None
         ready = (pop.memory.size >= 16) & pop.live.unsqueeze(1)
         index = pop.memory.indices(uniform)
         if ready.any():
-            pop.learn(pop.memory.sample(uniform), ready)
+            batch = pop.memory.sample(uniform)
+            if smoothing is not None:
+                batch["smoothing"] = smoothing.reshape(-1, 16, 1)
+            pop.learn(batch, ready)
         for i, ref in enumerate(references):
             for k, lrn in enumerate(ref.learners.values()):
                 if lrn.ready():
                     assert ready[i, k]
+                    if smoothing is not None:  # TD3Loss draws it with torch.randn_like
+                        monkeypatch.setattr(torch, "randn_like", lambda x, e=smoothing[i, k]: e)
                     lrn.update(lrn.buffer.storage[index[i, k]])  # the same transitions
+                    monkeypatch.undo()
                 else:
                     assert not ready[i, k]
 

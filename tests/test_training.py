@@ -89,8 +89,15 @@ def test_a_second_run_in_the_same_directory_needs_resume(tmp_path):
     assert out.returncode != 0 and "Pass resume=true" in out.stderr
 
 
-def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path):
-    args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5"]
+@pytest.mark.parametrize(
+    "switches",
+    [[], ["worker=td3", "reward=per_module", "obs.target=true",
+          "noise.per_module.speed.sigma_init=0.2"]],
+    ids=["paper", "all-extensions"],
+)  # fmt: skip
+def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches):
+    args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5",
+            *switches]  # fmt: skip
     run_train(tmp_path / "straight", *args)
 
     killed = tmp_path / "killed"
@@ -266,3 +273,18 @@ def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
     split_rows = rows(tmp_path / "split" / "episodes.csv")
     assert [int(r["episode"]) for r in split_rows] == list(range(1, 7))
     assert split_rows == rows(tmp_path / "straight" / "episodes.csv")
+
+
+@pytest.mark.parametrize("fused", ["true", "false"])
+def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, fused):
+    """Resuming a finished run with a larger train.episodes continues it as if it had been
+    asked for the larger budget from the start (the fast path once kept its seed frozen
+    and drove on without learning)."""
+    from mdac.training import train
+
+    args = ("method=ddpg", f"train.fused_update={fused}", "checkpoint.interval=3")
+    train(config(*args, "train.episodes=3"), tmp_path / "split")
+    resumed = train(config(*args, "train.episodes=6"), tmp_path / "split", resume=True)
+    straight = train(config(*args, "train.episodes=6"), tmp_path / "straight")
+    assert resumed["updates"] == straight["updates"] and resumed["frames"] == straight["frames"]
+    assert rows(tmp_path / "split" / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")

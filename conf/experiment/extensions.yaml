@@ -1,0 +1,22 @@
+# @package _global_
+# The paper's future work as switches (docs/extensions.md): mdac and double_ddpg on maze2 and
+# maze3 (the 5deg world), each in the paper's setup and with one switch on: TD3 modules,
+# the speed worker's own (geodesic progress) reward, the target in the observation. 5 seeds
+# per job, batched; 1000 episodes on both mazes (the paper gives maze3 3000). One job per
+# maze x method x variant, resumable:
+#   python train.py -m +experiment=extensions threads=1 resume=true
+experiment: extensions
+seeds: 5
+
+train:
+  episodes: 1000
+
+hydra:
+  sweep:
+    dir: multirun/${experiment}
+    subdir: ${maze.name}/${method.name}/${worker.name}-${reward.name}-target_${obs.target}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+  sweeper:
+    params:
+      maze: maze2,maze3
+      method: double_ddpg,mdac
+      +variant: paper,td3,per_module,target

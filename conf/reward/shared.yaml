@@ -1,0 +1,3 @@
+# Every module learns from the maze's one reward (the paper).
+name: shared
+progress: {manager: 0.0, steer: 0.0, speed: 0.0}

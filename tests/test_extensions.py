@@ -1,0 +1,240 @@
+"""The paper's future work as switches of the one code path: TD3 workers, per-module
+rewards, the target in the observation, per-module exploration noise. Each composes with
+every method and maze, trains and resumes exactly on both paths, and is refused where it
+makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_population.py)."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+import torch
+from configs import config
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+import train
+from envs import MazeEnv
+from envs.layout import ROBOT_RADIUS, geodesic_field, resolve_layout
+from mdac.config import ConfigError
+from mdac.training import make_agent
+from mdac.training import train as train_run
+
+CONF = str((__import__("pathlib").Path(train.__file__).parent / "conf").resolve())
+SWITCHES = {
+    "worker=td3": ["worker=td3"],
+    "reward=per_module": ["reward=per_module"],
+    "obs.target=true": ["obs.target=true"],
+    "noise.per_module": [
+        "noise.per_module.speed.sigma_init=0.2",
+        "noise.per_module.speed.anneal_episodes=2",
+    ],  # fmt: skip
+}
+# The same switches as make_config overrides (no Hydra groups there).
+AS_KEYS = {
+    "worker=td3": [
+        "worker.name=td3",
+        "worker.twin_critics=true",
+        "worker.policy_noise=0.2",
+        "worker.policy_delay=2",
+    ],  # fmt: skip
+    "reward=per_module": ["reward.name=per_module", "reward.progress.speed=1.0"],
+    "obs.target=true": ["obs.target=true"],
+    "noise.per_module": SWITCHES["noise.per_module"],
+}
+
+
+def composed(*overrides):
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        return OmegaConf.to_object(compose("config", overrides=list(overrides)))
+
+
+def rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("switch", list(SWITCHES))
+@pytest.mark.parametrize("method", ["ddpg", "double_ddpg", "mdac"])
+@pytest.mark.parametrize("maze", ["maze1", "maze2", "maze3"])
+def test_every_switch_composes_with_every_method_and_maze(maze, method, switch):
+    s = composed(f"maze={maze}", f"method={method}", *SWITCHES[switch])
+    if method == "ddpg" and switch in ("reward=per_module", "noise.per_module"):
+        # ddpg has no speed worker: a speed worker's reward or noise is refused, by key
+        key = "reward.progress.speed" if switch == "reward=per_module" else "noise.per_module"
+        with pytest.raises(ConfigError, match=rf"{key}.*method ddpg has no speed module"):
+            s.check()
+        return
+    s.check()
+    assert s.maze.name == maze and s.method.name == method
+
+
+def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
+    ddpg, td3 = composed().worker, composed("worker=td3").worker
+    assert ddpg.is_ddpg and (ddpg.twin_critics, ddpg.policy_noise, ddpg.policy_delay) == (
+        False, 0.0, 1)  # fmt: skip
+    assert (td3.twin_critics, td3.policy_noise, td3.noise_clip, td3.policy_delay) == (
+        True, 0.2, 0.5, 2)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "overrides, message",
+    [
+        (["reward.progress.speed=1.0"], r"reward.progress.speed=1.0 needs reward=per_module"),
+        (["reward=per_module", "reward.progress.speed=0"], r"reward=per_module needs a"),
+        (["reward.name=mine"], r"reward.name='mine': expected one of"),
+        (["method=double_ddpg", "reward=per_module", "reward.progress.manager=1"],
+         r"reward.progress.manager is set, but method double_ddpg has no manager"),
+        (["worker=td3", "worker.policy_delay=0"], r"worker.policy_delay must be >= 1"),
+        (["worker=td3", "worker.policy_noise=-0.1"], r"worker.policy_noise must be a finite"),
+        (["noise.per_module.manager.sigma_init=0.1", "noise.per_module.manager.sigma_end=0.3"],
+         r"noise.per_module.manager: need 0 <= sigma_end <= sigma_init"),
+        (["method=double_ddpg", "noise.per_module.manager.sigma_init=0.1"],
+         r"noise.per_module.manager is set, but method double_ddpg has no manager"),
+    ],
+)  # fmt: skip
+def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        composed(*overrides).check()
+
+
+@pytest.mark.parametrize("fused", ["true", "false"])
+@pytest.mark.parametrize("switch", list(SWITCHES))
+def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, fused):
+    """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
+    counts and the weights of 16 straight ones (a few hundred frames)."""
+    args = ("method=mdac", f"train.fused_update={fused}", "checkpoint.interval=3",
+            *AS_KEYS[switch])  # fmt: skip
+    first = train_run(config(*args, "train.episodes=8"), tmp_path / "split")
+    resumed = train_run(config(*args, "train.episodes=16"), tmp_path / "split", resume=True)
+    straight = train_run(config(*args, "train.episodes=16"), tmp_path / "straight")
+    assert first["episodes"] == 8 and resumed["episodes"] == 16
+    assert resumed["frames"] >= 200 and resumed["updates"] == straight["updates"]
+    assert rows(tmp_path / "split" / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
+    a, b = (weights(torch.load(d / "checkpoint.pt", weights_only=False)["agent"])
+            for d in (tmp_path / "split", tmp_path / "straight"))  # fmt: skip
+    torch.testing.assert_close(a, b, rtol=0, atol=0)
+
+
+def weights(agent_state: dict) -> dict:
+    """The learned state: parameters, targets and optimizer moments (not the memories)."""
+    if "params" in agent_state:  # the fast path
+        return {k: agent_state[k] for k in ("params", "target", "adam", "updates")}
+    return {m: {k: v for k, v in lrn.items() if k != "buffer"}
+            for m, lrn in agent_state["learners"].items()}  # fmt: skip
+
+
+def test_td3_trains_a_second_critic_and_delays_the_actor():
+    s = config("method=ddpg", *AS_KEYS["worker=td3"])
+    for fused in (True, False):
+        s.train.fused_update = fused
+        agent = make_agent(s, 25)
+        if fused:
+            assert agent.groups == ("actor", "critic", "critic2")
+            before = agent.params["actor"]["0.4.weight"].clone()
+            batch = {"observation": torch.rand(1, 16, 25), "action": torch.rand(1, 16, 1),
+                     "reward": torch.rand(1, 16, 1), "next_observation": torch.rand(1, 16, 25),
+                     "terminated": torch.zeros(1, 16, 1, dtype=torch.bool),
+                     "smoothing": torch.randn(1, 16, 1)}  # fmt: skip
+            active = torch.ones(1, 1, dtype=torch.bool)
+            agent.learn(batch, active)  # critic step 1: the actor waits
+            assert torch.equal(agent.params["actor"]["0.4.weight"], before)
+            agent.learn(batch, active)  # step 2: the actor moves
+            assert not torch.equal(agent.params["actor"]["0.4.weight"], before)
+        else:
+            loss = agent.learners["steer"].loss
+            assert type(loss).__name__ == "TD3Loss" and loss.num_qvalue_nets == 2
+
+
+def test_the_target_in_the_observation_is_its_bearing_and_distance():
+    """maze1: start (40, 40) heading 90deg, target centre (280, 180); the spec and the
+    Gymnasium space grow by 3."""
+    import gymnasium as gym
+
+    env = MazeEnv("maze1", batch_size=[1], target_in_obs=True)
+    obs = env.reset()["observation"][0]
+    assert env.observation_spec["observation"].shape[-1] == 28 and obs.shape == (28,)
+    bearing = math.atan2(180 - 40, 280 - 40) - math.pi / 2
+    distance = math.hypot(240, 140) / env.layout.world_size
+    want = [(math.cos(bearing) + 1) / 2, (math.sin(bearing) + 1) / 2, distance]
+    np.testing.assert_allclose(obs[25:].numpy(), want, rtol=1e-5)
+    assert torch.equal(obs[:25], MazeEnv("maze1").reset()["observation"])  # rays unchanged
+    assert gym.make("mdac/Maze1-v0", target_in_obs=True).observation_space.shape == (28,)
+
+
+def test_the_progress_reward_on_maze1_against_hand_computed_values():
+    """g(start), the free-space geodesic from (40, 40) to the target (x >= 260 in the top
+    corridor), by hand: the robot's centre keeps r = 10 from the inner corner C = (60, 160),
+    so the shortest path is the tangent from the start to the circle of radius r about C,
+    the arc over it to (60, 170), and 200 along the corridor. The 8-neighbour grid's length
+    of the same path lies between that and its octile length (a 1-unit grid: +-1.5). A
+    straight step up the first corridor at v0 = 40 covers 4 of it; a collision step none;
+    an episode that arrives sums to 1."""
+    env = MazeEnv("maze1", batch_size=[1], progress=True)
+    xs0, ys0 = env.physics.grid_origin
+    _, _, dist = geodesic_field(resolve_layout("maze1"))
+    g_start = dist[int(round(40 - xs0)), int(round(40 - ys0))]
+    r, (cx, cy) = ROBOT_RADIUS, (60.0, 160.0)
+    to_centre = math.hypot(cx - 40, cy - 40)
+    tangent = math.sqrt(to_centre**2 - r**2)
+    t_angle = math.atan2(40 - cy, 40 - cx) - math.acos(r / to_centre)  # the left tangent point
+    t_angle %= 2 * math.pi
+    arc = r * (t_angle - math.pi / 2)  # from the tangent point over to the top, (60, 170)
+    tx, ty = cx + r * math.cos(t_angle), cy + r * math.sin(t_angle)
+    dx, dy = abs(tx - 40), abs(ty - 40)
+    octile = max(dx, dy) + (math.sqrt(2) - 1) * min(dx, dy)
+    lower = tangent + arc + 200
+    upper = octile + arc * (2 * math.sqrt(2 - math.sqrt(2)) * 8 / (2 * math.pi)) + 200
+    assert lower - 1.5 <= g_start <= upper + 1.5, (lower, g_start, upper)
+
+    td = env.reset()
+    td["steer"] = torch.zeros(1, 1)
+    out = env.step(td)["next"]
+    assert float(out["progress"]) == pytest.approx(4.0 / g_start, rel=1e-4)
+    # Into the wall ahead: the robot stays, no progress, the collision ends the episode.
+    env2 = MazeEnv("maze1", batch_size=[1], progress=True, speed=40)
+    td = env2.reset()
+    total, collided = 0.0, False
+    for _ in range(60):
+        td["steer"] = torch.full((1, 1), 1.0)  # full left turn: into the left wall
+        nxt = env2.step(td)["next"]
+        total += float(nxt["progress"])
+        if bool(nxt["collision"]):
+            collided = True
+            assert float(nxt["progress"]) == 0.0
+            break
+        td = nxt
+    assert collided
+    # A whole successful episode: a reactive driver's pass sums to 1.
+    from drivers import reactive_steer
+
+    env3 = MazeEnv("maze1", batch_size=[1], progress=True, speed=20)
+    td, total = env3.reset(), 0.0
+    for _ in range(1000):
+        td["steer"] = torch.full((1, 1), reactive_steer(td["observation"][0].numpy()))
+        nxt = env3.step(td)["next"]
+        total += float(nxt["progress"])
+        if bool(nxt["done"]):
+            break
+        td = nxt
+    assert bool(nxt["success"]) and total == pytest.approx(1.0, abs=1e-5)
+
+
+def test_noise_per_module_sets_each_modules_schedule_apart():
+    s = config("method=mdac", "noise.sigma_init=0.5", "noise.anneal_episodes=10",
+               "noise.per_module.manager.sigma_init=0.2",
+               "noise.per_module.speed.anneal_episodes=2")  # fmt: skip
+    for fused in (True, False):
+        s.train.fused_update = fused
+        agent = make_agent(s, 25)
+        scale = agent.exploration.scale
+        assert (scale(0, "manager"), scale(0, "steer"), scale(0, "speed")) == pytest.approx(
+            (0.2, 0.5, 0.5)
+        )
+        agent.anneal(0)
+        assert scale(0, "manager") == pytest.approx(0.18)
+        assert scale(0, "steer") == pytest.approx(0.45)
+        assert scale(0, "speed") == pytest.approx(0.25)  # its own, shorter horizon
+        assert agent.noise_scale(0) == pytest.approx(0.45)  # the CSVs': the steering's
