@@ -130,7 +130,8 @@ def test_the_schemas_defaults_are_the_default_run_that_conf_composes():
 def test_every_group_option_fills_its_whole_section():
     """A maze or method option that left a key out would inherit maze1's or mdac's value
     from the schema without a word."""
-    for group, section in (("maze", "maze"), ("method", "method"), ("logger", "logger")):
+    for group, section in (("maze", "maze"), ("method", "method"), ("logger", "logger"),
+                           ("worker", "worker"), ("reward", "reward")):  # fmt: skip
         options = sorted(p.stem for p in (__import__("pathlib").Path(CONF) / group).glob("*.yaml"))
         for name in options:
             keys = set(OmegaConf.load(f"{CONF}/{group}/{name}.yaml")) - {"defaults"}
@@ -144,7 +145,7 @@ def test_every_group_option_fills_its_whole_section():
 def test_what_a_resume_must_share_is_marked_in_the_schema():
     assert identity_keys() == ["seed", "seeds", "speed", "maze.layout", "maze.settings",
                                "method", "train.num_envs", "train.fused_update", "learner",
-                               "network"]  # fmt: skip
+                               "worker", "reward", "obs.target", "network"]  # fmt: skip
 
 
 def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema():
