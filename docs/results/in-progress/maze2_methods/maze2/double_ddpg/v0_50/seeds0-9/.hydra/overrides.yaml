@@ -1,6 +1,0 @@
-- method=double_ddpg
-- speed=50
-- +experiment=maze2_methods
-- threads=1
-- resume=True
-- train.progress=False
