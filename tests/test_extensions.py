@@ -100,8 +100,19 @@ def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides,
         composed(*overrides).check()
 
 
-@pytest.mark.parametrize("fused", ["true", "false"])
-@pytest.mark.parametrize("switch", list(SWITCHES))
+# The switches that change the learners run on both paths by default; the ones that change
+# only the env's observation or the noise schedule (the same code on both paths) run the
+# reference path under -m slow, to keep the default suite short.
+PATH_CASES = [
+    pytest.param(sw, fused, marks=pytest.mark.slow)
+    if fused == "false" and sw in ("obs.target=true", "noise.per_module")
+    else (sw, fused)
+    for sw in SWITCHES
+    for fused in ("true", "false")
+]
+
+
+@pytest.mark.parametrize("switch, fused", PATH_CASES)
 def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, fused):
     """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
     counts and the weights of 16 straight ones (a few hundred frames)."""
