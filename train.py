@@ -43,6 +43,14 @@ OmegaConf.register_new_resolver("speed_tag", lambda v: "default" if v is None el
                                 replace=True)  # fmt: skip
 OmegaConf.register_new_resolver("first", lambda *v: next((x for x in v if x is not None), None),
                                 replace=True)  # fmt: skip
+# "" for the paper's modules, reward and observation, else e.g. "/td3-per_module-target", so a
+# run with a switch on gets a directory of its own
+OmegaConf.register_new_resolver(
+    "variant_tag",
+    lambda worker, reward, target: "" if (worker, reward, target) == ("ddpg", "shared", False)
+    else "/" + "-".join([worker, reward] + (["target"] if target else [])),
+    replace=True,
+)  # fmt: skip
 # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each seed in seeds0-15/seed<k>/)
 OmegaConf.register_new_resolver(
     "seed_tag",

@@ -35,7 +35,7 @@ class TrainingAgent(Protocol):
     def update(self) -> Losses:
         """One gradient step of every module whose memory holds a batch."""
 
-    def noise_scale(self, i: int) -> float: ...
+    def noise_scale(self, i: int, module: str = "steer") -> float: ...
 
     def anneal(self, i: int) -> None:
         """Seed i finished an episode (its exploration noise decays)."""
@@ -94,8 +94,8 @@ class Agent:
     def update(self) -> Losses:
         return {m: lrn.update() for m, lrn in self.learners.items() if lrn.ready()}
 
-    def noise_scale(self, i: int = 0) -> float:
-        return self.exploration.scale(i)
+    def noise_scale(self, i: int = 0, module: str = "steer") -> float:
+        return self.exploration.scale(i, module)
 
     def anneal(self, i: int = 0) -> None:
         self.exploration.anneal(i)

@@ -157,7 +157,7 @@ class RunConfig:
     experiment: str | None = None  # the experiment preset's name (conf/experiment/)
     resume: bool = False  # continue from the checkpoint in the run directory
     maze: MazeConfig = _section(MazeConfig)
-    method: Method = _identity(factory=lambda: METHODS["mdac"])  # conf/method/: what acts
+    method: Method = _identity(factory=lambda: dataclasses.replace(METHODS["mdac"]))  # what acts
     train: TrainConfig = _section(TrainConfig)
     learner: LearnerConfig = _identity(factory=LearnerConfig)  # one set for every module
     worker: WorkerConfig = _identity(factory=WorkerConfig)  # conf/worker/: ddpg or td3
@@ -183,6 +183,11 @@ class RunConfig:
     def check(self) -> RunConfig:
         """Ranges and combinations (the schema has checked the types). Returns ``self``."""
         t = self.train
+        if self.maze.episodes < 1 or self.maze.noise_anneal_episodes < 0:
+            raise ConfigError(
+                f"maze.episodes must be >= 1 and maze.noise_anneal_episodes >= 0, got "
+                f"{self.maze.episodes} and {self.maze.noise_anneal_episodes}"
+            )
         for key, value in (
             ("train.episodes", t.episodes),
             ("train.num_envs", t.num_envs),
@@ -242,16 +247,14 @@ class RunConfig:
     def _check_noise(self) -> None:
         for module in dataclasses.asdict(self.noise.per_module):
             own = dataclasses.asdict(getattr(self.noise.per_module, module))
-            where = (
-                f"noise.per_module.{module}"
-                if any(v is not None for v in own.values())
-                else "noise"
-            )
-            if where != "noise" and module not in self.method.modules:
+            if any(v is not None for v in own.values()) and module not in self.method.modules:
                 raise ConfigError(
-                    f"{where} is set, but method {self.method.name} has no {module} module "
-                    f"(its modules: {list(self.method.modules)})"
+                    f"noise.per_module.{module} is set, but method {self.method.name} has no "
+                    f"{module} module (its modules: {list(self.method.modules)})"
                 )
+            # Name the module's own keys only where it set the values that are wrong.
+            sigma_own = own["sigma_init"] is not None or own["sigma_end"] is not None
+            where = f"noise.per_module.{module}" if sigma_own else "noise"
             n = self.noise.schedule(module)
             sigmas = (n["sigma_init"], n["sigma_end"])
             if not all(map(math.isfinite, sigmas)) or not 0 <= sigmas[1] <= sigmas[0]:
@@ -260,9 +263,9 @@ class RunConfig:
                     f"{sigmas[0]}, sigma_end={sigmas[1]}"
                 )
             if n["anneal_episodes"] < 0:
-                raise ConfigError(
-                    f"{where}.anneal_episodes must be >= 0, got {n['anneal_episodes']}"
-                )
+                own_key = own["anneal_episodes"] is not None
+                key = f"noise.per_module.{module}" if own_key else "noise"
+                raise ConfigError(f"{key}.anneal_episodes must be >= 0, got {n['anneal_episodes']}")
 
 
 def identity_keys(cls=RunConfig, prefix: str = "") -> list[str]:
@@ -305,7 +308,17 @@ def config_from_dict(raw: dict) -> RunConfig:
 
 def make_config(*overrides: str) -> RunConfig:
     """The default run with Hydra-style overrides (``"train.episodes=3"``,
-    ``"network.hidden=[8]"``, ``"method=ddpg"``), for code and tests that run without Hydra."""
+    ``"network.hidden=[8]"``, ``"method=ddpg"``), for code and tests that run without Hydra.
+    Of the config groups only ``method`` is known here (the built-in methods); the others
+    are files of conf/, which Hydra reads (``train.py``)."""
+    for item in overrides:
+        group = item.split("=", 1)[0]
+        if group in ("maze", "worker", "reward", "logger", "variant", "+variant"):
+            raise ConfigError(
+                f"{item}: make_config does not read the conf/{group.lstrip('+')}/ options; set "
+                f"the section's keys (e.g. maze.layout=maze3 maze.name=maze3 "
+                f"maze.episodes=3000) or compose with Hydra (train.py)"
+            )
     dotlist = OmegaConf.to_container(OmegaConf.from_dotlist(list(overrides)))
     return config_from_dict(dotlist)
 

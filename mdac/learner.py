@@ -82,12 +82,24 @@ class WorkerConfig:
         return not self.twin_critics and self.policy_noise == 0
 
     def check(self) -> None:
+        if self.name not in ("ddpg", "td3"):
+            raise ValueError(f"worker.name={self.name!r}: expected 'ddpg' or 'td3'")
         if self.policy_delay < 1:
             raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")
         for key in ("policy_noise", "noise_clip"):
             value = getattr(self, key)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"worker.{key} must be a finite number >= 0, got {value}")
+        if self.policy_noise > 0 and self.noise_clip == 0:
+            raise ValueError("worker.noise_clip=0 would switch worker.policy_noise off: set it > 0")
+        tricks = [k for k, on in (("twin_critics", self.twin_critics),
+                                  ("policy_noise", self.policy_noise > 0),
+                                  ("policy_delay", self.policy_delay > 1)) if on]  # fmt: skip
+        if self.name == "ddpg" and tricks:  # the label names the run (directories, reports)
+            raise ValueError(
+                f"worker.name=ddpg with TD3's {', '.join(f'worker.{k}' for k in tricks)}: "
+                "use worker=td3 (and switch off the tricks you do not want)"
+            )
 
 
 class ModuleLearner:

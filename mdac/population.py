@@ -280,8 +280,8 @@ class Population:
 
     # -- per-seed bookkeeping -------------------------------------------------------------
 
-    def noise_scale(self, i: int) -> float:
-        return self.exploration.scale(i)
+    def noise_scale(self, i: int, module: str = "steer") -> float:
+        return self.exploration.scale(i, module)
 
     def anneal(self, i: int) -> None:
         """Seed i finished an episode: its noise decays linearly towards sigma_end."""

@@ -152,37 +152,34 @@ def _flat(node, prefix: str = "") -> dict[str, str]:
 
 
 def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
-    """Per job: ``key=value`` of every setting whose value differs between the jobs of its
-    maze, method and speed (what the condition names already; e.g. maze3's own episode
-    budget is no variant of maze3). Where a section's ``name`` differs (``worker=td3``,
-    ``reward=per_module``) the name stands for the section's keys that go with it."""
+    """Per job: ``key=value`` of every setting that differs between jobs of the same maze,
+    method and speed (what the condition names already; e.g. maze3's own episode budget is
+    no variant of maze3), the same keys for every job, so a setting is named wherever it
+    was varied. Where a section's ``name`` differs (``worker=td3``, ``reward=per_module``)
+    the name stands for the section's keys that go with it."""
     flat = {job: _flat(cfg) for job, cfg in configs.items()}
     groups: dict[tuple, list[Path]] = {}
-    for job, cfg in configs.items():
-        named = (cfg.get("maze", {}).get("name"), json.dumps(cfg.get("method")), cfg.get("speed"))
+    for job, cfg in configs.items():  # the speed the maze ran at, default or typed
+        v0 = (cfg.get("world") or {}).get("settings", {}).get("v0", cfg.get("speed"))
+        named = (cfg.get("maze", {}).get("name"), json.dumps(cfg.get("method")), v0)
         groups.setdefault(named, []).append(job)
-    out = {}
-    for jobs in groups.values():
-        keys = sorted({k for j in jobs for k in flat[j]})
-        keys = [k for k in keys
-                if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]  # fmt: skip
-        # A key some jobs lack (written by code older than the setting) counts only where
-        # the jobs that have it disagree: those jobs ran with the default of their time.
-        differing = [k for k in keys if len({flat[j][k] for j in jobs if k in flat[j]}) > 1]
-        for section in {k[: -len(".name")] for k in differing if k.endswith(".name")}:
-            named_by = {}  # section name -> its other keys' values, if the name decides them
-            for j in jobs:
-                own = tuple(flat[j].get(k) for k in differing
-                            if k.startswith(section + ".") and k != section + ".name")  # fmt: skip
-                named_by.setdefault(flat[j].get(section + ".name"), set()).add(own)
-            if all(len(v) == 1 for v in named_by.values()):
-                inside = lambda k, sec=section: k.startswith(sec + ".") and k != sec + ".name"  # noqa: E731
-                differing = [k for k in differing if not inside(k)]
-        label = lambda k: k[: -len(".name")] if k.endswith(".name") else k  # noqa: E731
-        for j in jobs:
-            out[j] = ", ".join(f"{label(k)}={json.loads(flat[j][k])}" for k in differing
-                               if k in flat[j])  # fmt: skip
-    return out
+    keys = sorted({k for f in flat.values() for k in f})
+    keys = [k for k in keys if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]
+    # A key some jobs lack (written by code older than the setting) counts only where the
+    # jobs that have it disagree: those jobs ran with the default of their time.
+    differing = [k for k in keys if any(len({flat[j][k] for j in jobs if k in flat[j]}) > 1
+                                        for jobs in groups.values())]  # fmt: skip
+    for section in {k[: -len(".name")] for k in differing if k.endswith(".name")}:
+        inside = lambda k, sec=section: k.startswith(sec + ".") and k != sec + ".name"  # noqa: E731
+        named_by = {}  # section name -> its other keys' values, if the name decides them
+        for f in flat.values():
+            own = tuple(f.get(k) for k in differing if inside(k))
+            named_by.setdefault(f.get(section + ".name"), set()).add(own)
+        if all(len(v) == 1 for v in named_by.values()):
+            differing = [k for k in differing if not inside(k)]
+    label = lambda k: k[: -len(".name")] if k.endswith(".name") else k  # noqa: E731
+    return {job: ", ".join(f"{label(k)}={json.loads(f[k])}" for k in differing if k in f)
+            for job, f in flat.items()}  # fmt: skip
 
 
 def _read_csv(path: Path) -> dict[str, np.ndarray]:

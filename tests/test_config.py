@@ -185,3 +185,20 @@ def test_a_layout_file_that_does_not_exist_is_named(tmp_path):
     s = settings(f"maze.layout={tmp_path / 'mine.yaml'}")
     with pytest.raises(LayoutError, match="mine.yaml"):
         make_env(s)
+
+
+def test_a_run_with_a_switch_on_gets_its_own_directory():
+    def run_dir(*overrides):
+        with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+            return compose(
+                "config", overrides=list(overrides), return_hydra_config=True
+            ).hydra.run.dir
+
+    assert run_dir() == "outputs/maze1/mdac/v0_default/seed0"  # the paper's: as it always was
+    assert run_dir("worker=td3", "obs.target=true", "speed=60") == (
+        "outputs/maze1/mdac/td3-shared-target/v0_60/seed0"
+    )
+    assert (
+        run_dir("reward=per_module", "seeds=5")
+        == "outputs/maze1/mdac/ddpg-per_module/v0_default/seeds0-4"
+    )

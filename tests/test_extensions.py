@@ -93,6 +93,13 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
          r"noise.per_module.manager: need 0 <= sigma_end <= sigma_init"),
         (["method=double_ddpg", "noise.per_module.manager.sigma_init=0.1"],
          r"noise.per_module.manager is set, but method double_ddpg has no manager"),
+        (["worker.twin_critics=true"], r"worker.name=ddpg with TD3's worker.twin_critics"),
+        (["worker=td3", "worker.noise_clip=0"], r"worker.noise_clip=0 would switch"),
+        (["worker=td3", "worker.name=sac"], r"worker.name='sac': expected"),
+        (["noise.sigma_end=0.9"], r"^noise: need 0 <= sigma_end <= sigma_init"),
+        (["noise.per_module.speed.anneal_episodes=-1"],
+         r"noise.per_module.speed.anneal_episodes must be >= 0"),
+        (["maze.episodes=0"], r"maze.episodes must be >= 1"),
     ],
 )  # fmt: skip
 def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
@@ -249,3 +256,11 @@ def test_noise_per_module_sets_each_modules_schedule_apart():
         assert scale(0, "steer") == pytest.approx(0.45)
         assert scale(0, "speed") == pytest.approx(0.25)  # its own, shorter horizon
         assert agent.noise_scale(0) == pytest.approx(0.45)  # the CSVs': the steering's
+
+
+def test_make_config_refuses_the_groups_it_cannot_read():
+    from mdac.config import make_config
+
+    for override in ("maze=maze3", "worker=td3", "reward=per_module"):
+        with pytest.raises(ConfigError, match=rf"{override}: make_config does not read"):
+            make_config(override)

@@ -115,3 +115,21 @@ def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
     older = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "y")}
     older["b"]["network"] = {"activation": "relu"}  # a key the older job did not have yet
     assert _variants(older) == {"a": "", "b": ""}
+
+
+def test_a_setting_is_named_wherever_it_was_varied_and_the_default_speed_is_the_typed_one():
+    """A job at the maze's default speed (speed: null, v0 40 in its world) and one at
+    speed=40 are the same speed: a worker that differs between them is a condition; and a
+    key varied in one maze's jobs labels the jobs of the other maze too."""
+    from mdac.report import _variants
+
+    def config(maze, speed, worker, v0=40.0):
+        return {"speed": speed, "world": {"settings": {"v0": v0}},
+                "method": {"name": "mdac"}, "maze": {"name": maze},
+                "worker": {"name": worker, "twin_critics": worker == "td3"}}  # fmt: skip
+
+    labels = _variants({"a": config("maze1", None, "ddpg"), "b": config("maze1", 40.0, "td3")})
+    assert labels == {"a": "worker=ddpg", "b": "worker=td3"}
+    partial = _variants({"a": config("maze1", None, "ddpg"), "b": config("maze1", None, "td3"),
+                         "c": config("maze3", None, "td3")})  # fmt: skip
+    assert partial["c"] == "worker=td3"

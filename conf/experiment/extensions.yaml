@@ -10,6 +10,9 @@ seeds: 5
 
 train:
   episodes: 1000
+noise:
+  anneal_episodes: 800  # 80% of the budget on both mazes, as the paper's presets (maze3 alone
+                        # would keep its 2400 of 3000 and end at sigma 0.29)
 
 hydra:
   sweep:
