@@ -1,6 +1,0 @@
-- method=double_ddpg
-- speed=40
-- +experiment=maze3_methods
-- threads=1
-- resume=True
-- train.progress=False
