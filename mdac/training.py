@@ -372,8 +372,11 @@ class Run:
         for key in ("return", "steps", "success", "collision", "mean_speed",
                     "speed_worker_fraction", "noise_scale"):  # fmt: skip
             self.logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
-        if any(v is not None for m in dataclasses.asdict(self.s.noise.per_module).values()
-               for v in m.values()):  # per-module schedules: each module's scale
+        if any(
+            v is not None
+            for m in dataclasses.asdict(self.s.noise.per_module).values()
+            for v in m.values()
+        ):  # per-module schedules: each module's scale
             for m in self.agent.method.modules:
                 self.logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m),
                                        step=episode)  # fmt: skip
