@@ -365,19 +365,27 @@ def free_space_grid(layout: MazeLayout, step: float = 1.0):
     return xs, ys, free.reshape(gx.shape)
 
 
+def grid_node(xs: np.ndarray, ys: np.ndarray, x: float, y: float) -> tuple[int, int]:
+    """The index of the grid node nearest to (x, y)."""
+    return int(np.argmin(np.abs(xs - x))), int(np.argmin(np.abs(ys - y)))
+
+
+def _in_target(layout: MazeLayout, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+    """(nx, ny) mask of the grid nodes inside the target rectangle."""
+    gx, gy = np.meshgrid(xs, ys, indexing="ij")
+    tx0, ty0, tx1, ty1 = layout.target
+    return (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)
+
+
 def _check_reachable(layout: MazeLayout, step: float = 1.0) -> None:
     """Flood-fill the robot's free space on a grid from the start; the target must be in it."""
     from scipy import ndimage  # deferred: only loading pays for it
 
     xs, ys, free = free_space_grid(layout, step)
     labels, _ = ndimage.label(free)
-    x0, y0, _ = layout.start
-    i0, j0 = int(np.argmin(np.abs(xs - x0))), int(np.argmin(np.abs(ys - y0)))
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    tx0, ty0, tx1, ty1 = layout.target
-    in_target = (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)
-    start_label = labels[i0, j0]  # > 0: _check_start put the start in free space
-    if not (labels[in_target] == start_label).any():
+    # > 0: _check_start put the start in free space
+    start_label = labels[grid_node(xs, ys, *layout.start[:2])]
+    if not (labels[_in_target(layout, xs, ys)] == start_label).any():
         raise LayoutError(
             f"target {list(layout.target)} cannot be reached "
             f"from the start {list(layout.start[:2])} "
@@ -407,8 +415,6 @@ def geodesic_field(layout: MazeLayout) -> tuple[np.ndarray, np.ndarray, np.ndarr
         weights.append(np.full(both.sum(), math.hypot(di, dj)))
     rows, cols, weights = map(np.concatenate, (rows, cols, weights))
     graph = coo_matrix((weights, (rows, cols)), shape=(nx * ny, nx * ny)).tocsr()
-    gx, gy = np.meshgrid(xs, ys, indexing="ij")
-    tx0, ty0, tx1, ty1 = layout.target
-    sources = index[free & (gx >= tx0) & (gx <= tx1) & (gy >= ty0) & (gy <= ty1)]
+    sources = index[free & _in_target(layout, xs, ys)]
     dist = dijkstra(graph, directed=False, indices=sources, min_only=True)
     return xs, ys, dist.reshape(nx, ny)

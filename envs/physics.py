@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field
+from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field, grid_node
 
 log = logging.getLogger(__name__)
 
@@ -104,8 +104,8 @@ class MazePhysics(nn.Module):
         if self.progress:
             xs, ys, dist = geodesic_field(layout)
             dist = _fill_walled(dist)
-            i0, j0 = int(np.argmin(np.abs(xs - x))), int(np.argmin(np.abs(ys - y)))
-            self.register_buffer("geodesic", torch.as_tensor(dist / dist[i0, j0], dtype=dtype))
+            g_start = dist[grid_node(xs, ys, x, y)]
+            self.register_buffer("geodesic", torch.as_tensor(dist / g_start, dtype=dtype))
             self.grid_origin = (float(xs[0]), float(ys[0]))  # 1-unit grid
 
     def speed_from_command(self, u: torch.Tensor) -> torch.Tensor:

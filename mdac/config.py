@@ -95,10 +95,15 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
     # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
     per_module: PerModuleNoise = _section(PerModuleNoise)
 
+    def own(self, module: str) -> dict:
+        """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
+        return {k: v for k, v in dataclasses.asdict(getattr(self.per_module, module)).items()
+                if v is not None}  # fmt: skip
+
     def schedule(self, module: str) -> dict:
         """``module``'s sigma_init, sigma_end and anneal_episodes."""
-        own = dataclasses.asdict(getattr(self.per_module, module))
-        return {k: getattr(self, k) if v is None else v for k, v in own.items()}
+        shared = {k: getattr(self, k) for k in ("sigma_init", "sigma_end", "anneal_episodes")}
+        return shared | self.own(module)
 
 
 @dataclasses.dataclass
@@ -246,14 +251,14 @@ class RunConfig:
 
     def _check_noise(self) -> None:
         for module in dataclasses.asdict(self.noise.per_module):
-            own = dataclasses.asdict(getattr(self.noise.per_module, module))
-            if any(v is not None for v in own.values()) and module not in self.method.modules:
+            own = self.noise.own(module)
+            if own and module not in self.method.modules:
                 raise ConfigError(
                     f"noise.per_module.{module} is set, but method {self.method.name} has no "
                     f"{module} module (its modules: {list(self.method.modules)})"
                 )
             # Name the module's own keys only where it set the values that are wrong.
-            sigma_own = own["sigma_init"] is not None or own["sigma_end"] is not None
+            sigma_own = "sigma_init" in own or "sigma_end" in own
             where = f"noise.per_module.{module}" if sigma_own else "noise"
             n = self.noise.schedule(module)
             sigmas = (n["sigma_init"], n["sigma_end"])
@@ -263,8 +268,7 @@ class RunConfig:
                     f"{sigmas[0]}, sigma_end={sigmas[1]}"
                 )
             if n["anneal_episodes"] < 0:
-                own_key = own["anneal_episodes"] is not None
-                key = f"noise.per_module.{module}" if own_key else "noise"
+                key = f"noise.per_module.{module}" if "anneal_episodes" in own else "noise"
                 raise ConfigError(f"{key}.anneal_episodes must be >= 0, got {n['anneal_episodes']}")
 
 
@@ -281,9 +285,8 @@ def identity_keys(cls=RunConfig, prefix: str = "") -> list[str]:
     return keys
 
 
-def select(config: RunConfig | dict, key: str):
-    """The value at a dotted key of a config (or of its ``dataclasses.asdict``)."""
-    node = dataclasses.asdict(config) if dataclasses.is_dataclass(config) else config
+def select(node: dict, key: str):
+    """The value at a dotted key of a config's ``dataclasses.asdict``."""
     for part in key.split("."):
         node = node[part]
     return node

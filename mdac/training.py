@@ -287,6 +287,9 @@ class Run:
             log.info("resuming from %s at step %d", self.checkpoint_path, self.counters["steps"])
         self.per_seed = self.counters["seeds"]
         self.prefix = [""] if s.seeds == 1 else [f"seed{k}/" for k in s.seed_list]
+        # With per-module schedules the logger gets each module's noise scale.
+        apart = any(s.noise.own(m) for m in agent.method.modules)
+        self.noise_modules = list(agent.method.modules) if apart else []
         if restored is not None:  # the logger's record is cut back to the checkpoint, as the CSVs
             names = [p.rstrip("/") for p in self.prefix]
             counts = [c["episodes"] for c in self.per_seed]
@@ -372,14 +375,8 @@ class Run:
         for key in ("return", "steps", "success", "collision", "mean_speed",
                     "speed_worker_fraction", "noise_scale"):  # fmt: skip
             self.logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
-        if any(
-            v is not None
-            for m in dataclasses.asdict(self.s.noise.per_module).values()
-            for v in m.values()
-        ):  # per-module schedules: each module's scale
-            for m in self.agent.method.modules:
-                self.logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m),
-                                       step=episode)  # fmt: skip
+        for m in self.noise_modules:
+            self.logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m), step=episode)
         for name, values in losses_of(losses, i).items():
             for key, value in values.items():
                 self.logger.log_scalar(f"{prefix}{name}/{key}", value, step=episode)
@@ -479,10 +476,10 @@ def _write_summaries(s, agent, eval_env, run_dir, counters, provenance) -> dict:
 def _check_same_run(saved: dict, s: RunConfig) -> None:
     """Both read as today's config (so keys added since fill in alike), then compared on
     the keys that make a run what it is (``identity_keys``)."""
-    before = stored_config(saved)
-    changed = [k for k in identity_keys() if select(before, k) != select(s, k)]
+    before, now = dataclasses.asdict(stored_config(saved)), dataclasses.asdict(s)
+    changed = [k for k in identity_keys() if select(before, k) != select(now, k)]
     if changed:
-        detail = ", ".join(f"{k}: {select(before, k)!r} -> {select(s, k)!r}" for k in changed)
+        detail = ", ".join(f"{k}: {select(before, k)!r} -> {select(now, k)!r}" for k in changed)
         raise ValueError(f"resume=true with settings that differ from the checkpoint's: {detail}")
 
 
