@@ -15,7 +15,12 @@ runs of different settings are never pooled). Written into ``--out``:
   per step; ``routes_speed.png``: the successful ones coloured by speed (the paper's route
   figures), with the tightest turn's corner region;
 - ``results.md`` / ``results.json``: the table (definitions in ``METRICS``), each figure the
-  mean over seeds with a 95% percentile-bootstrap CI over seeds (scipy).
+  mean over seeds with a 95% percentile-bootstrap CI over seeds (scipy); and, where two
+  methods ran in the same condition, their difference (e.g. mdac - double_ddpg) with its CI.
+
+A report of several mazes names the maze in every label and draws the curves one panel per
+maze; where the jobs also differ in a setting (``worker=td3``, ...), one panel per maze and
+method, each variant in the same colour in every panel.
 
 ``--keep-runs`` copies the runs' small files (CSVs, summaries, job config) to
 ``<out>/runs/``, so the report can be rebuilt from them without retraining
@@ -332,9 +337,43 @@ def _band(curves: np.ndarray, seed: int = 0, resamples: int = 1000):
     return np.nanmean(curves, 0), np.nanpercentile(means, 2.5, 0), np.nanpercentile(means, 97.5, 0)
 
 
-def _label(condition) -> str:
-    maze, method, v0, variant = condition
-    return f"{method}, v0 = {v0:g}" + (f" ({variant})" if variant else "")
+def _label(condition, maze: bool = False, method: bool = True) -> str:
+    """``[maze, ]method, v0 = 50 (variant)``: the maze where a report spans several, the
+    method unless a panel's title already names it."""
+    name, algo, v0, variant = condition
+    head = ", ".join([*([name] if maze else []), *([algo] if method else []), f"v0 = {v0:g}"])
+    return head + (f" ({variant})" if variant else "")
+
+
+def _names(groups: dict) -> dict:
+    """Each condition's label for the whole report (tables, route panels)."""
+    several = len({c[0] for c in groups}) > 1
+    return {c: _label(c, maze=several) for c in groups}
+
+
+def _facets(groups: dict) -> tuple[dict[str, dict], dict, dict, int]:
+    """The curve figures' panels: one per maze where a report spans several, and one per
+    method where the jobs also differ in a setting (``worker=td3``, ...), so that each
+    panel shows a method's variants side by side, each variant in the same colour in every
+    panel; else one panel of every condition. Returns the panels (title -> conditions ->
+    runs), each condition's colour and its label inside its panel, and the number of
+    columns."""
+    several = len({c[0] for c in groups}) > 1
+    varied = any(c[3] for c in groups)
+    panels: dict[str, dict] = {}
+    series: dict = {}
+    for condition, runs in groups.items():
+        maze, method = condition[:2]
+        title = ", ".join([*([maze] if several else []), *([method] if varied else [])])
+        panels.setdefault(title, {})[condition] = runs
+    speeds = any(len({c[2] for c in panel}) > 1 for panel in panels.values())
+    for condition in groups:  # a variant is named alike in every panel, so coloured alike
+        series[condition] = (
+            condition[3] if varied and not speeds else _label(condition, method=not varied)
+        )
+    colors = {s: f"C{k}" for k, s in enumerate(dict.fromkeys(series.values()))}
+    columns = len({c[1] for c in groups}) if varied else 1
+    return panels, {c: colors[s] for c, s in series.items()}, series, min(columns, 3)
 
 
 def _plt():
@@ -346,45 +385,71 @@ def _plt():
     return plt
 
 
-def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, title: str):
+def _curve_axes(groups: dict, height: float):
+    """A figure of the ``_facets`` panels (one shared y axis) and what to draw in each."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(8, 4.2), dpi=120)
-    for c, (condition, runs) in enumerate(groups.items()):
-        color = f"C{c}"
-        length = min(len(r.episodes[key]) for r in runs)
-        raw = np.stack([r.episodes[key][:length] for r in runs])
-        x = np.arange(1, length + 1)
-        for row in raw:
-            ax.plot(x, row, color=color, alpha=0.05, lw=0.5)
-        mean, low, high = _band(np.stack([_smooth(row, smooth) for row in raw]))
-        ax.plot(x, mean, color=color, lw=1.8, label=f"{_label(condition)} ({len(runs)} seeds)")
-        ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
-    ax.set(xlabel="episode", ylabel=ylabel, title=f"{title} (smoothed over {smooth} episodes)")
-    ax.legend(loc="best", fontsize=8)
+    panels, colors, series, cols = _facets(groups)
+    rows = (len(panels) + cols - 1) // cols
+    width = 8 if len(panels) == 1 else 6
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), dpi=120,
+                             squeeze=False, sharey=True)  # fmt: skip
+    for ax in axes.flat[len(panels) :]:
+        ax.set_visible(False)
+    return plt, fig, list(zip(axes.flat, panels.items(), strict=False)), colors, series
+
+
+def _finish_curves(plt, fig, title: str, path: Path) -> None:
+    if len(fig.axes) > 1:
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, title: str):
+    plt, fig, panels, colors, series = _curve_axes(groups, 4.2)
+    for ax, (panel, conditions) in panels:
+        for condition, runs in conditions.items():
+            color = colors[condition]
+            length = min(len(r.episodes[key]) for r in runs)
+            raw = np.stack([r.episodes[key][:length] for r in runs])
+            x = np.arange(1, length + 1)
+            for row in raw:
+                ax.plot(x, row, color=color, alpha=0.05, lw=0.5)
+            mean, low, high = _band(np.stack([_smooth(row, smooth) for row in raw]))
+            ax.plot(x, mean, color=color, lw=1.8,
+                    label=f"{series[condition]} ({len(runs)} seeds)")  # fmt: skip
+            ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
+        ax.set(xlabel="episode", ylabel=ylabel,
+               title=panel or f"{title} (smoothed over {smooth} episodes)")  # fmt: skip
+        ax.legend(loc="best", fontsize=7)
+    _finish_curves(plt, fig, f"{title} (smoothed over {smooth} episodes)", path)
 
 
 def plot_success(groups: dict, path: Path, title: str, window: int = 5):
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(8, 3.6), dpi=120)
-    for c, (condition, runs) in enumerate(groups.items()):
-        runs = [r for r in runs if r.evals]
-        if not runs:
-            continue
-        length = min(len(r.evals["episode"]) for r in runs)
-        x = runs[0].evals["episode"][:length]
-        curves = [_smooth(r.evals["success_rate"][:length], window) for r in runs]
-        mean, low, high = _band(np.stack(curves))
-        ax.plot(x, mean, color=f"C{c}", lw=1.5, label=_label(condition))
-        ax.fill_between(x, low, high, color=f"C{c}", alpha=0.15, lw=0)
-    ax.set(xlabel="episode", ylabel="greedy success rate", ylim=(-0.03, 1.03),
-           title=f"{title} (mean of the last {window} evaluations)")  # fmt: skip
-    ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    plt, fig, panels, colors, series = _curve_axes(groups, 3.6)
+    for ax, (panel, conditions) in panels:
+        for condition, runs in conditions.items():
+            runs = [r for r in runs if r.evals]
+            if not runs:
+                continue
+            length = min(len(r.evals["episode"]) for r in runs)
+            x = runs[0].evals["episode"][:length]
+            curves = [_smooth(r.evals["success_rate"][:length], window) for r in runs]
+            mean, low, high = _band(np.stack(curves))
+            color = colors[condition]
+            ax.plot(x, mean, color=color, lw=1.5, label=series[condition])
+            ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
+        ax.set(xlabel="episode", ylabel="greedy success rate", ylim=(-0.03, 1.03),
+               title=panel or f"{title} (mean of the last {window} evaluations)")  # fmt: skip
+        ax.legend(loc="best", fontsize=7)
+    _finish_curves(plt, fig, f"{title} (mean of the last {window} evaluations)", path)
+
+
+def _panel_title(text: str) -> str:
+    import textwrap
+
+    return textwrap.fill(text, 48)
 
 
 def _panels(n: int, width: float, height: float):
@@ -399,6 +464,7 @@ def _panels(n: int, width: float, height: float):
 
 
 def plot_routes(groups: dict, path: Path, title: str):
+    names = _names(groups)
     plt, fig, axes = _panels(len(groups), 3.6, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         _draw_maze(plt, ax, runs[0].layout)
@@ -409,7 +475,7 @@ def plot_routes(groups: dict, path: Path, title: str):
             label = f"seed {r.seed}" + ("" if ok else " (fails)")
             ax.plot(r.greedy["x"], r.greedy["y"], color=f"C{k}", lw=1.2,
                     ls="-" if ok else ":", label=label)  # fmt: skip
-        ax.set_title(_label(condition))
+        ax.set_title(_panel_title(names[condition]), fontsize=8)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="lower right")
     fig.suptitle(f"{title}: final greedy route of each seed", fontsize=9)
@@ -435,6 +501,7 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
     region (where ``corner_speed`` is measured) dashed."""
     from matplotlib.collections import LineCollection
 
+    names = _names(groups)
     plt, fig, axes = _panels(len(groups), 3.8, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         maze, _, v0, _ = condition
@@ -455,7 +522,7 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
             shown += 1
         fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="plasma"), ax=ax, shrink=0.7,
                      label="speed")  # fmt: skip
-        ax.set_title(f"{_label(condition)}: {shown}/{len(runs)} seeds", fontsize=8)
+        ax.set_title(_panel_title(f"{names[condition]}: {shown}/{len(runs)} seeds"), fontsize=8)
     fig.suptitle(f"{title}: successful final greedy routes, coloured by speed", fontsize=9)
     fig.tight_layout()
     fig.savefig(path)
@@ -470,6 +537,7 @@ def _greedy_success(run: Run) -> bool:
 
 
 def plot_speeds(groups: dict, path: Path, title: str):
+    names = _names(groups)
     plt, fig, axes = _panels(len(groups), 3.8, 2.6)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):
@@ -477,7 +545,8 @@ def plot_speeds(groups: dict, path: Path, title: str):
                 ax.plot(r.greedy["step"][1:], r.greedy["speed"][1:], color=f"C{k}", lw=1,
                         label=f"seed {r.seed}")  # fmt: skip
         ax.axhline(condition[2], color="grey", lw=0.8, ls="--")
-        ax.set(xlabel="step", ylabel="speed", title=_label(condition))
+        ax.set(xlabel="step", ylabel="speed")
+        ax.set_title(_panel_title(names[condition]), fontsize=8)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6)
     fig.suptitle(f"{title}: speed per step of the final greedy episode", fontsize=9)
@@ -516,13 +585,14 @@ COLUMNS = [  # (metric, header, digits)
 
 
 def table(groups: dict) -> tuple[list[dict], str]:
+    names = _names(groups)
     rows = []
     for condition, runs in groups.items():
         per_seed = [run_metrics(r) for r in sorted(runs, key=lambda r: r.seed)]
         stats = {m: mean_ci([p[m] for p in per_seed]) for m, _, _ in COLUMNS}
         worlds = {r.layout.settings.max_turn_deg for r in runs}
         if len(worlds) > 1:
-            raise ValueError(f"{_label(condition)} mixes runs of turn rates {sorted(worlds)}")
+            raise ValueError(f"{names[condition]} mixes runs of turn rates {sorted(worlds)}")
         rows.append({
             "maze": condition[0], "method": condition[1], "v0": condition[2],
             "variant": condition[3],
@@ -535,7 +605,7 @@ def table(groups: dict) -> tuple[list[dict], str]:
     lines = [header, "|" + "---|" * (len(COLUMNS) + 2)]
     for row in rows:
         cells = [_fmt(row["stats"][m], d) for m, _, d in COLUMNS]
-        name = _label((row["maze"], row["method"], row["v0"], row["variant"]))
+        name = names[(row["maze"], row["method"], row["v0"], row["variant"])]
         lines.append(f"| {name} | {len(row['seeds'])} | " + " | ".join(cells) + " |")
     notes = [
         "",
@@ -545,6 +615,68 @@ def table(groups: dict) -> tuple[list[dict], str]:
         *[f"- *{h}*: {METRICS[m]}" for m, h, _ in COLUMNS],
     ]
     return rows, "\n".join(lines + notes) + "\n"
+
+
+# Metrics every seed has a value of (a mean difference needs no "n of N").
+DIFFERENCES = ("successes", "final_success", "final_greedy", "mean_speed")
+
+
+def mean_difference(a, b, seed: int = 0) -> dict:
+    """mean(a) - mean(b) over two independent sets of seeds, with a 95% percentile-bootstrap
+    CI (each set resampled on its own, scipy.stats.bootstrap)."""
+    from scipy.stats import bootstrap
+
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    out = {"n": int(min(len(a), len(b))), "of": int(min(len(a), len(b))),
+           "mean": float(a.mean() - b.mean())}  # fmt: skip
+    if np.all(a == a[0]) and np.all(b == b[0]):
+        out["low"] = out["high"] = out["mean"]
+        return out
+    res = bootstrap((a, b), lambda x, y, axis=-1: x.mean(axis) - y.mean(axis),
+                    confidence_level=0.95, n_resamples=5000, method="percentile",
+                    rng=np.random.default_rng(seed))  # fmt: skip
+    out["low"], out["high"] = (
+        float(res.confidence_interval.low),
+        float(res.confidence_interval.high),
+    )
+    return out
+
+
+def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
+    """For every two methods run in the same condition (maze, v0, variant): the difference
+    of their means, later method name minus earlier (mdac - double_ddpg), with its CI, so
+    that "which method is ahead, and by more than the seeds' spread?" is read off one table
+    rather than from two overlapping intervals. ``maze``: name the maze in the labels."""
+    by_condition: dict[tuple, dict[str, dict]] = {}
+    for row in rows:
+        key = (row["maze"], row["v0"], row["variant"])
+        by_condition.setdefault(key, {})[row["method"]] = row
+    out = []
+    for (name, v0, variant), methods in by_condition.items():
+        ordered = sorted(methods)
+        for k, later in enumerate(ordered):
+            for earlier in ordered[:k]:
+                a, b = methods[later]["per_seed"], methods[earlier]["per_seed"]
+                stats = {m: mean_difference([p[m] for p in a], [p[m] for p in b])
+                         for m in DIFFERENCES}  # fmt: skip
+                label = _label((name, later, v0, variant), maze=maze, method=False)
+                out.append({"maze": name, "v0": v0, "variant": variant, "label": label,
+                            "methods": [later, earlier], "stats": stats})  # fmt: skip
+    if not out:
+        return out, ""
+    headers = {m: h for m, h, _ in COLUMNS}
+    digits = {m: d for m, _, d in COLUMNS}
+    lines = ["## Differences between methods", "",
+             "| condition | difference | " + " | ".join(headers[m] for m in DIFFERENCES) + " |",
+             "|" + "---|" * (len(DIFFERENCES) + 2)]  # fmt: skip
+    for row in out:
+        cells = [_fmt(row["stats"][m], digits[m]) for m in DIFFERENCES]
+        pair = " - ".join(row["methods"])
+        lines.append(f"| {row['label']} | {pair} | " + " | ".join(cells) + " |")
+    lines += ["", "Difference of the two methods' means over seeds [95% percentile-bootstrap "
+              "CI, each method's seeds resampled on their own]; an interval that excludes 0 "
+              "puts one method ahead beyond the seeds' spread."]  # fmt: skip
+    return out, "\n".join(lines) + "\n"
 
 
 def keep_runs(runs: list[Run], root: Path, out: Path) -> None:
@@ -581,11 +713,15 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     plot_speeds(groups, out / "speed.png", title)
     plot_speed_routes(groups, out / "routes_speed.png", title)
     rows, markdown = table(groups)
+    contrasts, contrast_md = differences(rows, maze=len({r.maze for r in runs}) > 1)
+    if contrast_md:
+        markdown += "\n" + contrast_md
     worlds = ", ".join(sorted({f"{r['max_turn_deg']:g}deg" for r in rows}))
     (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n"
                                     + markdown)  # fmt: skip
     (out / "results.json").write_text(json.dumps(
-        {"source": str(root), "metrics": METRICS, "conditions": rows}, indent=2,
+        {"source": str(root), "metrics": METRICS, "conditions": rows,
+         "differences": contrasts}, indent=2,
         default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),
     ))  # fmt: skip
     log.info("report of %d runs in %d conditions written to %s", len(runs), len(groups), out)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mdac.report import mean_ci, stable_episode
+from mdac.report import mean_ci, mean_difference, stable_episode
 
 ROOT = Path(__file__).resolve().parents[1]
 EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
@@ -67,6 +67,58 @@ def test_report_writes_every_figure_and_the_table(sweep, tmp_path):
     for row in results["conditions"]:
         assert row["seeds"] == [0, 1] and row["episodes"] == [12, 12]
         assert 0 <= row["stats"]["final_success"]["mean"] <= 1
+
+
+def test_the_methods_are_compared_condition_by_condition_with_a_ci(sweep, tmp_path):
+    out = tmp_path / "report"
+    run_report(sweep, "--out", out)
+    table = (out / "results.md").read_text()
+    assert "## Differences between methods" in table
+    for v0 in (40, 60):
+        assert f"| v0 = {v0} | mdac - double_ddpg |" in table
+    results = json.loads((out / "results.json").read_text())
+    means = {(r["method"], r["v0"]): r["stats"]["successes"]["mean"] for r in results["conditions"]}
+    assert len(results["differences"]) == 2
+    for row in results["differences"]:
+        assert row["methods"] == ["mdac", "double_ddpg"]
+        stat = row["stats"]["successes"]
+        expected = means[("mdac", row["v0"])] - means[("double_ddpg", row["v0"])]
+        assert stat["mean"] == pytest.approx(expected)
+        assert stat["low"] <= stat["mean"] <= stat["high"]
+
+
+def test_a_mean_difference_has_the_bootstrap_interval_of_both_seed_sets():
+    stat = mean_difference([3.0, 4.0, 5.0, 6.0], [1.0, 1.0, 2.0, 2.0])
+    assert stat["mean"] == pytest.approx(3.0)
+    assert 1.5 <= stat["low"] < 3.0 < stat["high"] <= 4.5  # within the extreme resamples
+    no_spread = mean_difference([2.0, 2.0], [1.0, 1.0])
+    assert no_spread == {"n": 2, "of": 2, "mean": 1.0, "low": 1.0, "high": 1.0}
+
+
+def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method():
+    """Each panel one method on one maze, its variants in colours that mean the same
+    variant in every panel; labels name the maze once a report spans several."""
+    from mdac.report import _facets, _names
+
+    groups = {(maze, method, v0, f"worker={worker}"): []
+              for maze, v0 in (("maze2", 50.0), ("maze3", 40.0))
+              for method in ("double_ddpg", "mdac") for worker in ("ddpg", "td3")}  # fmt: skip
+    panels, colors, series, columns = _facets(groups)
+    assert list(panels) == ["maze2, double_ddpg", "maze2, mdac", "maze3, double_ddpg",
+                            "maze3, mdac"]  # fmt: skip
+    assert columns == 2
+    assert {series[c] for c in groups} == {"worker=ddpg", "worker=td3"}
+    for condition in groups:
+        assert colors[condition] == colors[("maze2", "mdac", 50.0, condition[3])]
+    assert colors[("maze2", "mdac", 50.0, "worker=ddpg")] != colors[("maze2", "mdac", 50.0,
+                                                                       "worker=td3")]  # fmt: skip
+    assert (
+        _names(groups)[("maze3", "mdac", 40.0, "worker=td3")] == "maze3, mdac, v0 = 40 (worker=td3)"
+    )
+    one_maze = {("maze1", m, v0, ""): [] for m in ("ddpg", "mdac") for v0 in (40.0, 60.0)}
+    panels, colors, series, columns = _facets(one_maze)
+    assert list(panels) == [""] and len(set(colors.values())) == 4  # one panel, as before
+    assert _names(one_maze)[("maze1", "mdac", 60.0, "")] == "mdac, v0 = 60"
 
 
 def test_the_report_rebuilds_from_the_kept_runs_alone(sweep, tmp_path):
