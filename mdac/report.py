@@ -392,7 +392,7 @@ def _curve_axes(groups: dict, height: float):
     rows = (len(panels) + cols - 1) // cols
     width = 8 if len(panels) == 1 else 6
     fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), dpi=120,
-                             squeeze=False, sharey=True)  # fmt: skip
+                             squeeze=False, sharey="row")  # fmt: skip
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     return plt, fig, list(zip(axes.flat, panels.items(), strict=False)), colors, series
