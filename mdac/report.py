@@ -386,7 +386,8 @@ def _plt():
 
 
 def _curve_axes(groups: dict, height: float):
-    """A figure of the ``_facets`` panels (one shared y axis) and what to draw in each."""
+    """A figure of the ``_facets`` panels (a row, one maze, shares its y axis) and what to
+    draw in each."""
     plt = _plt()
     panels, colors, series, cols = _facets(groups)
     rows = (len(panels) + cols - 1) // cols
