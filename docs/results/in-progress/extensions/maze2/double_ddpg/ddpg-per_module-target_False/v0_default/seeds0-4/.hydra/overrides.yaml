@@ -1,7 +1,0 @@
-- maze=maze2
-- method=double_ddpg
-- +variant=per_module
-- +experiment=extensions
-- threads=1
-- resume=True
-- train.progress=False

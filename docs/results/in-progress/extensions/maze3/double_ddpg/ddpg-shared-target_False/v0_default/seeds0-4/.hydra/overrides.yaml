@@ -1,7 +1,0 @@
-- maze=maze3
-- method=double_ddpg
-- +variant=paper
-- +experiment=extensions
-- threads=1
-- resume=True
-- train.progress=False
