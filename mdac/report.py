@@ -345,9 +345,14 @@ def _label(condition, maze: bool = False, method: bool = True) -> str:
     return head + (f" ({variant})" if variant else "")
 
 
+def _several_mazes(conditions) -> bool:
+    """Whether a report spans several mazes (then its labels name the maze)."""
+    return len({c[0] for c in conditions}) > 1
+
+
 def _names(groups: dict) -> dict:
     """Each condition's label for the whole report (tables, route panels)."""
-    several = len({c[0] for c in groups}) > 1
+    several = _several_mazes(groups)
     return {c: _label(c, maze=several) for c in groups}
 
 
@@ -358,7 +363,7 @@ def _facets(groups: dict) -> tuple[dict[str, dict], dict, dict, int]:
     panel; else one panel of every condition. Returns the panels (title -> conditions ->
     runs), each condition's colour and its label inside its panel, and the number of
     columns."""
-    several = len({c[0] for c in groups}) > 1
+    several = _several_mazes(groups)
     varied = any(c[3] for c in groups)
     panels: dict[str, dict] = {}
     series: dict = {}
@@ -714,7 +719,7 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     plot_speeds(groups, out / "speed.png", title)
     plot_speed_routes(groups, out / "routes_speed.png", title)
     rows, markdown = table(groups)
-    contrasts, contrast_md = differences(rows, maze=len({r.maze for r in runs}) > 1)
+    contrasts, contrast_md = differences(rows, maze=_several_mazes(groups))
     if contrast_md:
         markdown += "\n" + contrast_md
     worlds = ", ".join(sorted({f"{r['max_turn_deg']:g}deg" for r in rows}))
