@@ -1,7 +1,7 @@
 # python train.py [maze=maze1|maze2|maze3] [method=mdac|ddpg|double_ddpg] [speed=40] [seed=0]
 #
 # Every key, its type, its default and a one-line help are declared once, in the schema
-# mdac/config.py (RunConfig), which this file is composed onto: override any of them on the
+# mdac/config/ (RunConfig), which this file is composed onto: override any of them on the
 # command line (train.episodes=50, learner.gamma=0.99, network.activation=tanh, ...); a value
 # of the wrong type fails naming its key. `python train.py --cfg job` prints the whole
 # composed config. The groups below fill the maze, the method, the modules' learner

@@ -18,8 +18,9 @@ import gymnasium as gym
 import numpy as np
 import torch
 
+from envs.compilation import CompiledOrEager
 from envs.layout import MazeLayout, resolve_layout
-from envs.physics import N_RAYS, STEPS, THETA, CompiledOrEager, MazePhysics, V, X, Y
+from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
 
 
 class MazeGymEnv(gym.Env):
@@ -36,6 +37,16 @@ class MazeGymEnv(gym.Env):
         target_in_obs: bool = False,
         **overrides,
     ):
+        # gymnasium.make passes keyword arguments through untouched: a string where a flag
+        # belongs ("no") would otherwise be taken as true.
+        for name, value, kinds in (("speed_control", speed_control, bool),
+                                   ("compile_physics", compile_physics, bool),
+                                   ("target_in_obs", target_in_obs, bool),
+                                   ("render_size", render_size, int)):  # fmt: skip
+            if isinstance(value, bool) != (kinds is bool) or not isinstance(value, kinds):
+                raise TypeError(f"{name}={value!r}: expected {kinds.__name__}")
+        if speed is not None and (isinstance(speed, bool) or not isinstance(speed, (int, float))):
+            raise TypeError(f"speed={speed!r}: expected a number or None")
         self.layout = resolve_layout(maze, speed, **overrides)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(

@@ -1,10 +1,11 @@
 """Maze layouts as data: load a YAML file, validate it, refuse a bad one by name.
 
 A layout is the walls (closed polygons), the start pose, the target rectangle and the
-per-maze settings of MAZES.md. The three mazes of the paper ship as ``envs/layouts/*.yaml``;
-a user's own file goes through the same loader and the same checks, so a typo in a
-coordinate fails at load time with the file and the problem named, not as a robot that
-silently drives through a wall.
+per-maze settings of MAZES.md; optionally also where its turns are (``turns``: an annotation
+for the report, no part of the world's physics or digest). The three mazes of the paper
+ship as ``envs/layouts/*.yaml``; a user's own file goes through the same loader and the same
+checks, so a typo in a coordinate fails at load time with the file and the problem named,
+not as a robot that silently drives through a wall.
 """
 
 from __future__ import annotations
@@ -24,6 +25,12 @@ ROBOT_RADIUS = 10.0  # MAZES.md "Robot": a disk of radius 10.
 # Validation floods the free space on a 1-unit grid (world_size^2 cells): 2000 keeps that to
 # seconds and a few hundred MB; the paper's world is 500.
 MAX_WORLD_SIZE = 2000.0
+# The crossing check compares every pair of a ring's edges and the free-space grid measures
+# every node against every edge: the work grows with the vertices (5,000 in one wall took
+# 23 s and 1.4 GB). The paper's mazes have 7 to 37; a hand-drawn or generated maze has a few
+# hundred at most.
+MAX_VERTICES = 1000
+FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
 class LayoutError(ValueError):
@@ -61,6 +68,10 @@ class MazeLayout:
     target: tuple[float, float, float, float]  # x_min, y_min, x_max, y_max
     settings: MazeSettings
     world_size: float = 500.0
+    # Annotations, not physics (kept out of ``layout_digest``): the inner corner of every
+    # turn and of the tightest turn(s), {"corners": ((x, y), ...), "tightest": (...)}, where
+    # the report measures corner and straight speeds. None: the file lists no turns.
+    turns: dict[str, tuple[tuple[float, float], ...]] | None = None
 
     @property
     def segments(self) -> np.ndarray:
@@ -82,13 +93,15 @@ def resolve_layout(
     if not overrides:
         return layout
     settings = layout.settings.replace(what=overrides_key, **overrides)
+    key = "speed" if speed is not None else f"{overrides_key}.v0"
+    _check_step(settings, layout.world_size, key)
     return dataclasses.replace(layout, settings=settings)
 
 
 def layout_to_dict(layout: MazeLayout) -> dict:
     """The layout as the mapping a layout file holds (``parse_layout`` reads it back): what a
     run stores so that it can rebuild, and recognise, the exact world it trained in."""
-    return {
+    world = {
         "name": layout.name,
         "walls": [ring.tolist() for ring in layout.walls],
         "start": list(layout.start),
@@ -96,12 +109,17 @@ def layout_to_dict(layout: MazeLayout) -> dict:
         "settings": dataclasses.asdict(layout.settings),
         "world_size": layout.world_size,
     }
+    if layout.turns is not None:
+        world["turns"] = {k: [list(p) for p in points] for k, points in layout.turns.items()}
+    return world
 
 
 def layout_digest(layout: MazeLayout | dict) -> str:
-    """A short hash of the world (walls, start, target, settings; not the name or file), of a
-    layout or of its ``layout_to_dict`` mapping. Numbers are hashed as floats (max_steps as
-    an integer), so ``v0: 40`` and ``v0: 40.0`` are the same world."""
+    """A short hash of the world (walls, start, target, settings; not the name, the file or
+    the ``turns``, which annotate the world rather than make it: runs recorded before layouts
+    listed their turns keep their digests), of a layout or of its ``layout_to_dict`` mapping.
+    Numbers are hashed as floats (max_steps as an integer), so ``v0: 40`` and ``v0: 40.0``
+    are the same world."""
     world = layout_to_dict(layout) if isinstance(layout, MazeLayout) else layout
     settings = {
         k: v if isinstance(v, bool) or k == "max_steps" else float(v)
@@ -135,6 +153,8 @@ def load_layout(maze: str | Path) -> MazeLayout:
     path = path.resolve()
     if not path.exists():
         raise LayoutError(f"layout file {str(path)!r} does not exist")
+    if not path.is_file():
+        raise LayoutError(f"layout file {str(path)!r} is not a file")
     return _load_cached(str(path), path.stat().st_mtime_ns)
 
 
@@ -142,7 +162,12 @@ def load_layout(maze: str | Path) -> MazeLayout:
 def _load_cached(path: str, _mtime_ns: int) -> MazeLayout:
     # Validation grids the free space (~0.1 s): cache per file version.
     try:
-        raw = yaml.safe_load(Path(path).read_text())
+        raw = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except UnicodeDecodeError as err:
+        raise LayoutError(f"{path}: not a text file in UTF-8 ({err.reason} at byte "
+                          f"{err.start})") from None  # fmt: skip
+    except OSError as err:
+        raise LayoutError(f"{path}: cannot be read ({err.strerror})") from None
     except yaml.YAMLError as err:
         raise LayoutError(f"{path}: not valid YAML: {err}") from err
     try:
@@ -161,6 +186,12 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     walls_raw = raw["walls"]
     if not isinstance(walls_raw, list) or not walls_raw:
         raise LayoutError("'walls' must be a non-empty list of polygons")
+    vertices = sum(len(poly) if isinstance(poly, list) else 0 for poly in walls_raw)
+    if vertices > MAX_VERTICES:
+        raise LayoutError(
+            f"walls have {vertices} vertices in all; at most {MAX_VERTICES} are allowed "
+            "(validating a layout costs time and memory that grow with them)"
+        )
     walls = tuple(_ring(poly, f"walls[{i}]") for i, poly in enumerate(walls_raw))
     start = tuple(_numbers(raw["start"], "start", 3))
     target = tuple(_numbers(raw["target"], "target", 4))
@@ -190,6 +221,8 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     if not 0 < world_size <= MAX_WORLD_SIZE:
         raise LayoutError(f"world_size must be in (0, {MAX_WORLD_SIZE:g}], got {world_size:g}")
     _check_inside_world(walls, start, target, world_size)
+    _check_step(settings, world_size, "settings.v0")
+    turns = _turns(raw["turns"], world_size) if raw.get("turns") is not None else None
     layout = MazeLayout(
         name=str(raw.get("name", Path(source).stem)),
         source=source,
@@ -198,11 +231,25 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
         target=target,
         settings=settings,
         world_size=world_size,
+        turns=turns,
     )
     _check_crossings(layout)
     _check_start(layout)
     _check_reachable(layout)
     return layout
+
+
+def _check_step(settings: MazeSettings, world_size: float, key: str) -> None:
+    """One step may not cross more than the world: beyond that a speed means nothing, and a
+    large enough one overflows the pose (``speed=1e38`` once drove a robot to inf)."""
+    from envs.physics import DT, SPEED_RATE_MAX  # the physics' constants, used once there
+
+    v_max = world_size / (SPEED_RATE_MAX * DT)
+    if settings.v0 > v_max:
+        raise LayoutError(
+            f"{key}={settings.v0:g}: at most {v_max:g} in a world of size {world_size:g} (the "
+            f"fastest step, {SPEED_RATE_MAX:g} v0 x {DT:g} s, may not exceed the world)"
+        )
 
 
 def _number(value: object, what: str) -> float:
@@ -237,6 +284,38 @@ def _ring(poly: object, what: str) -> np.ndarray:
     return ring
 
 
+TURN_KEYS = ("corners", "tightest")
+
+
+def _turns(raw: object, world_size: float) -> dict[str, tuple[tuple[float, float], ...]]:
+    """The ``turns`` annotation: for each of TURN_KEYS a non-empty list of [x, y] points
+    inside the world; the tightest turn's corners must be among all the turns' corners (the
+    report measures "on a straight" away from every corner, "at the corner" near these)."""
+    if not isinstance(raw, dict):
+        raise LayoutError(f"'turns' must be a mapping with {list(TURN_KEYS)}, got {raw!r}")
+    if set(raw) != set(TURN_KEYS):
+        raise LayoutError(
+            f"turns must have exactly {list(TURN_KEYS)}; "
+            f"missing {sorted(set(TURN_KEYS) - set(raw))}, "
+            f"unknown {sorted(set(raw) - set(TURN_KEYS), key=str)}"
+        )
+    turns = {}
+    for key in TURN_KEYS:
+        points = raw[key]
+        if not isinstance(points, list) or not points:
+            raise LayoutError(f"turns.{key} must be a non-empty list of [x, y] points")
+        turns[key] = tuple(tuple(_numbers(p, f"turns.{key}[{i}]", 2)) for i, p in enumerate(points))
+        for i, point in enumerate(turns[key]):
+            if not all(0 <= c <= world_size for c in point):
+                raise LayoutError(
+                    f"turns.{key}[{i}] {list(point)} lies outside the world [0, {world_size:g}]^2"
+                )
+    for i, point in enumerate(turns["tightest"]):
+        if point not in turns["corners"]:
+            raise LayoutError(f"turns.tightest[{i}] {list(point)} is not one of turns.corners")
+    return turns
+
+
 def _check_settings(s: MazeSettings, what: str) -> None:
     for name in ("step_reward", "collision_reward", "success_divisor", "v0", "max_turn_deg"):
         value = getattr(s, name)
@@ -244,8 +323,12 @@ def _check_settings(s: MazeSettings, what: str) -> None:
             isinstance(value, bool)
             or not isinstance(value, (int, float))
             or not math.isfinite(value)
+            or abs(value) > FLOAT32_MAX  # the physics computes in float32
         ):
-            raise LayoutError(f"{what}.{name} must be a finite number, got {value!r}")
+            raise LayoutError(
+                f"{what}.{name} must be a finite number (in float32, |x| <= "
+                f"{FLOAT32_MAX:.4g}), got {value!r}"
+            )
     if s.v0 <= 0:
         raise LayoutError(f"{what}.v0 must be > 0, got {s.v0}")
     if not 0 < s.max_turn_deg <= 90:
@@ -342,6 +425,12 @@ def wall_distance(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
 
 def _check_start(layout: MazeLayout) -> None:
     x, y, _ = layout.start
+    tx0, ty0, tx1, ty1 = layout.target
+    if tx0 <= x <= tx1 and ty0 <= y <= ty1:
+        raise LayoutError(
+            f"start ({x}, {y}) lies inside the target {list(layout.target)}: an episode would "
+            "be over before its first step (and the progress toward the target undefined)"
+        )
     dist = wall_distance(np.array([[x, y]]), layout.segments)[0]
     if dist < ROBOT_RADIUS:
         raise LayoutError(

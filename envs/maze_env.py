@@ -31,8 +31,9 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Binary, Bounded, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from envs.compilation import CompiledOrEager
 from envs.layout import MazeLayout, resolve_layout
-from envs.physics import N_RAYS, STATE_DIM, THETA, CompiledOrEager, MazePhysics, V, X
+from envs.physics import N_RAYS, STATE_DIM, THETA, MazePhysics, V, X
 
 log = logging.getLogger(__name__)
 

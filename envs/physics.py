@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field, grid_node
+from envs.layout import ROBOT_RADIUS, LayoutError, MazeLayout, geodesic_field, grid_node
 
 log = logging.getLogger(__name__)
 
@@ -105,6 +105,9 @@ class MazePhysics(nn.Module):
             xs, ys, dist = geodesic_field(layout)
             dist = _fill_walled(dist)
             g_start = dist[grid_node(xs, ys, x, y)]
+            if not (math.isfinite(g_start) and g_start > 0):  # the layout's checks exclude it
+                raise LayoutError(f"{layout.source}: the geodesic distance from the start to "
+                                  f"the target is {g_start}: progress is undefined")  # fmt: skip
             self.register_buffer("geodesic", torch.as_tensor(dist / g_start, dtype=dtype))
             self.grid_origin = (float(xs[0]), float(ys[0]))  # 1-unit grid
 
@@ -254,30 +257,3 @@ def _fill_walled(dist: np.ndarray) -> np.ndarray:
     walled = ~np.isfinite(dist)
     _, (i, j) = ndimage.distance_transform_edt(walled, return_indices=True)
     return dist[i, j]
-
-
-class CompiledOrEager:
-    """``torch.compile(fn)``, but if compiling fails (no C++ toolchain, unsupported
-    platform...) warn once and run ``fn`` eagerly from then on. Compilation happens on the
-    first call, so that call is where the fallback lives; later errors propagate."""
-
-    def __init__(self, fn):
-        # Dynamo caches graphs per code object, so every env (a new layout, batch size or v0)
-        # is one more entry for MazePhysics.forward; at the default limit (8) the ninth env
-        # of a process would silently run eager. Raise the limit, never lower it.
-        dynamo_config = torch._dynamo.config
-        dynamo_config.recompile_limit = max(dynamo_config.recompile_limit, 64)
-        self.eager = fn
-        self.fn = torch.compile(fn, dynamic=False)
-        self._first = True
-
-    def __call__(self, *args):
-        if not self._first:
-            return self.fn(*args)
-        self._first = False
-        try:
-            return self.fn(*args)
-        except Exception as err:  # noqa: BLE001 - any compiler failure means "run eagerly"
-            log.warning("torch.compile failed (%s: %s); running eagerly", type(err).__name__, err)
-            self.fn = self.eager
-            return self.eager(*args)

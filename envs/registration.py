@@ -5,6 +5,12 @@ Gymnasium 1.x dropped the plugin entry points of gym 0.2x, so installation ships
 nothing until ``gymnasium`` itself is imported, then registers the ids right after it
 (the same trick as setuptools' ``distutils-precedence.pth``). No torch import happens
 until an env is made.
+
+The .pth loads this file by its path (beside the installed ``mdac`` package) under the
+name ``mdac_gymnasium_registration``, never as ``envs``: importing the generic name at
+interpreter start would make ``envs`` this project's in every interpreter, so a user's own
+``envs`` package elsewhere would silently run this code instead. This file therefore
+imports nothing of ``envs`` itself.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Hydra config: every maze x method composes onto the one schema (mdac/config.py); bad
+"""Hydra config: every maze x method composes onto the one schema (mdac/config/); bad
 values fail before training, by the key the user typed."""
 
 from __future__ import annotations
@@ -6,21 +6,17 @@ from __future__ import annotations
 import dataclasses
 
 import pytest
-from hydra import compose, initialize_config_dir
 from hydra.errors import HydraException
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-import train
+from mdac.composition import CONF_DIR, compose, without_hydra
 from mdac.config import ConfigError, RunConfig, identity_keys, make_config
-from mdac.hierarchy import get_method
-
-CONF = str((__import__("pathlib").Path(train.__file__).parent / "conf").resolve())
+from mdac.methods import get_method
 
 
 def cfg(*overrides):
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return compose("config", overrides=list(overrides))
+    return without_hydra(compose(*overrides))
 
 
 def settings(*overrides) -> RunConfig:
@@ -132,9 +128,9 @@ def test_every_group_option_fills_its_whole_section():
     from the schema without a word."""
     for group, section in (("maze", "maze"), ("method", "method"), ("logger", "logger"),
                            ("worker", "worker"), ("reward", "reward")):  # fmt: skip
-        options = sorted(p.stem for p in (__import__("pathlib").Path(CONF) / group).glob("*.yaml"))
+        options = sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
         for name in options:
-            keys = set(OmegaConf.load(f"{CONF}/{group}/{name}.yaml")) - {"defaults"}
+            keys = set(OmegaConf.load(CONF_DIR / group / f"{name}.yaml")) - {"defaults"}
             fields = {f.name for f in dataclasses.fields(type(getattr(RunConfig(), section)))}
             if group == "logger":  # a backend's own keys; the rest have no meaning there
                 assert keys <= fields and "backend" in keys, name
@@ -144,12 +140,13 @@ def test_every_group_option_fills_its_whole_section():
 
 def test_what_a_resume_must_share_is_marked_in_the_schema():
     assert identity_keys() == ["seed", "seeds", "speed", "maze.layout", "maze.settings",
-                               "method", "train.num_envs", "train.fused_update", "learner",
-                               "worker", "reward", "obs.target", "network"]  # fmt: skip
+                               "method", "train.num_envs", "train.updates_per_step",
+                               "train.fused_update", "learner", "worker", "reward", "obs",
+                               "network", "noise"]  # fmt: skip
 
 
 def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema():
-    from mdac.config import stored_config
+    from mdac.compat import stored_config
 
     old = {"maze": "maze3", "method": "ddpg", "speed": None, "seed": 0, "seeds": 5,
            "device": "cpu", "episodes": 3000, "frames": None, "num_envs": 1,
@@ -180,7 +177,7 @@ def test_unknown_maze_or_method_lists_the_options():
 
 def test_a_layout_file_that_does_not_exist_is_named(tmp_path):
     from envs import LayoutError
-    from mdac.training import make_env
+    from mdac.training.builders import make_env
 
     s = settings(f"maze.layout={tmp_path / 'mine.yaml'}")
     with pytest.raises(LayoutError, match="mine.yaml"):
@@ -189,10 +186,7 @@ def test_a_layout_file_that_does_not_exist_is_named(tmp_path):
 
 def test_a_run_with_a_switch_on_gets_its_own_directory():
     def run_dir(*overrides):
-        with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-            return compose(
-                "config", overrides=list(overrides), return_hydra_config=True
-            ).hydra.run.dir
+        return compose(*overrides).hydra.run.dir
 
     assert run_dir() == "outputs/maze1/mdac/v0_default/seed0"  # the paper's: as it always was
     assert run_dir("worker=td3", "obs.target=true", "speed=60") == (

@@ -12,17 +12,15 @@ import numpy as np
 import pytest
 import torch
 from configs import config
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-import train
 from envs import MazeEnv
 from envs.layout import ROBOT_RADIUS, geodesic_field, resolve_layout
+from mdac.agents import make_agent
+from mdac.composition import compose, without_hydra
 from mdac.config import ConfigError
-from mdac.training import make_agent
 from mdac.training import train as train_run
 
-CONF = str((__import__("pathlib").Path(train.__file__).parent / "conf").resolve())
 SWITCHES = {
     "worker=td3": ["worker=td3"],
     "reward=per_module": ["reward=per_module"],
@@ -47,8 +45,8 @@ AS_KEYS = {
 
 
 def composed(*overrides):
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return OmegaConf.to_object(compose("config", overrides=list(overrides)))
+    """The typed config of ``python train.py <overrides>``, not yet range-checked."""
+    return OmegaConf.to_object(without_hydra(compose(*overrides)))
 
 
 def rows(path):
@@ -107,14 +105,14 @@ def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides,
         composed(*overrides).check()
 
 
-# The switches that change the learners run on both paths by default; the ones that change
-# only the env's observation or the noise schedule (the same code on both paths) run the
-# reference path under -m slow, to keep the default suite short.
+# By default every switch at once, on both paths: a switch whose state a checkpoint lost
+# (TD3's second critic and delay, a module's own reward or noise schedule, the observation's
+# target) breaks that run's equality too. Each switch alone, on both paths, under -m slow.
+ALL_SWITCHES = "all-switches"
+AS_KEYS[ALL_SWITCHES] = [key for switch in SWITCHES for key in AS_KEYS[switch]]
 PATH_CASES = [
-    pytest.param(sw, fused, marks=pytest.mark.slow)
-    if fused == "false" and sw in ("obs.target=true", "noise.per_module")
-    else (sw, fused)
-    for sw in SWITCHES
+    (sw, fused) if sw == ALL_SWITCHES else pytest.param(sw, fused, marks=pytest.mark.slow)
+    for sw in (ALL_SWITCHES, *SWITCHES)
     for fused in ("true", "false")
 ]
 

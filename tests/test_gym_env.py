@@ -17,27 +17,21 @@ from envs import MazeEnv, MazeGymEnv
 IDS = {"mdac/Maze1-v0": "maze1", "mdac/Maze2-v0": "maze2", "mdac/Maze3-v0": "maze3"}
 
 
-def test_ids_are_registered_without_importing_the_package_first():
+def test_ids_are_registered_without_importing_the_package_first_even_after_an_availability_probe():
+    """At interpreter start (the installed .pth), in a fresh interpreter: an availability
+    probe of gymnasium first (as torchrl makes one) must not use up the hook, and the import
+    after it registers the three ids, which make an env."""
     code = (
-        "import sys, gymnasium\n"
+        "import importlib.util\n"
+        "assert importlib.util.find_spec('gymnasium') is not None\n"
+        "import gymnasium\n"
+        "print(sorted(k for k in gymnasium.registry if k.startswith('mdac/')))\n"
         "env = gymnasium.make('mdac/Maze1-v0', speed=40.0, speed_control=False)\n"
         "obs, info = env.reset()\n"
         "assert obs.shape == (25,), obs.shape\n"
-        "print(sorted(k for k in gymnasium.registry if k.startswith('mdac/')))\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "['mdac/Maze1-v0', 'mdac/Maze2-v0', 'mdac/Maze3-v0']"
-
-
-def test_registration_survives_an_availability_probe_before_the_import():
-    code = (
-        "import importlib.util\n"
-        "assert importlib.util.find_spec('gymnasium') is not None\n"  # as torchrl does
-        "import gymnasium\n"
-        "print('mdac/Maze3-v0' in gymnasium.registry)\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "True"
 
 
 @pytest.mark.parametrize("env_id", IDS)

@@ -10,13 +10,13 @@ import torch
 from configs import config
 from tensordict import TensorDict
 
-from mdac.agent import Agent
-from mdac.exploration import SeedStream
-from mdac.hierarchy import get_method
-from mdac.learner import LearnerConfig, WorkerConfig
-from mdac.modules import NetworkConfig
-from mdac.population import Population
-from mdac.training import make_agent, train
+from mdac.agents import make_agent
+from mdac.agents.exploration import SeedStream
+from mdac.agents.reference import ReferenceAgent
+from mdac.agents.stacked import StackedAgent
+from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
+from mdac.methods import get_method
+from mdac.training import train
 
 NOISE = {m: dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
          for m in ("manager", "steer", "speed")}  # fmt: skip
@@ -34,14 +34,14 @@ def transitions(n: int, obs_dim: int, gate_p: float, seed: int) -> TensorDict:
     }, batch_size=[n])  # fmt: skip
 
 
-def reference_params(agent: Agent) -> dict[str, list[torch.Tensor]]:
+def reference_params(agent: ReferenceAgent) -> dict[str, list[torch.Tensor]]:
     """Per module: actor, critic(s), and their targets; TD3Loss's (2, ...) critics as two."""
     out = {}
     for m, lrn in agent.learners.items():
         for kind in ("", "target_"):
             actor = getattr(lrn.loss, f"{kind}actor_network_params").values(True, True)
             out[f"{m}/{kind}actor"] = [p.detach().clone() for p in actor]
-            if lrn.worker.is_ddpg:
+            if lrn.worker.name == "ddpg":
                 critic = getattr(lrn.loss, f"{kind}value_network_params").values(True, True)
                 out[f"{m}/{kind}critic"] = [p.detach().clone() for p in critic]
             else:
@@ -51,7 +51,7 @@ def reference_params(agent: Agent) -> dict[str, list[torch.Tensor]]:
     return out
 
 
-def population_params(pop: Population, i: int) -> dict[str, list[torch.Tensor]]:
+def population_params(pop: StackedAgent, i: int) -> dict[str, list[torch.Tensor]]:
     return {
         f"{m}/{kind}{g}": [p[i, k].clone() for p in stacked[g].values()]
         for k, m in enumerate(pop.modules)
@@ -74,13 +74,24 @@ WORKERS = {
         "td3", twin_critics=True, policy_noise=0.2, noise_clip=0.5, policy_delay=2
     ),  # conf/worker/td3.yaml  # fmt: skip
 }
-# Every network with DDPG; TD3 with the paper's network and a deeper Tanh one.
+# Every network with DDPG; TD3 with the paper's network and a deeper ELU one.
 CASES = [(n, "ddpg") for n in NETWORKS] + [("relu-100-20", "td3"), ("elu-64-32-16", "td3")]
+# By default: the paper's modules for each method (ddpg: one module, double_ddpg: two that
+# act every step, mdac: three, one masked), and mdac with a deeper ELU network and TD3's
+# workers. The rest of the grid, and every compiled case, under -m slow.
+DEFAULT = {("mdac", "relu-100-20", "ddpg"), ("double_ddpg", "relu-100-20", "ddpg"),
+           ("ddpg", "relu-100-20", "ddpg"), ("mdac", "elu-64-32-16", "td3")}  # fmt: skip
+UPDATE_CASES = [
+    pytest.param(compile, method, network, worker,
+                 marks=() if not compile and (method, network, worker) in DEFAULT
+                 else pytest.mark.slow)
+    for compile in (False, True)
+    for method in ("mdac", "double_ddpg", "ddpg")
+    for network, worker in CASES
+]  # fmt: skip
 
 
-@pytest.mark.parametrize("network, worker", CASES)
-@pytest.mark.parametrize("method", ["mdac", "double_ddpg", "ddpg"])
-@pytest.mark.parametrize("compile", [False, pytest.param(True, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("compile, method, network, worker", UPDATE_CASES)
 def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network, worker,
                                                        monkeypatch):  # fmt: skip
     """Two seeds stacked vs two reference agents (DDPGLoss, or TD3Loss for worker=td3, +
@@ -92,9 +103,9 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
     references = []
     for seed in seeds:
         torch.manual_seed(seed)
-        references.append(Agent(get_method(method), seed, 25, net, learner, NOISE, 4,
+        references.append(ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4,
                                 worker=work))  # fmt: skip
-    pop = Population(get_method(method), seeds, 25, net, learner, NOISE, robots_per_seed=4,
+    pop = StackedAgent(get_method(method), seeds, 25, net, learner, NOISE, robots_per_seed=4,
                      compile_update=compile, worker=work)  # fmt: skip
     initial = population_params(pop, 0)
     for i, ref in enumerate(references):
@@ -145,7 +156,7 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
 
 
 def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
-    pop = Population(get_method("mdac"), [0, 1, 2], 25, NetworkConfig(),
+    pop = StackedAgent(get_method("mdac"), [0, 1, 2], 25, NetworkConfig(),
                      LearnerConfig(), NOISE, robots_per_seed=2)  # fmt: skip
     data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
     flat = torch.stack(data, 0).reshape(-1)
@@ -162,7 +173,7 @@ def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
 
 
 def test_memory_overwrites_its_oldest_transitions_like_a_ring():
-    pop = Population(get_method("ddpg"), [0], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 3)
+    pop = StackedAgent(get_method("ddpg"), [0], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 3)
     pop.memory = type(pop.memory)(1, 1, 5, 25, "cpu")
     batches = [transitions(3, 25, 1.0, seed=i) for i in range(3)]  # 9 rows into 5 slots
     for b in batches:
@@ -174,7 +185,9 @@ def test_memory_overwrites_its_oldest_transitions_like_a_ring():
 
 
 def test_a_frozen_seed_stores_and_learns_nothing():
-    pop = Population(get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 2)
+    pop = StackedAgent(
+        get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 2
+    )
     pop.freeze(1)
     before = [p[1].clone() for p in pop.params["actor"].values()]
     for r in range(20):
@@ -211,11 +224,13 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize("method", ["mdac", "double_ddpg"])
+# mdac (three modules, one masked) by default; double_ddpg, the same equality, under -m slow.
+@pytest.mark.parametrize("method", ["mdac", pytest.param("double_ddpg", marks=pytest.mark.slow)])
 def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, method):
     """Bitwise on the CPU: every episode row, every evaluation, the final greedy route,
-    the update counts and the trained weights."""
-    common = (f"method={method}", "train.frames=1200", "eval.interval=4")
+    the update counts and the trained weights. 600 frames into memories of 256: past the
+    ring's end, so every memory of seed 2 has overwritten its oldest transitions."""
+    common = (f"method={method}", "train.frames=600", "eval.interval=4", "learner.buffer_size=256")
     batched = train(config("seed=0", "seeds=3", *common), tmp_path / "batched")
     single = train(config("seed=2", *common), tmp_path / "single")
     seed2 = tmp_path / "batched" / "seed2"
@@ -230,15 +245,18 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
     for group in ("actor", "critic"):
         for name, x in a["params"][group].items():
             assert torch.equal(x[2], b["params"][group][name][0]), name
+    assert (a["memory"]["size"][2] == 256).all() and torch.equal(
+        a["memory"]["cursor"][2], b["memory"]["cursor"][0])  # fmt: skip
 
 
 def test_seeds_need_the_fast_path():
     with pytest.raises(ValueError, match="seeds=4 needs train.fused_update=true"):
         config("seeds=4", "train.fused_update=false").check()
-    assert isinstance(make_agent(config("seeds=4"), 25), Population)
+    assert isinstance(make_agent(config("seeds=4"), 25), StackedAgent)
 
 
-@pytest.mark.parametrize("activation", ["tanh", "relu"])
+# tanh by default (the fast path once hard-coded ReLU: a ReLU network cannot show it).
+@pytest.mark.parametrize("activation", ["tanh", pytest.param("relu", marks=pytest.mark.slow)])
 def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, activation):
     """The stacked policy that trains and the ordinary modules ``mdac.evaluate`` rebuilds
     from the checkpoint give the same actions and the same greedy episode (once they did
@@ -246,8 +264,8 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-    from mdac.evaluate import load_run
-    from mdac.training import evaluate
+    from mdac.analysis.evaluate import load_run
+    from mdac.training.greedy import evaluate
 
     s = config("method=mdac", "seeds=2", "train.frames=600", "eval.interval=0",
                "network.hidden=[32,16]", f"network.activation={activation}")  # fmt: skip
@@ -273,7 +291,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
 def test_both_paths_implement_the_training_agent_interface_with_the_same_return_types():
     import inspect
 
-    from mdac.agent import TrainingAgent
+    from mdac.agents import TrainingAgent
 
     wanted = [n for n, v in vars(TrainingAgent).items() if inspect.isfunction(v)
               and not n.startswith("_")]  # fmt: skip

@@ -1,8 +1,10 @@
 """The report command on a tiny real sweep: every figure and table, rebuildable from the
-kept CSVs; and its definitions on hand-made evaluation records."""
+kept CSVs; its definitions on hand-made evaluation records; its metrics declared once; and
+the turns it measures speeds at, read from the layouts without changing their worlds."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -11,7 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mdac.report import mean_ci, mean_difference, stable_episode
+from envs.layout import LayoutError, layout_digest, layout_to_dict, load_layout, parse_layout
+from mdac.analysis import metrics
+from mdac.analysis.metrics import METRICS, stable_episode
+from mdac.analysis.statistics import mean_ci, mean_difference
+from mdac.compat import shipped_turns
 
 ROOT = Path(__file__).resolve().parents[1]
 EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
@@ -37,6 +43,14 @@ def run_report(*args):
     return done.stdout
 
 
+@pytest.fixture(scope="module")
+def kept_report(sweep, tmp_path_factory):
+    """``python -m mdac.report SWEEP --keep-runs --smooth 3`` once, for the tests that only
+    read it: (its folder, its stdout). --keep-runs and --smooth change no table."""
+    out = tmp_path_factory.mktemp("kept_report") / "report"
+    return out, run_report(sweep, "--out", out, "--keep-runs", "--smooth", "3")
+
+
 def test_the_experiment_preset_runs_one_job_per_method_and_speed(sweep):
     jobs = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("checkpoint.pt"))
     assert jobs == [f"maze1/{m}/v0_{v}/seeds0-1" for m in ("double_ddpg", "mdac")
@@ -52,9 +66,8 @@ def test_each_job_of_the_sweep_is_its_own_wandb_run_in_the_sweeps_group(sweep):
         assert b"seed1/train/return" in data and b"seed0/eval/success_rate" in data
 
 
-def test_report_writes_every_figure_and_the_table(sweep, tmp_path):
-    out = tmp_path / "report"
-    stdout = run_report(sweep, "--out", out, "--keep-runs", "--smooth", "3")
+def test_report_writes_every_figure_and_the_table(kept_report):
+    out, stdout = kept_report
     assert "8 runs" in stdout
     for name in FIGURES:
         assert (out / name).stat().st_size > 10_000, name  # a real picture, not an empty axes
@@ -69,9 +82,8 @@ def test_report_writes_every_figure_and_the_table(sweep, tmp_path):
         assert 0 <= row["stats"]["final_success"]["mean"] <= 1
 
 
-def test_the_methods_are_compared_condition_by_condition_with_a_ci(sweep, tmp_path):
-    out = tmp_path / "report"
-    run_report(sweep, "--out", out)
+def test_the_methods_are_compared_condition_by_condition_with_a_ci(kept_report):
+    out, _ = kept_report
     table = (out / "results.md").read_text()
     assert "## Differences between methods" in table
     for v0 in (40, 60):
@@ -98,7 +110,7 @@ def test_a_mean_difference_has_the_bootstrap_interval_of_both_seed_sets():
 def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method():
     """Each panel one method on one maze, its variants in colours that mean the same
     variant in every panel; labels name the maze once a report spans several."""
-    from mdac.report import _facets, _names
+    from mdac.analysis.plots import _facets, _names
 
     groups = {(maze, method, v0, f"worker={worker}"): []
               for maze, v0 in (("maze2", 50.0), ("maze3", 40.0))
@@ -121,9 +133,8 @@ def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method(
     assert _names(one_maze)[("maze1", "mdac", 60.0, "")] == "mdac, v0 = 60"
 
 
-def test_the_report_rebuilds_from_the_kept_runs_alone(sweep, tmp_path):
-    first = tmp_path / "first"
-    run_report(sweep, "--out", first, "--keep-runs")
+def test_the_report_rebuilds_from_the_kept_runs_alone(kept_report, tmp_path):
+    first, _ = kept_report
     assert not list((first / "runs").rglob("checkpoint.pt"))  # only the small files
     again = tmp_path / "again"
     run_report(first / "runs", "--out", again)
@@ -149,7 +160,7 @@ def test_mean_ci_counts_the_seeds_without_a_value():
 
 
 def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
-    from mdac.report import _variants
+    from mdac.analysis.runs import _variants
 
     def config(seed, gamma, method, commit):
         return {"seed": seed, "speed": 40, "learner": {"gamma": gamma, "tau": 0.1},
@@ -173,7 +184,7 @@ def test_a_setting_is_named_wherever_it_was_varied_and_the_default_speed_is_the_
     """A job at the maze's default speed (speed: null, v0 40 in its world) and one at
     speed=40 are the same speed: a worker that differs between them is a condition; and a
     key varied in one maze's jobs labels the jobs of the other maze too."""
-    from mdac.report import _variants
+    from mdac.analysis.runs import _variants
 
     def config(maze, speed, worker, v0=40.0):
         return {"speed": speed, "world": {"settings": {"v0": v0}},
@@ -185,3 +196,104 @@ def test_a_setting_is_named_wherever_it_was_varied_and_the_default_speed_is_the_
     partial = _variants({"a": config("maze1", None, "ddpg"), "b": config("maze1", None, "td3"),
                          "c": config("maze3", None, "td3")})  # fmt: skip
     assert partial["c"] == "worker=td3"
+
+
+# The inner corners the report measured corner and straight speeds at while it typed them
+# itself (TURN_CORNERS: "all" and "tightest"), and the digests of the shipped worlds before
+# the layouts carried their turns: moving the turns into the layouts changed neither.
+REPORT_TURNS = {
+    "maze1": {"corners": [(60, 160)], "tightest": [(60, 160)]},
+    "maze2": {"corners": [(250, 80), (260, 255), (250, 285), (55, 285)], "tightest": [(55, 285)]},
+    "maze3": {"corners": [(420, 60), (420, 140), (60, 180), (60, 260)],
+              "tightest": [(420, 60), (420, 140), (60, 180), (60, 260)]},
+}  # fmt: skip
+SHIPPED_DIGESTS = {"maze1": "7098c1a4ff431ae2", "maze2": "5cd269ec5ea7eda1",
+                   "maze3": "dd7a17968caf240f"}  # fmt: skip
+COMMITTED = ROOT / "docs" / "results" / "maze2_methods" / "runs"  # two methods, 10 seeds each
+
+
+@pytest.mark.parametrize("maze", sorted(REPORT_TURNS))
+def test_the_shipped_layouts_hold_the_reports_turns_and_keep_their_digests(maze):
+    layout = load_layout(maze)
+    expected = {k: tuple(tuple(map(float, p)) for p in v) for k, v in REPORT_TURNS[maze].items()}
+    assert layout.turns == expected
+    assert layout_digest(layout) == SHIPPED_DIGESTS[maze]
+    record = layout_to_dict(layout)  # what a new run records: with the turns, read back
+    assert parse_layout(record).turns == expected
+    older = {k: v for k, v in record.items() if k != "turns"}  # what runs recorded before
+    assert layout_digest(older) == layout_digest(record) == SHIPPED_DIGESTS[maze]
+    # A world recorded without turns takes the shipped layout's, if its walls are the same.
+    assert shipped_turns(parse_layout(older)) == expected
+    moved = dataclasses.replace(layout, turns=None, walls=(layout.walls[0] + 1.0,))
+    assert shipped_turns(moved) is None
+    assert shipped_turns(dataclasses.replace(layout, name="mine", turns=None)) is None
+
+
+def test_committed_runs_recorded_without_turns_are_measured_at_the_shipped_turns():
+    from omegaconf import OmegaConf
+
+    from mdac.analysis.runs import find_runs
+
+    runs = find_runs(COMMITTED)
+    for run in runs:
+        assert "turns" not in OmegaConf.load(run.job / "config.yaml").world  # recorded before
+        assert run.layout.turns == load_layout(run.maze).turns
+        assert layout_digest(run.layout) == SHIPPED_DIGESTS[run.maze]
+
+
+@pytest.mark.parametrize(
+    "turns, message",
+    [
+        ("[[60, 160]]", r"'turns' must be a mapping"),
+        ("{corners: [[60, 160]]}", r"turns must have exactly .*missing \['tightest'\]"),
+        ("{corners: [[60]], tightest: [[60, 160]]}", r"turns.corners\[0\] must be a list of 2"),
+        ("{corners: [], tightest: [[60, 160]]}", r"turns.corners must be a non-empty list"),
+        ("{corners: [[60, 160], [600, 160]], tightest: [[60, 160]]}",
+         r"turns.corners\[1\] \[600.0, 160.0\] lies outside the world"),
+        ("{corners: [[60, 160]], tightest: [[60, 200]]}",
+         r"turns.tightest\[0\] \[60.0, 200.0\] is not one of turns.corners"),
+    ],
+)  # fmt: skip
+def test_bad_turns_are_refused_naming_the_key(write_layout, turns, message):
+    path = write_layout(turns=turns)
+    with pytest.raises(LayoutError, match=message) as err:
+        load_layout(path)
+    assert path in str(err.value)
+
+
+def test_turns_annotate_a_layout_without_changing_its_world(write_layout):
+    plain = load_layout(write_layout("plain"))
+    turned = load_layout(
+        write_layout("turned", turns="{corners: [[60, 160]], tightest: [[60, 160]]}")
+    )
+    assert plain.turns is None and turned.turns == {"corners": ((60.0, 160.0),),
+                                                    "tightest": ((60.0, 160.0),)}  # fmt: skip
+    assert layout_digest(plain) == layout_digest(turned) == SHIPPED_DIGESTS["maze1"]
+    assert "turns" not in layout_to_dict(plain)
+
+
+def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatch):
+    """Rename and redefine a metric in the registry alone: the results table's column, its
+    definition under the table, the differences table and results.json all follow."""
+    from mdac.analysis import report
+
+    for figure in ("plot_curves", "plot_success", "plot_routes", "plot_speeds",
+                   "plot_speed_routes"):  # fmt: skip
+        monkeypatch.setattr(report, figure, lambda *args, **kwargs: None)
+    renamed = tuple(dataclasses.replace(m, header="SPEED (renamed)", definition="a new text")
+                    if m.name == "mean_speed" else m for m in METRICS)  # fmt: skip
+    monkeypatch.setattr(metrics, "METRICS", renamed)
+    report.report(COMMITTED, tmp_path)
+    table = (tmp_path / "results.md").read_text()
+    header, differences = (line for line in table.splitlines() if line.startswith("| condition"))
+    assert header == "| condition | seeds | " + " | ".join(m.header for m in renamed) + " |"
+    assert differences == "| condition | difference | " + " | ".join(
+        m.header for m in renamed if m.differences) + " |"  # fmt: skip
+    assert "SPEED (renamed)" in differences and "| mean speed |" not in table
+    assert "- *SPEED (renamed)*: a new text" in table
+    for m in renamed:
+        assert f"- *{m.header}*: {m.definition}" in table
+    results = json.loads((tmp_path / "results.json").read_text())
+    assert results["metrics"] == {m.name: m.definition for m in renamed}
+    assert list(results["conditions"][0]["per_seed"][0]) == [m.name for m in renamed]
+    assert list(results["differences"][0]["stats"]) == [m.name for m in renamed if m.differences]

@@ -1,5 +1,9 @@
 """A run's record can be trusted: it names its world and code, one process writes it, a
-refused or repeated command leaves it as it was, and a torn row does not survive."""
+refused or repeated command leaves it as it was, and a torn row does not survive.
+
+The commands run in this process (``jobs.train_job``: train.py's job; the evaluate and
+report commands' ``main``), but for one real ``python train.py`` and a second process
+holding a run's lock."""
 
 from __future__ import annotations
 
@@ -15,18 +19,17 @@ import pytest
 import torch
 import yaml
 from configs import config
+from hydra.errors import HydraException
+from jobs import EAGER, train_job
 
-from mdac.runlock import LOCK_FILE, RunDirectoryBusy, run_lock
+from mdac.analysis.evaluate import main as evaluate_main
+from mdac.analysis.report import main as report_main
 from mdac.training import train
+from mdac.training.runlock import LOCK_FILE, RunDirectoryBusy, run_lock
 
 ROOT = Path(__file__).resolve().parents[1]
-EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
 TINY = config("method=ddpg", "train.episodes=3")
-
-
-def train_py(run_dir, *overrides, cwd=ROOT, timeout=300):
-    cmd = [sys.executable, str(ROOT / "train.py"), f"hydra.run.dir={run_dir}", *EAGER, *overrides]
-    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+COMMANDS = {"mdac.evaluate": evaluate_main, "mdac.report": report_main}
 
 
 def snapshot(run_dir: Path) -> dict[str, bytes]:
@@ -39,7 +42,10 @@ def snapshot(run_dir: Path) -> dict[str, bytes]:
 
 
 def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
-    out = train_py(tmp_path, "method=ddpg", "train.episodes=2")
+    """A real ``python train.py``, from its command line to the run's files."""
+    cmd = [sys.executable, str(ROOT / "train.py"), f"hydra.run.dir={tmp_path}", *EAGER,
+           "method=ddpg", "train.episodes=2"]  # fmt: skip
+    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     config = yaml.safe_load((tmp_path / "config.yaml").read_text())
     assert config["world"]["settings"]["max_turn_deg"] == 5.0  # as the issue asks: 5.0
@@ -57,18 +63,17 @@ def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
 
 
 def test_the_old_world_is_one_override_away_and_recorded_as_such(tmp_path):
-    out = train_py(tmp_path, "method=ddpg", "train.episodes=1", "maze.settings.max_turn_deg=6")
-    assert out.returncode == 0, out.stderr[-2000:]
+    train_job(tmp_path, "method=ddpg", "train.episodes=1", "maze.settings.max_turn_deg=6")
     assert yaml.safe_load((tmp_path / "config.yaml").read_text())["world"]["settings"][
         "max_turn_deg"
     ] == 6  # fmt: skip
 
 
 def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
-    assert train_py(tmp_path, "method=ddpg", "speed=60", "train.episodes=2").returncode == 0
+    train_job(tmp_path, "method=ddpg", "speed=60", "train.episodes=2")
     before = snapshot(tmp_path)
-    out = train_py(tmp_path, "method=ddpg", "speed=70", "train.episodes=2", "resume=true")
-    assert out.returncode != 0 and "speed: 60.0 -> 70.0" in out.stderr
+    with pytest.raises(ValueError, match="speed: 60.0 -> 70.0"):
+        train_job(tmp_path, "method=ddpg", "speed=70", "train.episodes=2", "resume=true")
     assert snapshot(tmp_path) == before  # config.yaml and .hydra/* still say 60
 
 
@@ -83,44 +88,45 @@ def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
 )
 def test_a_bad_value_is_refused_before_anything_is_written(tmp_path, override, message):
     run_dir = tmp_path / "run"
-    out = train_py(run_dir, "method=ddpg", "logger=wandb", override)
-    assert out.returncode != 0 and message in out.stderr
+    # A type Hydra's composition refuses (its cause names the value), a range the typed
+    # config refuses, a world setting the layout refuses: all as train.py reports them.
+    with pytest.raises((ValueError, HydraException)) as refused:
+        train_job(run_dir, "method=ddpg", "logger=wandb", override)
+    assert message in f"{refused.value}\n{refused.value.__cause__}"
     assert not (run_dir / "config.yaml").exists() and not (run_dir / "wandb").exists()
     assert not (run_dir / ".hydra").exists()
 
 
 def test_an_edited_layout_file_is_refused_on_resume_and_evaluation_uses_the_stored_world(
-    tmp_path, write_layout
+    tmp_path, write_layout, monkeypatch
 ):
     layout = Path(write_layout())
     run_dir = tmp_path / "run"
     # A relative layout path, from the layout's folder: stored resolved.
-    out = train_py(run_dir, "method=ddpg", "train.episodes=2", f"maze.layout={layout.name}",
-                   cwd=layout.parent)  # fmt: skip
-    assert out.returncode == 0, out.stderr[-2000:]
+    with monkeypatch.context() as m:
+        m.chdir(layout.parent)
+        train_job(run_dir, "method=ddpg", "train.episodes=2", f"maze.layout={layout.name}")
     ckpt = torch.load(run_dir / "checkpoint.pt", weights_only=False)
     assert ckpt["settings"]["maze"]["layout"] == str(layout)
     layout.write_text(layout.read_text().replace("step_reward: 0.001", "step_reward: 0.5"))
     before = snapshot(run_dir)
-    out = train_py(run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}",
-                   "resume=true")  # fmt: skip
-    assert out.returncode != 0
-    assert (
-        "different world" in out.stderr and "maze.settings.step_reward: 0.001 -> 0.5" in out.stderr
-    )
+    with pytest.raises(ValueError) as refused:
+        train_job(run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}",
+                  "resume=true")  # fmt: skip
+    message = str(refused.value)
+    assert "different world" in message and "maze.settings.step_reward: 0.001 -> 0.5" in message
     assert snapshot(run_dir) == before
     # Evaluation, from another directory, rebuilds the world the run trained in.
     layout.unlink()
-    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run_dir)], cwd=tmp_path,
-                        capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert ev.returncode == 0, ev.stderr[-2000:]
+    monkeypatch.chdir(tmp_path)
+    evaluate_main([str(run_dir)])
     report = json.loads((run_dir / "eval" / "report.json").read_text())
     assert report["world"]["settings"]["step_reward"] == 0.001
 
 
 def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time; from mdac.runlock import run_lock\n"
+        [sys.executable, "-c", "import sys, time; from mdac.training.runlock import run_lock\n"
          f"with run_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(60)"],
         cwd=ROOT, stdout=subprocess.PIPE, text=True,
     )  # fmt: skip
@@ -130,8 +136,8 @@ def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
             RunDirectoryBusy, match=rf"in use by another training process \(pid {holder.pid}\)"
         ):
             train(TINY, tmp_path)
-        out = train_py(tmp_path, "method=ddpg", "train.episodes=2", "resume=true")
-        assert out.returncode != 0 and f"pid {holder.pid}" in out.stderr
+        with pytest.raises(RunDirectoryBusy, match=f"pid {holder.pid}"):  # train.py's job
+            train_job(tmp_path, "method=ddpg", "train.episodes=2", "resume=true")
         assert not (tmp_path / "episodes.csv").exists()
     finally:
         holder.send_signal(signal.SIGKILL)  # a killed holder leaves a stale lock file...
@@ -149,20 +155,17 @@ def test_the_run_lock_is_reentrant_within_a_process(tmp_path):
 
 def test_a_torn_last_row_is_dropped_on_resume(tmp_path):
     args = ["method=ddpg", "checkpoint.interval=3", "eval.interval=1"]
-    assert train_py(tmp_path, *args, "train.episodes=3").returncode == 0
+    train_job(tmp_path, *args, "train.episodes=3")
     with (tmp_path / "episodes.csv").open("a") as f:
         f.write("1")  # a kill just after writing the "1" of a row "12,..."
     with (tmp_path / "eval.csv").open("a") as f:
         f.write("2,,,,,\n")  # and a row whose values never arrived
-    out = train_py(tmp_path, *args, "train.episodes=6", "resume=true")
-    assert out.returncode == 0, out.stderr[-2000:]
+    train_job(tmp_path, *args, "train.episodes=6", "resume=true")
     for name in ("episodes.csv", "eval.csv"):
         with (tmp_path / name).open(newline="") as f:
             records = list(csv.DictReader(f))
         assert [int(r["episode"]) for r in records] == [1, 2, 3, 4, 5, 6], name
         assert all("" not in r.values() and None not in r.values() for r in records), name
-    from mdac.report import main as report_main
-
     report_main([str(tmp_path), "--out", str(tmp_path / "report")])  # reads without crashing
 
 
@@ -183,19 +186,20 @@ def test_a_resumed_run_reports_the_time_of_all_its_processes(tmp_path):
     assert second["frames_per_second"] == pytest.approx(second["frames"] / second["seconds"], 0.01)
 
 
-@pytest.mark.parametrize("module", ["mdac.evaluate", "mdac.report"])
-def test_commands_on_a_missing_directory_say_so_without_a_traceback(tmp_path, module):
-    out = subprocess.run([sys.executable, "-m", module, str(tmp_path / "nope")], cwd=ROOT,
-                         capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert out.returncode == 2 and "is not a directory" in out.stderr
-    assert "Traceback" not in out.stderr
+# ``python -m mdac.evaluate`` / ``mdac.report`` are these ``main``s: a usage error is
+# argparse's exit 2 with the message on stderr; anything else would escape as an exception
+# (the traceback the command would print) and fail ``pytest.raises(SystemExit)``.
+@pytest.mark.parametrize("module", list(COMMANDS))
+def test_commands_on_a_missing_directory_say_so_without_a_traceback(tmp_path, module, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        COMMANDS[module]([str(tmp_path / "nope")])
+    assert exit_.value.code == 2 and "is not a directory" in capsys.readouterr().err
 
 
-def test_a_directory_with_no_run_is_named_without_a_traceback(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(tmp_path)], cwd=ROOT,
-                         capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert out.returncode == 2 and "no checkpoint.pt" in out.stderr
-    assert "Traceback" not in out.stderr
+def test_a_directory_with_no_run_is_named_without_a_traceback(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        evaluate_main([str(tmp_path)])
+    assert exit_.value.code == 2 and "no checkpoint.pt" in capsys.readouterr().err
 
 
 def test_the_lock_file_names_its_holder(tmp_path):

@@ -7,8 +7,10 @@ import torch
 from configs import config
 from torchrl.collectors import Collector
 
-from mdac.hierarchy import GATE_KEY, get_method
-from mdac.training import make_agent, make_env
+from mdac.agents import make_agent
+from mdac.agents.storage import stored_steps
+from mdac.methods import GATE_KEY, get_method
+from mdac.training.builders import make_env
 
 
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
@@ -29,7 +31,9 @@ def rollout(method: str, steps: int = 120, num_envs: int = 4):
     data = next(iter(collector))
     collector.shutdown()
     flat = data.reshape(-1)
-    stored = {m: lrn.store(flat) for m, lrn in agent.learners.items()}
+    # What each module stores: the one rule (mdac.agents.storage), into its TorchRL buffer.
+    shares = stored_steps(agent.method, flat, {})
+    stored = {m: lrn.store(flat, shares[m]) for m, lrn in agent.learners.items()}
     return agent, data, flat, stored
 
 
@@ -128,8 +132,6 @@ def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
 def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_update):
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
-
-    from mdac.training import make_agent
 
     s = config("method=mdac", "noise.sigma_init=0.5", "noise.sigma_end=0.0",
                "noise.anneal_episodes=4", f"train.fused_update={fused_update}")  # fmt: skip

@@ -1,8 +1,10 @@
-"""Real training runs through train.py: outputs, checkpoints, resume, wandb, evaluation."""
+"""Real training runs through train.py's job: outputs, checkpoints, resume, wandb, evaluation.
+
+In this process (``jobs.train_job``: what ``python train.py <overrides>`` runs), but for one
+multirun and one kill, which only a process of its own can show."""
 
 from __future__ import annotations
 
-import csv
 import glob
 import json
 import signal
@@ -14,33 +16,13 @@ from pathlib import Path
 import pytest
 import torch
 from configs import config
+from jobs import EAGER, rows, train_job
 
-from mdac.episodes import EPISODE_FIELDS, EVAL_FIELDS
+from mdac.analysis.evaluate import main as evaluate_main
+from mdac.composition import compose
+from mdac.training.records import EPISODE_FIELDS, EVAL_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
-EAGER = ["train.compile_update=false", "train.compile_physics=false"]
-
-
-def run_train(run_dir, *overrides, check=True, timeout=600):
-    cmd = [
-        sys.executable,
-        "train.py",
-        f"hydra.run.dir={run_dir}",
-        "train.progress=false",
-        # Eager: these runs are short, a compile (~10 s) would dominate. The learning check
-        # below runs the default, compiled path.
-        *([] if "compiled" in overrides else EAGER),
-        *[o for o in overrides if o != "compiled"],
-    ]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
-    if check and out.returncode != 0:
-        raise AssertionError(f"train.py failed:\n{out.stdout[-3000:]}\n{out.stderr[-3000:]}")
-    return out
-
-
-def rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 @pytest.mark.parametrize(
@@ -51,12 +33,16 @@ def rows(path):
         ("mdac", {"manager", "steer", "speed"}),
     ],
 )
-def test_each_method_trains_through_train_py(tmp_path, method, modules):
-    run_train(tmp_path, f"method={method}", "train.frames=2000", "eval.interval=5")
+def test_each_method_trains_through_train_py(method_run, method, modules):
+    """``train.py method=<m> train.frames=1000 eval.interval=5`` (conftest's ``method_run``)."""
+    tmp_path = method_run(method)
+    ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
+    frames = ckpt["config"]["train"]["frames"]
+    assert frames == 1000
     episodes = rows(tmp_path / "episodes.csv")
     assert list(episodes[0]) == EPISODE_FIELDS
     assert [int(r["episode"]) for r in episodes] == list(range(1, len(episodes) + 1))
-    assert int(episodes[-1]["frames"]) <= 2000 and len(episodes) >= 10
+    assert int(episodes[-1]["frames"]) <= frames and len(episodes) >= 10
     assert all(int(r["success"]) + int(r["collision"]) <= 1 for r in episodes)
     fraction = [float(r["speed_worker_fraction"]) for r in episodes]
     if method == "mdac":
@@ -67,15 +53,16 @@ def test_each_method_trains_through_train_py(tmp_path, method, modules):
     assert noise[0] == 0.5 and noise[-1] < noise[0]  # annealing per episode
     evals = rows(tmp_path / "eval.csv")
     assert list(evals[0]) == EVAL_FIELDS and int(evals[0]["episode"]) == 5
-    ckpt = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
-    assert ckpt["kind"] == "Population"  # the fast path is the default
-    assert ckpt["counters"]["seeds"][0]["frames"] >= 2000
+    assert ckpt["kind"] == "StackedAgent"  # the fast path is the default
+    assert ckpt["counters"]["seeds"][0]["frames"] >= frames
     assert ckpt["config"]["method"]["name"] == method
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["episodes"] == len(episodes)
     assert set(summary["updates"]) == modules
     updates = summary["updates"]
-    assert updates["steer"] > 1500 and all(0 < n <= updates["steer"] for n in updates.values())
+    # One update a step, from the step its memory first holds a batch (16, learner.batch_size).
+    every_step = frames - 16 + 1
+    assert updates["steer"] == every_step and all(0 < n <= every_step for n in updates.values())
     if method == "mdac":  # stores only the steps it acted on, so it starts learning later
         assert updates["speed"] < updates["steer"]
     greedy = rows(tmp_path / "greedy_episode.csv")
@@ -84,25 +71,30 @@ def test_each_method_trains_through_train_py(tmp_path, method, modules):
 
 
 def test_a_second_run_in_the_same_directory_needs_resume(tmp_path):
-    run_train(tmp_path, "method=ddpg", "train.episodes=3")
-    out = run_train(tmp_path, "method=ddpg", "train.episodes=3", check=False)
-    assert out.returncode != 0 and "Pass resume=true" in out.stderr
+    train_job(tmp_path, "method=ddpg", "train.episodes=3")
+    before = rows(tmp_path / "episodes.csv")
+    with pytest.raises(FileExistsError, match="Pass resume=true"):
+        train_job(tmp_path, "method=ddpg", "train.episodes=3")
+    assert rows(tmp_path / "episodes.csv") == before
 
 
+# The extensions' exact resume is pinned in-process in test_extensions.py (every switch at
+# once by default); a second SIGKILL run, with them on, under -m slow.
 @pytest.mark.parametrize(
     "switches",
-    [[], ["worker=td3", "reward=per_module", "obs.target=true",
-          "noise.per_module.speed.sigma_init=0.2"]],
+    [[], pytest.param(["worker=td3", "reward=per_module", "obs.target=true",
+                       "noise.per_module.speed.sigma_init=0.2"], marks=pytest.mark.slow)],
     ids=["paper", "all-extensions"],
 )  # fmt: skip
 def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches):
+    """A real ``python train.py`` killed with SIGKILL between two checkpoints, then resumed
+    (in this process, as train.py's job): the rows of a straight run."""
     args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5",
             *switches]  # fmt: skip
-    run_train(tmp_path / "straight", *args)
+    train_job(tmp_path / "straight", *args)
 
     killed = tmp_path / "killed"
-    cmd = [sys.executable, "train.py", f"hydra.run.dir={killed}", "train.progress=false", *args,
-           *EAGER]  # fmt: skip
+    cmd = [sys.executable, "train.py", f"hydra.run.dir={killed}", *EAGER, *args]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:
@@ -114,7 +106,7 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches
     assert proc.wait() == -signal.SIGKILL, "the run ended before it could be killed"
     assert len(rows(killed / "episodes.csv")) < 40
 
-    run_train(killed, *args, "resume=true")
+    train_job(killed, *args, "resume=true")
     assert rows(killed / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
     assert rows(killed / "eval.csv") == rows(tmp_path / "straight" / "eval.csv")
     # One record: TorchRL's CSVLogger is cut back with the run's CSVs, not appended twice.
@@ -129,7 +121,12 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches
 
 
 def test_wandb_offline_run_records_the_metrics(tmp_path):
-    run_train(tmp_path, "method=mdac", "train.episodes=6", "eval.interval=3", "logger=wandb")
+    import wandb
+
+    train_job(tmp_path, "method=mdac", "train.episodes=6", "eval.interval=3", "logger=wandb")
+    # What train.py's exit does: wandb's service writes out the run file (the job's finish()
+    # can return before its last block reaches the disk).
+    wandb.teardown()
     runs = glob.glob(str(tmp_path / "wandb" / "offline-run-*" / "run-*.wandb"))
     assert len(runs) == 1
     data = Path(runs[0]).read_bytes()
@@ -142,18 +139,12 @@ def test_wandb_offline_run_records_the_metrics(tmp_path):
         assert key in data, key
 
 
-def test_evaluate_command_reports_and_draws(tmp_path):
+def test_evaluate_command_reports_and_draws(tmp_path, capsys):
     run_dir = tmp_path / "run"
-    run_train(run_dir, "method=mdac", "train.episodes=4", "network.hidden=[32,8]", "maze=maze3")
-    out = subprocess.run(
-        [sys.executable, "-m", "mdac.evaluate", str(run_dir), "--episodes", "2", "--video", "gif"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert out.returncode == 0, out.stderr[-2000:]
-    assert "greedy success rate" in out.stdout
+    train_job(run_dir, "method=mdac", "train.episodes=4", "network.hidden=[32,8]", "maze=maze3")
+    capsys.readouterr()
+    evaluate_main([str(run_dir), "--episodes", "2", "--video", "gif"])  # python -m mdac.evaluate
+    assert "greedy success rate" in capsys.readouterr().out
     for name in ("route.png", "speed.png", "episode.gif", "report.json"):
         assert (run_dir / "eval" / name).stat().st_size > 0
     report = json.loads((run_dir / "eval" / "report.json").read_text())
@@ -164,13 +155,14 @@ def test_evaluate_command_reports_and_draws(tmp_path):
     )
 
 
+@pytest.mark.slow
 def test_ddpg_learns_maze1_at_speed_20(tmp_path):
     """Can fail: greedy DDPG must reach the target within 4000 frames. Measured here in the
     5deg world (`train.py method=ddpg speed=20 seeds=3 train.frames=10000 eval.interval=5`):
     first greedy success at 5433, 1238 and 1649 frames for seeds 0, 1, 2 (episodes 75, 30,
-    75); every later evaluation of seed 1 succeeded."""
-    run_train(tmp_path, "method=ddpg", "speed=20", "seed=1", "train.frames=4000", "eval.interval=5",
-              "compiled")  # fmt: skip
+    75); every later evaluation of seed 1 succeeded. The default, compiled path."""
+    train_job(tmp_path, "method=ddpg", "speed=20", "seed=1", "train.frames=4000", "eval.interval=5",
+              compiled=True)  # fmt: skip
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["first_greedy_success"] is not None, summary
     evals = rows(tmp_path / "eval.csv")
@@ -179,6 +171,7 @@ def test_ddpg_learns_maze1_at_speed_20(tmp_path):
 
 
 def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
+    """A real ``python train.py -m``: Hydra's multirun, one job after another in a process."""
     cmd = [
         sys.executable,
         "train.py",
@@ -186,7 +179,6 @@ def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
         "seed=0,1",
         "method=ddpg",
         "train.episodes=2",
-        "train.progress=false",
         *EAGER,
         f"hydra.sweep.dir={tmp_path}",
     ]
@@ -199,7 +191,7 @@ def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
 def test_tensorboard_logger_without_the_package_says_how_to_get_it(tmp_path, monkeypatch):
     import importlib.util
 
-    from mdac.loggers import make_logger
+    from mdac.training.loggers import make_logger
 
     if importlib.util.find_spec("tensorboard") is not None:
         pytest.skip("tensorboard is installed here")
@@ -208,7 +200,7 @@ def test_tensorboard_logger_without_the_package_says_how_to_get_it(tmp_path, mon
 
 
 def test_unknown_logger_backend_lists_the_choices(tmp_path):
-    from mdac.loggers import make_logger
+    from mdac.training.loggers import make_logger
 
     with pytest.raises(ValueError, match=r"logger.backend='mlflow'.*csv"):
         make_logger("mlflow", tmp_path, "x")
@@ -218,7 +210,8 @@ def test_resuming_with_other_settings_is_refused(tmp_path):
     from mdac.training import train
 
     train(config("method=ddpg", "train.episodes=3"), tmp_path)
-    with pytest.raises(ValueError, match=r"differ from the checkpoint's: method: \{'name': 'ddpg'"):
+    changed = r"differ from the checkpoint's: .*method\.name: 'ddpg' -> 'double_ddpg'"
+    with pytest.raises(ValueError, match=changed):
         train(config("method=double_ddpg", "train.episodes=3"), tmp_path, resume=True)
 
 
@@ -234,13 +227,12 @@ def test_resuming_a_finished_run_changes_nothing(tmp_path):
     assert rows(tmp_path / "episodes.csv") == before
 
 
-def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path):
-    cmd = [sys.executable, "train.py", "-m", "seeds=3", "method=mdac", "train.episodes=6",
-           "eval.interval=3", "train.progress=false", f"hydra.sweep.dir={tmp_path}",
-           *EAGER]  # fmt: skip
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
-    run = tmp_path / "maze1" / "mdac" / "v0_default" / "seeds0-2"
+def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path, capsys):
+    args = ("seeds=3", "method=mdac", "train.episodes=6", "eval.interval=3")
+    subdir = compose(*args).hydra.sweep.subdir  # the job's directory in a -m sweep
+    assert subdir == "maze1/mdac/v0_default/seeds0-2"
+    run = tmp_path / subdir
+    train_job(run, *args)
     assert (run / "checkpoint.pt").exists()
     summary = json.loads((run / "summary.json").read_text())
     assert summary["seeds"] == [0, 1, 2] and summary["frames_per_second"] > 0
@@ -249,13 +241,12 @@ def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path)
         assert [int(r["episode"]) for r in episodes] == list(range(1, 7))
         assert [int(r["episode"]) for r in rows(run / f"seed{k}" / "eval.csv")] == [3, 6]
         assert json.loads((run / f"seed{k}" / "summary.json").read_text())["seed"] == k
-    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run / "seed1")], cwd=ROOT,
-                        capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert ev.returncode == 0, ev.stderr[-2000:]
+    evaluate_main([str(run / "seed1")])
     assert (run / "seed1" / "eval" / "route.png").exists()
-    ev = subprocess.run([sys.executable, "-m", "mdac.evaluate", str(run)], cwd=ROOT,
-                        capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert ev.returncode != 0 and "evaluate one of" in ev.stderr
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as refused:
+        evaluate_main([str(run)])
+    assert refused.value.code == 2 and "evaluate one of" in capsys.readouterr().err
 
 
 def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
@@ -275,7 +266,9 @@ def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
     assert split_rows == rows(tmp_path / "straight" / "episodes.csv")
 
 
-@pytest.mark.parametrize("fused", ["true", "false"])
+# The fast path by default (where it happened); the reference path, whose resume
+# test_reference_path_resumes_exactly_where_it_stopped pins, under -m slow.
+@pytest.mark.parametrize("fused", ["true", pytest.param("false", marks=pytest.mark.slow)])
 def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, fused):
     """Resuming a finished run with a larger train.episodes continues it as if it had been
     asked for the larger budget from the start (the fast path once kept its seed frozen

@@ -15,3 +15,8 @@ settings:
   v0: 50.0
   pose_in_obs: false
   max_turn_deg: 5.0        # heading change per step at |steer| = 1 (MAZES.md, revised)
+# Where the report measures corner and straight speeds (an annotation, not physics: no
+# part of the world's digest): the inner corner of every turn, and of the tightest turn(s).
+turns:
+  corners: [[250, 80], [260, 255], [250, 285], [55, 285]]
+  tightest: [[55, 285]]

@@ -17,3 +17,8 @@ settings:
   v0: 40.0
   pose_in_obs: true
   max_turn_deg: 5.0        # heading change per step at |steer| = 1 (MAZES.md, revised)
+# Where the report measures corner and straight speeds (an annotation, not physics: no
+# part of the world's digest): the inner corner of every turn, and of the tightest turn(s).
+turns:
+  corners: [[420, 60], [420, 140], [60, 180], [60, 260]]
+  tightest: [[420, 60], [420, 140], [60, 180], [60, 260]]  # the two hairpins

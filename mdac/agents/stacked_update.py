@@ -1,29 +1,25 @@
-"""One DDPG update of many stacked modules, computed from the real modules.
+"""One update step of many stacked modules, computed from the real modules.
 
 The paper's modules (manager, steering worker, speed worker) are the same network shape,
 so the parameters of K modules (here: every module of every seed) can live stacked,
 ``(K, ...)``, and one update step of all K is one batched computation instead of K separate
-``DDPGLoss`` calls. At batch 16 with 100-20 networks a step's cost is per-call overhead.
+TorchRL loss calls. At batch 16 with 100-20 networks a step's cost is per-call overhead.
 
-Nothing of the networks is written here: the actor and critic are the modules the config
-describes (``mdac.modules``), called with ``torch.func.functional_call`` on each module's
-slice of the stacked parameters under ``torch.vmap``; the gradients come from
-``torch.func.grad`` (one graph for ``torch.compile``, no ``.backward()``). The DDPG loss is
-written once, as ``DDPGLoss`` defines it (TorchRL's loss itself is the reference path and the
-test's oracle: its TensorDict plumbing costs more per call than this whole step):
+Nothing of the networks or the losses is written here: the actor and critic are the
+modules the config describes (``mdac.agents.networks``), called with
+``torch.func.functional_call`` on each module's slice of the stacked parameters under
+``torch.vmap``; the loss is the worker algorithm's ``functional_loss``
+(``mdac.agents.workers``, beside the TorchRL loss it equals); the gradients come from
+``torch.func.grad`` (one graph for ``torch.compile``, no ``.backward()``). What is here is
+the mechanism: Adam per module, then soft target updates (tau), with a module whose memory
+does not yet hold a batch masked out of the step entirely.
 
-- the critic regresses on r + gamma * (1 - terminated) * Q'(s', mu'(s')) with target nets
-  (mean squared error);
-- the actor ascends Q(s, mu(s)) with the critic held fixed;
-- Adam per module, then soft target updates (tau); a module whose memory does not yet hold
-  a batch is masked out of the step entirely.
-
-Adam is written out here (a dozen lines) rather than taken from ``torch.optim`` on purpose:
-the modules start learning at different steps (MDAC's speed worker stores fewer
-transitions), so each module needs its own step count inside one stacked tensor, which
-``torch.optim`` keeps per tensor. The formulas are ``torch.optim.Adam``'s, with the config's
-betas and eps. A test pins the whole step to ``DDPGLoss`` + ``torch.optim.Adam`` +
-``SoftUpdate`` parameter for parameter.
+Adam is written out (a dozen lines) rather than taken from ``torch.optim`` on purpose: the
+modules start learning at different steps (MDAC's speed worker stores fewer transitions),
+so each module needs its own step count inside one stacked tensor, which ``torch.optim``
+keeps per tensor. The formulas are ``torch.optim.Adam``'s, with the config's betas and
+eps; the reference path uses ``torch.optim.Adam`` itself, and a test pins the whole step to
+the TorchRL loss + ``torch.optim.Adam`` + ``SoftUpdate`` parameter for parameter.
 """
 
 from __future__ import annotations
@@ -34,9 +30,9 @@ import torch
 from torch import nn
 from torch.func import functional_call, grad, stack_module_state, vmap
 
-from mdac.learner import LearnerConfig, WorkerConfig
-
-Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
+from mdac.agents.workers import algorithm
+from mdac.agents.workers.ddpg import Params
+from mdac.config import LearnerConfig, WorkerConfig
 
 
 def stack_parameters(modules: list[nn.Module]) -> Params:
@@ -65,43 +61,26 @@ class StackedModule:
         return vmap(self.one)(params, *inputs)
 
 
-class StackedDDPG:
-    """The DDPG (or TD3) losses, gradients and update of K stacked actor-critic modules.
-
-    TD3 is this same update with ``WorkerConfig``'s switches on, as ``TD3Loss`` has them:
-    twin critics (the target takes the smaller target value; the value loss is the sum of
-    both critics' MSE; the actor ascends the first critic), target policy smoothing (noise
-    ``batch["smoothing"]`` (K, B, 1), standard normal, scaled by ``policy_noise`` and clipped),
-    and delayed updates (the actor, its Adam step and all soft target updates only on every
-    ``policy_delay``-th critic step of each module).
-    """
+class StackedUpdate:
+    """The losses, gradients and update of K stacked actor-critic modules, with the loss of
+    the worker algorithm ``worker`` calls for (DDPG, or TD3 with its switches on)."""
 
     def __init__(self, actor: nn.Module, critic: nn.Module, config: LearnerConfig,
                  worker: WorkerConfig | None = None):  # fmt: skip
         self.actor, self.critic = StackedModule(actor), StackedModule(critic)
         self.config, self.worker = config, worker or WorkerConfig()
         self.critic_groups = ("critic", "critic2") if self.worker.twin_critics else ("critic",)
+        self._loss = algorithm(self.worker).functional_loss
         # d(loss)/d(actor params, critic params), per module; the critic enters the actor's
-        # loss as a separate, undifferentiated argument (DDPGLoss holds it fixed there).
+        # loss as a separate, undifferentiated argument (the TorchRL losses hold it fixed).
         self._grads = vmap(grad(self.losses, argnums=(0, 1), has_aux=True))
 
     def losses(self, actor: Params, critics: tuple[Params, ...], fixed_critic: Params,
                target_actor: Params, target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
-        """One module's summed loss and (actor loss, value loss), as ``DDPGLoss`` (one
-        critic) or ``TD3Loss`` (two) have them."""
-        q, mu, w = self.critic.one, self.actor.one, self.worker
-        next_obs = batch["next_observation"]
-        next_action = mu(target_actor, next_obs)
-        if w.policy_noise > 0:  # target policy smoothing
-            smoothing = (batch["smoothing"] * w.policy_noise).clamp(-w.noise_clip, w.noise_clip)
-            next_action = (next_action + smoothing).clamp(-1.0, 1.0)
-        next_q = torch.stack([q(c, next_obs, next_action) for c in target_critics]).amin(0)
-        alive = (~batch["terminated"]).to(next_q.dtype)
-        target = batch["reward"] + self.config.gamma * alive * next_q
-        obs, action = batch["observation"], batch["action"]
-        loss_value = sum((q(c, obs, action) - target).pow(2).mean() for c in critics)
-        loss_actor = -q(fixed_critic, obs, mu(actor, obs)).mean()
-        return loss_actor + loss_value, (loss_actor, loss_value)
+        """One module's summed loss and (actor loss, value loss)."""
+        q, mu = self.critic.one, self.actor.one
+        return self._loss(q, mu, self.worker, self.config.gamma, actor, critics, fixed_critic,
+                          target_actor, target_critics, batch)  # fmt: skip
 
     def step(
         self,

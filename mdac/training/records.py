@@ -1,21 +1,30 @@
-"""Per-episode accounting of a batch of robots, and the CSV files a run writes.
+"""A run's records: per-episode accounting of a batch of robots, the CSV files a run
+writes, and its summaries.
 
 The CSVs are the run's record: one row per finished episode, one per evaluation. They are
 appended and flushed row by row, and cut back to the last checkpoint on resume, so a run
-killed at any moment and resumed has each episode exactly once.
+killed at any moment and resumed has each episode exactly once. At the end each seed gets
+``summary.json`` and its final greedy episode, step by step (``greedy_episode.csv``).
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import json
 import os
 from pathlib import Path
 
+import numpy as np
 import torch
 from tensordict import TensorDictBase
 
-from mdac.hierarchy import GATE_KEY
+from mdac.methods import GATE_KEY
+from mdac.training.builders import seed_dirs
+
+EPISODES_CSV = "episodes.csv"
+EVAL_CSV = "eval.csv"
+GREEDY_CSV = "greedy_episode.csv"  # the final greedy episode, step by step
 
 EPISODE_FIELDS = [
     "episode", "frames", "return", "steps", "success", "collision", "mean_speed",
@@ -110,3 +119,47 @@ def truncate_csv(path: Path, max_episode: int) -> None:
     writer.writeheader()
     writer.writerows(r for r in rows if int(r["episode"]) <= max_episode)
     write_atomic(path, text.getvalue())
+
+
+def write_summaries(config, agent, final: list[dict], run_dir, counters, provenance) -> dict:
+    """Per seed: summary.json and the ``final`` greedy episode (route and speeds, for the
+    report's pictures); for several seeds also the run's summary.json. Written atomically."""
+    seconds = counters["seconds"]
+    dirs = seed_dirs(config, run_dir)
+    per_seed = []
+    for i, (d, c) in enumerate(zip(dirs, counters["seeds"], strict=True)):
+        episode = final[i]
+        text = io.StringIO(newline="")
+        writer = csv.writer(text)
+        writer.writerow(["step", "x", "y", "theta", "speed"])
+        speeds = np.concatenate([[np.nan], episode["speeds"]])  # no speed before step 1
+        for t, (pose, v) in enumerate(zip(episode["poses"], speeds, strict=True)):
+            writer.writerow([t, *(f"{x:.4f}" for x in pose), f"{v:.4f}"])
+        write_atomic(d / GREEDY_CSV, text.getvalue())
+        summary = {
+            "seed": config.seed_list[i],
+            "episodes": c["episodes"],
+            "frames": c["frames"],
+            "seconds": round(seconds, 2),  # all the run's processes together
+            "frames_per_second": round(c["frames"] / max(seconds, 1e-9), 1),
+            "first_greedy_success": c["first_greedy_success"],
+            "final_greedy": {k: episode[k] for k in ("success", "steps", "return", "mean_speed")},
+            "updates": agent.module_updates(i),
+            **provenance,
+        }
+        write_atomic(d / "summary.json", json.dumps(summary, indent=2))
+        per_seed.append(summary)
+    if config.seeds == 1:
+        return per_seed[0]
+    summary = {
+        "seeds": config.seed_list,
+        "steps": counters["steps"],
+        "seconds": round(seconds, 2),
+        "frames_per_second": round(
+            sum(c["frames"] for c in counters["seeds"]) / max(seconds, 1e-9), 1
+        ),  # all seeds together
+        "per_seed": per_seed,
+        **provenance,
+    }
+    write_atomic(run_dir / "summary.json", json.dumps(summary, indent=2))
+    return summary

@@ -1,4 +1,4 @@
-"""One DDPG module of the paper: a deterministic actor and its Q critic.
+"""The networks of one DDPG module of the paper: a deterministic actor and its Q critic.
 
 MDAC's manager, steering worker and speed worker, and the baselines' modules, are all this
 same pair with a different action key. Sizes come from the env's observation spec and the
@@ -8,41 +8,19 @@ update paths and evaluation derive from them.
 
 from __future__ import annotations
 
-import dataclasses
-
 import torch
 from tensordict.nn import TensorDictModule
 from torch import nn
 from torchrl.modules import MLP, ValueOperator
 
-# network.activation: the hidden layers' nonlinearity (the actor's output is always tanh).
-ACTIVATIONS = {"relu": nn.ReLU, "tanh": nn.Tanh, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU,
-               "gelu": nn.GELU, "silu": nn.SiLU}  # fmt: skip
-
-
-@dataclasses.dataclass
-class NetworkConfig:
-    hidden: tuple[int, ...] = (100, 20)  # hidden widths of every actor and critic
-    activation: str = "relu"  # hidden nonlinearity, one of ACTIVATIONS
-
-    def __post_init__(self):
-        self.hidden = tuple(self.hidden)
-
-    def check(self) -> None:
-        if not self.hidden or any(h < 1 for h in self.hidden):
-            raise ValueError(
-                f"network.hidden={list(self.hidden)}: need a non-empty list of positive widths"
-            )
-        if self.activation not in ACTIVATIONS:
-            raise ValueError(
-                f"network.activation={self.activation!r}: expected one of {sorted(ACTIVATIONS)}"
-            )
+from mdac.config import ACTIVATIONS, NetworkConfig
+from mdac.methods import ACTION_KEYS, Method
 
 
 def _mlp(in_features: int, network: NetworkConfig | None) -> MLP:
     network = network or NetworkConfig()
     return MLP(in_features=in_features, out_features=1, num_cells=list(network.hidden),
-               activation_class=ACTIVATIONS[network.activation])  # fmt: skip
+               activation_class=getattr(nn, ACTIVATIONS[network.activation]))  # fmt: skip
 
 
 def make_actor(
@@ -75,3 +53,25 @@ def make_critic(
     """(obs + 1) -> hidden... -> 1: Q(s, a) for this module's action."""
     return ValueOperator(QNet(obs_dim, network), in_keys=[obs_key, action_key],
                          out_keys=[value_key])  # fmt: skip
+
+
+def make_actors(
+    method: Method, obs_dim: int, network: NetworkConfig, device: torch.device | str = "cpu"
+) -> dict[str, TensorDictModule]:
+    return {m: make_actor(obs_dim, ACTION_KEYS[m], network).to(device) for m in method.modules}
+
+
+def make_networks(
+    method: Method, obs_dim: int, network: NetworkConfig, twin_critics: bool,
+    device: torch.device | str = "cpu",
+) -> dict[str, dict[str, nn.Module]]:  # fmt: skip
+    """Every module's actor, critic and (TD3) second critic: ``{"actor": {module: net},
+    "critic": ..., "critic2": ...}``. The one order of the initial weights' random draws
+    (every actor, then every critic, then the second critics), which both update paths
+    use, so a seed starts from the same weights on either."""
+    critics = lambda: {m: make_critic(obs_dim, ACTION_KEYS[m], network).to(device)  # noqa: E731
+                       for m in method.modules}  # fmt: skip
+    nets = {"actor": make_actors(method, obs_dim, network, device), "critic": critics()}
+    if twin_critics:
+        nets["critic2"] = critics()
+    return nets

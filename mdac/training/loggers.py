@@ -8,9 +8,8 @@ from pathlib import Path
 
 from torchrl.record.loggers import CSVLogger, Logger
 
-from mdac.episodes import write_atomic
-
-BACKENDS = ("csv", "wandb", "tensorboard", "none")
+from mdac.config import LOGGER_BACKENDS, WANDB_MODES
+from mdac.training.records import write_atomic
 
 
 def make_logger(
@@ -28,8 +27,8 @@ def make_logger(
     if backend == "csv":
         logger = CSVLogger(exp_name, log_dir=str(run_dir / "logs"))
     elif backend == "wandb":
-        if mode not in ("offline", "online", "disabled"):
-            raise ValueError(f"logger.mode={mode!r}: expected offline, online or disabled")
+        if mode not in WANDB_MODES:
+            raise ValueError(f"logger.mode={mode!r}: expected one of {WANDB_MODES}")
         from torchrl.record.loggers.wandb import WandbLogger
 
         os.environ.setdefault("WANDB_SILENT", "true")
@@ -54,7 +53,7 @@ def make_logger(
 
         logger = TensorboardLogger(exp_name, log_dir=str(run_dir / "logs"))
     else:
-        raise ValueError(f"logger.backend={backend!r}: expected one of {BACKENDS}")
+        raise ValueError(f"logger.backend={backend!r}: expected one of {LOGGER_BACKENDS}")
     if config is not None:
         logger.log_hparams(config)
     return logger

@@ -1,155 +1,38 @@
-"""The run config's schema: every key, its type, its default and its one-line help, once.
-
-These dataclasses mirror ``conf/`` and are what Hydra checks it against (``train.py``
-registers ``RunConfig`` in the ConfigStore as ``run_schema``): a value of the wrong type
-fails at composition, naming its key (``full_key: train.frames``). ``RunConfig.check`` then
-refuses bad ranges and combinations, again by key. The defaults are the default run (mdac on
-maze1 with the paper's settings); the group options (``conf/maze``, ``conf/method``,
-``conf/logger``) fill their sections. Without Hydra (tests, scripts, evaluation) a config is
-``RunConfig(...)`` or ``make_config("method=ddpg", "train.episodes=3")``.
-
-A field marked ``identity`` is part of what a run *is*: a resumed run must share it with the
-run that wrote the checkpoint (``identity_keys``).
+"""The whole run config, ``RunConfig``: its sections, the checks of ranges and combinations
+across them, what a resumed run must share (``identity_keys``), and building one from a
+mapping or from overrides without Hydra (``make_config``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from pathlib import Path
-from typing import Any
 
+import numpy as np
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from mdac.hierarchy import METHODS, Method
-from mdac.learner import LearnerConfig, WorkerConfig
-from mdac.modules import NetworkConfig
+from envs.layout import FLOAT32_MAX
+from mdac.config.sections import (
+    REWARDS,
+    CheckpointConfig,
+    ConfigError,
+    EvalConfig,
+    LearnerConfig,
+    LoggerConfig,
+    MazeConfig,
+    NetworkConfig,
+    NoiseConfig,
+    ObsConfig,
+    RewardConfig,
+    TrainConfig,
+    WorkerConfig,
+    _identity,
+    _section,
+)
+from mdac.methods import METHODS, Method
 
-
-class ConfigError(ValueError):
-    """A bad config value, named by its key as a user types it (``train.frames``)."""
-
-
-def _identity(default=dataclasses.MISSING, factory=dataclasses.MISSING):
-    """A field a resumed run must share with the run that wrote its checkpoint."""
-    return dataclasses.field(default=default, default_factory=factory,
-                             metadata={"identity": True})  # fmt: skip
-
-
-def _section(cls):
-    return dataclasses.field(default_factory=cls)
-
-
-@dataclasses.dataclass
-class MazeConfig:
-    name: str = "maze1"  # the maze's name, in run directories and titles
-    layout: str = _identity("maze1")  # a shipped layout name or the path to a layout .yaml
-    episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
-    noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
-    # Overrides of the layout's settings (envs.layout.MazeSettings: step_reward,
-    # collision_reward, success_divisor, max_steps, pose_in_obs, max_turn_deg); null keeps
-    # the layout's value (and is dropped). Checked by the layout, which names the key.
-    settings: dict[str, Any] = _identity(factory=dict)
-
-    def __post_init__(self):
-        self.settings = {k: v for k, v in self.settings.items() if v is not None}
-        # A relative layout path is made absolute, so the run records where its maze came from.
-        if Path(self.layout).suffix in (".yaml", ".yml"):
-            self.layout = str(Path(self.layout).resolve())
-
-
-@dataclasses.dataclass
-class TrainConfig:
-    episodes: int | None = None  # episode budget per seed; null: the maze's (maze.episodes)
-    frames: int | None = None  # optional cap on env steps x robots; whichever ends first
-    num_envs: int = _identity(1)  # robots collecting in parallel for each seed (paper: 1)
-    updates_per_step: int = 1  # gradient steps per module per env step (update-to-data ratio)
-    compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
-    # The stacked fast path, all modules (and seeds) in one update; false: the reference
-    # path, one TorchRL DDPGLoss per module (one seed per process).
-    fused_update: bool = _identity(True)
-    compile_update: bool = True  # torch.compile the fused update (~10 s once)
-    progress: bool = True  # tqdm progress bar
-
-
-@dataclasses.dataclass
-class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma_init, ...)
-    sigma_init: float | None = None
-    sigma_end: float | None = None
-    anneal_episodes: int | None = None
-
-
-@dataclasses.dataclass
-class PerModuleNoise:
-    manager: ModuleNoise = _section(ModuleNoise)  # M0's gate decisions
-    steer: ModuleNoise = _section(ModuleNoise)  # M1, the steering worker
-    speed: ModuleNoise = _section(ModuleNoise)  # M2, the speed worker
-
-
-@dataclasses.dataclass
-class NoiseConfig:  # Gaussian exploration noise on every module's action
-    sigma_init: float = 0.5  # standard deviation at the start
-    sigma_end: float = 0.0  # ... decaying linearly to this
-    anneal_episodes: int | None = None  # over this many episodes; null: the maze's
-    # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
-    per_module: PerModuleNoise = _section(PerModuleNoise)
-
-    def own(self, module: str) -> dict:
-        """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
-        return {k: v for k, v in dataclasses.asdict(getattr(self.per_module, module)).items()
-                if v is not None}  # fmt: skip
-
-    def schedule(self, module: str) -> dict:
-        """``module``'s sigma_init, sigma_end and anneal_episodes."""
-        shared = {k: getattr(self, k) for k in ("sigma_init", "sigma_end", "anneal_episodes")}
-        return shared | self.own(module)
-
-
-@dataclasses.dataclass
-class ObsConfig:
-    target: bool = _identity(False)  # append the target's bearing and distance (3 values)
-
-
-@dataclasses.dataclass
-class ModuleWeights:
-    manager: float = 0.0
-    steer: float = 0.0
-    speed: float = 0.0
-
-
-REWARDS = ("shared", "per_module")
-
-
-@dataclasses.dataclass
-class RewardConfig:
-    # shared: every module learns from the maze's reward (the paper); per_module: each module
-    # also gets its own term, ``progress.<module>`` x the step's geodesic progress toward the
-    # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
-    name: str = "shared"
-    progress: ModuleWeights = _section(ModuleWeights)
-
-    def weights(self) -> dict[str, float]:
-        return dataclasses.asdict(self.progress)
-
-
-@dataclasses.dataclass
-class EvalConfig:
-    interval: int = 10  # greedy evaluation every this many episodes (0: never)
-    episodes: int = 1  # greedy episodes per evaluation (world and policy are deterministic)
-
-
-@dataclasses.dataclass
-class CheckpointConfig:
-    interval: int = 50  # episodes between checkpoints; one is always written at the end
-
-
-@dataclasses.dataclass
-class LoggerConfig:
-    backend: str = "csv"  # csv, tensorboard or wandb (TorchRL loggers under <run dir>/logs)
-    project: str = "mdac"  # wandb project
-    mode: str = "offline"  # wandb: offline (sync later), online or disabled
-    group: str | None = None  # wandb group (conf/logger/wandb.yaml: the experiment's name)
+FLOAT32_TINY = float(np.finfo(np.float32).tiny)  # below it a value rounds to 0 in float32
 
 
 @dataclasses.dataclass
@@ -167,9 +50,9 @@ class RunConfig:
     learner: LearnerConfig = _identity(factory=LearnerConfig)  # one set for every module
     worker: WorkerConfig = _identity(factory=WorkerConfig)  # conf/worker/: ddpg or td3
     reward: RewardConfig = _identity(factory=RewardConfig)  # conf/reward/: shared, per_module
-    obs: ObsConfig = _section(ObsConfig)  # what the robot senses beyond the paper's rays
+    obs: ObsConfig = _identity(factory=ObsConfig)  # what the robot senses beyond the rays
     network: NetworkConfig = _identity(factory=NetworkConfig)  # every actor and critic
-    noise: NoiseConfig = _section(NoiseConfig)
+    noise: NoiseConfig = _identity(factory=NoiseConfig)  # the exploration it trained with
     eval: EvalConfig = _section(EvalConfig)
     checkpoint: CheckpointConfig = _section(CheckpointConfig)
     logger: LoggerConfig = _section(LoggerConfig)
@@ -225,9 +108,33 @@ class RunConfig:
             self.learner.check()
             self.worker.check()
             self.network.check()
+            self.logger.check()
         except ValueError as err:
             raise ConfigError(str(err)) from None
+        self._check_float32()  # last: the checks above name a nan or inf by their own rule
         return self
+
+    def _check_float32(self) -> None:
+        """Every number of the run lands in float32 tensors (networks, noise, rewards, the
+        world): one finite in float64 but not in float32 (``noise.sigma_init=1e39``) would
+        only fail after the run's files are written, so it is refused here, by key."""
+
+        def walk(node, key: str):
+            if isinstance(node, dict):
+                for k, v in node.items():
+                    walk(v, f"{key}.{k}" if key else str(k))
+            elif isinstance(node, (list, tuple)):
+                for i, v in enumerate(node):
+                    walk(v, f"{key}[{i}]")
+            elif isinstance(node, float) and not (math.isfinite(node) and
+                                                   abs(node) <= FLOAT32_MAX):  # fmt: skip
+                raise ConfigError(f"{key}={node!r}: not a finite float32 number (|x| <= "
+                                  f"{FLOAT32_MAX:.4g}), the precision it is used in")  # fmt: skip
+
+        walk(dataclasses.asdict(self), "")
+        if self.learner.adam_eps < FLOAT32_TINY:  # would round to 0 in float32
+            raise ConfigError(f"learner.adam_eps={self.learner.adam_eps!r}: below float32's "
+                              f"smallest normal number {FLOAT32_TINY:.4g}")  # fmt: skip
 
     def _check_reward(self) -> None:
         r = self.reward
@@ -304,7 +211,7 @@ def config_from_dict(raw: dict) -> RunConfig:
         merged = OmegaConf.merge(OmegaConf.structured(RunConfig), raw)
         return OmegaConf.to_object(merged)
     except OmegaConfBaseException as err:
-        raise ConfigError(_omegaconf_message(err)) from None
+        raise ConfigError(omegaconf_message(err)) from None
     except ValueError as err:  # a section's own validation (e.g. the method's modules)
         raise ConfigError(str(err)) from None
 
@@ -326,41 +233,7 @@ def make_config(*overrides: str) -> RunConfig:
     return config_from_dict(dotlist)
 
 
-def _omegaconf_message(err: OmegaConfBaseException) -> str:
+def omegaconf_message(err: OmegaConfBaseException) -> str:
     key = getattr(err, "full_key", None)
     text = str(err).split("\n")[0]
     return f"{key}: {text}" if key else text
-
-
-# Where the settings of checkpoints written before this schema (one flat record) live now.
-_FLAT_KEYS = {
-    "maze": "maze.layout", "method": "method", "speed": "speed", "seed": "seed",
-    "seeds": "seeds", "device": "device", "episodes": "train.episodes",
-    "frames": "train.frames", "num_envs": "train.num_envs", "env_overrides": "maze.settings",
-    "compile_physics": "train.compile_physics", "network": "network", "learner": "learner",
-    "updates_per_step": "train.updates_per_step", "fused_update": "train.fused_update",
-    "compile_update": "train.compile_update", "noise_sigma_init": "noise.sigma_init",
-    "noise_sigma_end": "noise.sigma_end", "noise_anneal_episodes": "noise.anneal_episodes",
-    "eval_interval": "eval.interval", "eval_episodes": "eval.episodes",
-    "checkpoint_interval": "checkpoint.interval", "progress": "train.progress",
-    "hidden": "network.hidden",  # before network.activation existed (ReLU)
-}  # fmt: skip
-
-
-def stored_config(raw: dict) -> RunConfig:
-    """The config a checkpoint recorded (``dataclasses.asdict`` of it), including the flat
-    settings records of earlier releases, read into today's schema."""
-    if "train" not in raw:  # the flat record
-        nested: dict = {}
-        for name, value in raw.items():
-            if name not in _FLAT_KEYS:
-                raise ConfigError(f"unknown training setting {name!r} in a checkpoint")
-            *parents, leaf = _FLAT_KEYS[name].split(".")
-            node = nested
-            for part in parents:
-                node = node.setdefault(part, {})
-            node[leaf] = value
-        maze = nested.setdefault("maze", {})
-        maze["name"] = Path(str(maze.get("layout", "maze1"))).stem
-        raw = nested
-    return config_from_dict(raw)

@@ -1,0 +1,98 @@
+"""What ``train`` drives: an agent of S seeds of one method (``TrainingAgent``), and the
+per-seed bookkeeping both update paths share (``SeedBookkeeping``). ``mdac.agents.make_agent``
+picks the path:
+
+- the stacked path (``mdac.agents.stacked``, the default): every module of every seed
+  stacked, one update for all; any S.
+- the reference path (``mdac.agents.reference``, ``train.fused_update=false``): one seed,
+  each module a TorchRL loss with its own ``ReplayBuffer``, ``torch.optim.Adam`` and
+  ``SoftUpdate``. The stacked path is tested against it.
+
+Both take what each module stores from ``mdac.agents.storage``, their networks from
+``mdac.agents.networks.make_networks``, their losses from ``mdac.agents.workers``.
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import torch
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictSequential
+
+from mdac.agents.exploration import Exploration
+from mdac.methods import ACTION_KEYS, Method
+
+# What an update returns, on both paths: per module, per loss name, one value per seed (S,),
+# NaN where that module did not learn for that seed. Tensors, so no device sync per step.
+Losses = dict[str, dict[str, torch.Tensor]]
+
+
+class TrainingAgent(Protocol):
+    """S seeds (index i) of one method, as ``train`` uses them."""
+
+    method: Method
+    policy: TensorDictSequential  # exploring, acts for every robot of every seed
+    eval_policy: TensorDictSequential  # greedy, acts for the S evaluation slots
+
+    def store(self, steps: TensorDictBase) -> None:
+        """Every module stores its transitions of one env step (flat, seed after seed)."""
+
+    def update(self) -> Losses:
+        """One gradient step of every module whose memory holds a batch."""
+
+    def noise_scale(self, i: int, module: str = "steer") -> float: ...
+
+    def anneal(self, i: int) -> None:
+        """Seed i finished an episode (its exploration noise decays)."""
+
+    def freeze(self, i: int) -> None:
+        """Seed i spent its budget: it stores and learns nothing more."""
+
+    def snapshot(self, i: int, slot: int) -> None:
+        """Seed i's current actors into evaluation slot ``slot`` of ``eval_policy``."""
+
+    def module_updates(self, i: int) -> dict[str, int]: ...
+
+    def single_policy(self, i: int) -> TensorDictSequential:
+        """Seed i's policy as ordinary modules, for one robot (evaluation, pictures)."""
+
+    def state_dict(self) -> dict: ...
+
+    def load_state_dict(self, state: dict) -> None: ...
+
+
+class SeedBookkeeping:
+    """What both paths keep per seed: the exploration noise (a schedule, a sigma and a
+    random stream per module and seed) and which seeds still learn (``live``)."""
+
+    def __init__(self, method: Method, seeds: list[int], robots_per_seed: int,
+                 noise: dict[str, dict], device):  # fmt: skip
+        self.method, self.seeds, self.robots = method, list(seeds), robots_per_seed
+        self.device = torch.device(device)
+        action_keys = {m: ACTION_KEYS[m] for m in method.modules}
+        self.exploration = Exploration(action_keys, seeds, robots_per_seed, noise, device)
+        self.live = torch.ones(len(self.seeds), dtype=torch.bool, device=self.device)
+
+    def noise_scale(self, i: int, module: str = "steer") -> float:
+        return self.exploration.scale(i, module)
+
+    def anneal(self, i: int) -> None:
+        """Seed i finished an episode: its noise decays linearly towards sigma_end."""
+        self.exploration.anneal(i)
+
+    def freeze(self, i: int) -> None:
+        """Seed i spent its budget: it stores and learns nothing more. Which seeds learn is
+        not saved: a run decides it from its counters and the budget it resumes with, so a
+        finished run given more episodes learns again."""
+        self.live[i] = False
+
+
+def losses_of(losses: Losses, i: int) -> dict[str, dict[str, float]]:
+    """Seed i's losses of the modules that learned (for the logger)."""
+    out = {}
+    for module, values in losses.items():
+        seed_values = {k: float(v[i]) for k, v in values.items()}
+        if all(x == x for x in seed_values.values()):  # NaN: it did not learn this step
+            out[module] = seed_values
+    return out

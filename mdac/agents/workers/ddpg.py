@@ -1,0 +1,55 @@
+"""DDPG (Lillicrap et al. 2016), the paper's learner for every module.
+
+- the critic regresses on r + gamma * (1 - terminated) * Q'(s', mu'(s')) with target nets
+  (mean squared error);
+- the actor ascends Q(s, mu(s)) with the critic held fixed.
+
+``reference_loss`` is TorchRL's ``DDPGLoss``; ``functional_loss`` is the same loss of one
+module as a pure function of its parameters, for ``torch.func.grad`` under ``vmap`` (the
+stacked path: ``DDPGLoss``'s TensorDict plumbing costs more per call than the whole step).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import torch
+from torchrl.objectives import DDPGLoss
+
+from mdac.config import WorkerConfig
+
+Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
+Net = Callable[..., torch.Tensor]  # a module called with its parameters: net(params, *inputs)
+
+VALUE_LOSS = "loss_value"  # the key of the critic's loss in the TorchRL loss's output
+
+
+def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
+    """(TorchRL loss, its critic parameters) with target copies of actor and critic."""
+    loss = DDPGLoss(actor, critics[0], delay_actor=True, delay_value=True)
+    return loss, loss.value_network_params
+
+
+def bellman_losses(q: Net, mu: Net, gamma: float, next_action: torch.Tensor, actor: Params,
+                   critics: tuple[Params, ...], fixed_critic: Params,
+                   target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+    """(summed loss, (actor loss, value loss)) given the target action: the TD target takes
+    the smallest target critic's value; the value loss sums every critic's MSE; the actor
+    ascends ``fixed_critic`` (the first critic, held fixed: not differentiated)."""
+    next_obs = batch["next_observation"]
+    next_q = torch.stack([q(c, next_obs, next_action) for c in target_critics]).amin(0)
+    alive = (~batch["terminated"]).to(next_q.dtype)
+    target = batch["reward"] + gamma * alive * next_q
+    obs, action = batch["observation"], batch["action"]
+    loss_value = sum((q(c, obs, action) - target).pow(2).mean() for c in critics)
+    loss_actor = -q(fixed_critic, obs, mu(actor, obs)).mean()
+    return loss_actor + loss_value, (loss_actor, loss_value)
+
+
+def functional_loss(q: Net, mu: Net, worker: WorkerConfig, gamma: float, actor: Params,
+                    critics: tuple[Params, ...], fixed_critic: Params, target_actor: Params,
+                    target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+    """One module's DDPG loss, as ``DDPGLoss`` has it."""
+    next_action = mu(target_actor, batch["next_observation"])
+    return bellman_losses(q, mu, gamma, next_action, actor, critics, fixed_critic,
+                          target_critics, batch)  # fmt: skip

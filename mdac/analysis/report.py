@@ -1,0 +1,224 @@
+"""A sweep's output directory -> the paper's figures and a results table.
+
+    python -m mdac.report multirun/maze1_speeds               # writes multirun/maze1_speeds/report/
+    python -m mdac.report multirun/maze1_speeds --out docs/results/maze1_speeds --keep-runs
+
+Every run under the directory (``episodes.csv`` beside or below a job's ``config.yaml``;
+single-seed jobs and seed-batched ``seed<k>/`` folders alike) is grouped by condition (maze,
+method, v0, and any other config value in which the jobs differ, e.g. ``learner.gamma=0.99``:
+runs of different settings are never pooled). Written into ``--out``:
+
+- ``reward.png``, ``steps.png``: per episode, every seed raw (light) and the mean over seeds
+  of the ``--smooth``-episode moving average with its 95% bootstrap band;
+- ``success.png``: greedy success rate at each evaluation, mean over seeds with its band;
+- ``routes.png``, ``speed.png``: each seed's final greedy episode on the maze, and its speed
+  per step; ``routes_speed.png``: the successful ones coloured by speed (the paper's route
+  figures), with the tightest turn's corner region;
+- ``results.md`` / ``results.json``: the table (its metrics, with their definitions,
+  declared once in ``mdac.analysis.metrics.METRICS``), each figure the mean over seeds with
+  a 95% percentile-bootstrap CI over seeds (scipy); and, where two methods ran in the same
+  condition, their difference (e.g. mdac - double_ddpg) with its CI.
+
+A report of several mazes names the maze in every label and draws the curves one panel per
+maze; where the jobs also differ in a setting (``worker=td3``, ...), one panel per maze and
+method, each variant in the same colour in every panel.
+
+``--keep-runs`` copies the runs' small files (CSVs, summaries, job config) to
+``<out>/runs/``, so the report can be rebuilt from them without retraining
+(``python -m mdac.report <out>/runs --out <out>``).
+
+This module writes the tables and runs the command; the runs are read by
+``mdac.analysis.runs``, measured by ``.metrics``, summarised over seeds by ``.statistics``
+and drawn by ``.plots``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+from omegaconf import OmegaConf
+
+from mdac.analysis import metrics
+from mdac.analysis.plots import (
+    _label,
+    _names,
+    _several_mazes,
+    plot_curves,
+    plot_routes,
+    plot_speed_routes,
+    plot_speeds,
+    plot_success,
+)
+from mdac.analysis.runs import find_runs, keep_runs
+from mdac.analysis.statistics import mean_ci, mean_difference
+
+log = logging.getLogger(__name__)
+
+
+def _short(code: str) -> str:
+    commit, dirty, _ = code.partition("+")
+    return commit[:7] + (f"+{_}" if dirty else "")
+
+
+def _fmt(stat: dict, digits: int) -> str:
+    if stat["n"] == 0:
+        return "–"
+    if np.isnan(stat["low"]) and np.isnan(stat["high"]):  # one seed (mean_difference)
+        text = f"{stat['mean']:.{digits}f} (n = {stat['n']}, no CI)"
+    elif stat["low"] == stat["high"]:
+        text = f"{stat['mean']:.{digits}f}"
+    else:
+        text = f"{stat['mean']:.{digits}f} [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
+    return text if stat["n"] == stat["of"] else f"{text} ({stat['n']}/{stat['of']})"
+
+
+def table(groups: dict) -> tuple[list[dict], str]:
+    """One row per condition: each metric of ``metrics.METRICS`` over its seeds (mean and
+    CI), with its per-seed values; and the markdown table, every metric's definition under
+    it. Refuses a condition whose runs drove at different turn rates."""
+    names = _names(groups)
+    rows = []
+    for condition, runs in groups.items():
+        per_seed = [metrics.run_metrics(r) for r in sorted(runs, key=lambda r: r.seed)]
+        stats = {m.name: mean_ci([p[m.name] for p in per_seed]) for m in metrics.METRICS}
+        worlds = {r.layout.settings.max_turn_deg for r in runs}
+        if len(worlds) > 1:
+            raise ValueError(f"{names[condition]} mixes runs of turn rates {sorted(worlds)}")
+        rows.append({
+            "maze": condition[0], "method": condition[1], "v0": condition[2],
+            "variant": condition[3],
+            "max_turn_deg": worlds.pop(),
+            "seeds": sorted(r.seed for r in runs),
+            "episodes": [int(r.episodes["episode"][-1]) for r in runs],
+            "stats": stats, "per_seed": per_seed,
+        })  # fmt: skip
+    header = "| condition | seeds | " + " | ".join(m.header for m in metrics.METRICS) + " |"
+    lines = [header, "|" + "---|" * (len(metrics.METRICS) + 2)]
+    for row in rows:
+        cells = [_fmt(row["stats"][m.name], m.digits) for m in metrics.METRICS]
+        name = names[(row["maze"], row["method"], row["v0"], row["variant"])]
+        lines.append(f"| {name} | {len(row['seeds'])} | " + " | ".join(cells) + " |")
+    notes = [
+        "",
+        "Mean over seeds [95% percentile-bootstrap CI over seeds]; (n/N): only n of the N "
+        "seeds have a value (e.g. reached stable success).",
+        "",
+        *[f"- *{m.header}*: {m.definition}" for m in metrics.METRICS],
+    ]
+    return rows, "\n".join(lines + notes) + "\n"
+
+
+def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
+    """For every two methods run in the same condition (maze, v0, variant): the difference
+    of their means, later method name minus earlier (mdac - double_ddpg), with its CI, so
+    that "which method is ahead, and by more than the seeds' spread?" is read off one table
+    rather than from two overlapping intervals; of the metrics declared to enter it
+    (``Metric.differences``). ``maze``: name the maze in the labels."""
+    compared = metrics.in_differences()
+    by_condition: dict[tuple, dict[str, dict]] = {}
+    for row in rows:
+        key = (row["maze"], row["v0"], row["variant"])
+        by_condition.setdefault(key, {})[row["method"]] = row
+    out = []
+    for (name, v0, variant), methods in by_condition.items():
+        ordered = sorted(methods)
+        for k, later in enumerate(ordered):
+            for earlier in ordered[:k]:
+                a, b = methods[later]["per_seed"], methods[earlier]["per_seed"]
+                stats = {m.name: mean_difference([p[m.name] for p in a], [p[m.name] for p in b])
+                         for m in compared}  # fmt: skip
+                label = _label((name, later, v0, variant), maze=maze, method=False)
+                out.append({"maze": name, "v0": v0, "variant": variant, "label": label,
+                            "methods": [later, earlier], "stats": stats})  # fmt: skip
+    if not out:
+        return out, ""
+    lines = ["## Differences between methods", "",
+             "| condition | difference | " + " | ".join(m.header for m in compared) + " |",
+             "|" + "---|" * (len(compared) + 2)]  # fmt: skip
+    for row in out:
+        cells = [_fmt(row["stats"][m.name], m.digits) for m in compared]
+        pair = " - ".join(row["methods"])
+        lines.append(f"| {row['label']} | {pair} | " + " | ".join(cells) + " |")
+    lines += ["", "Difference of the two methods' means over seeds [95% percentile-bootstrap "
+              "CI, each method's seeds resampled on their own]; an interval that excludes 0 "
+              "puts one method ahead beyond the seeds' spread."]  # fmt: skip
+    return out, "\n".join(lines) + "\n"
+
+
+def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
+           title: str | None = None, keep: bool = False) -> dict:  # fmt: skip
+    """Every figure and table of the runs under ``root`` into ``out`` (default
+    ``<root>/report``); ``keep``: copy the runs' small files to ``<out>/runs``."""
+    root = Path(root)
+    out = Path(out) if out is not None else root / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    runs = find_runs(root)
+    if keep:
+        keep_runs(runs, root, out / "runs")
+    groups: dict = {}
+    for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.variant, r.seed)):
+        groups.setdefault(run.condition, []).append(run)
+    experiments = {OmegaConf.load(r.job / "config.yaml").get("experiment") for r in runs}
+    title = title or (experiments.pop() if len(experiments) == 1 and None not in experiments
+                      else root.name)  # fmt: skip
+    plot_curves(groups, "return", "reward per episode", out / "reward.png", smooth, title)
+    plot_curves(groups, "steps", "steps per episode", out / "steps.png", smooth, title)
+    plot_success(groups, out / "success.png", title)
+    plot_routes(groups, out / "routes.png", title)
+    plot_speeds(groups, out / "speed.png", title)
+    plot_speed_routes(groups, out / "routes_speed.png", title)
+    rows, markdown = table(groups)
+    contrasts, contrast_md = differences(rows, maze=_several_mazes(groups))
+    if contrast_md:
+        markdown += "\n" + contrast_md
+    worlds = ", ".join(sorted({f"{r['max_turn_deg']:g}deg" for r in rows}))
+    several = [r for r in runs if len(r.commits) > 1]  # a run's record names them all
+    if several:
+        markdown += "\nTrained over several commits:\n\n" + "".join(
+            f"- {r.path.relative_to(root)}: {', '.join(_short(c) for c in r.commits)}\n"
+            for r in several
+        )
+    (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n"
+                                    + markdown)  # fmt: skip
+    (out / "results.json").write_text(json.dumps(
+        {"source": str(root), "runs_read": sorted({str(r.job) for r in runs}),
+         "commits": {str(r.path.relative_to(root)): list(r.commits) for r in runs},
+         "metrics": metrics.definitions(), "conditions": rows,
+         "differences": contrasts}, indent=2,
+        default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),
+    ))  # fmt: skip
+    log.info("report of %d runs in %d conditions written to %s; read the jobs %s", len(runs),
+             len(groups), out, ", ".join(sorted({str(r.job) for r in runs})))  # fmt: skip
+    return {"out": out, "runs": len(runs), "conditions": rows, "markdown": markdown}
+
+
+def main(argv: list[str] | None = None) -> dict:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep_dir", help="a sweep's output directory (or a kept runs/ copy)")
+    parser.add_argument("--out", default=None, help="output folder (default <sweep>/report)")
+    parser.add_argument("--smooth", type=int, default=20, help="moving-average window (episodes)")
+    title_help = "title (default: the runs' experiment preset, else the folder name)"
+    parser.add_argument("--title", default=None, help=title_help)
+    keep_help = "copy the runs' CSVs to <out>/runs (rebuild without retraining)"
+    parser.add_argument("--keep-runs", action="store_true", help=keep_help)
+    args = parser.parse_args(argv)
+    if args.smooth < 1:
+        parser.error(f"--smooth must be >= 1, got {args.smooth}")
+    if not Path(args.sweep_dir).is_dir():
+        parser.error(f"{args.sweep_dir} is not a directory")
+    try:
+        result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs)
+    except FileNotFoundError as err:
+        parser.error(str(err))
+    print(result["markdown"])
+    print(f"{result['runs']} runs; figures and tables in {result['out']}")
+    return result
+
+
+if __name__ == "__main__":
+    logging.basicConfig(level=logging.INFO)
+    main()

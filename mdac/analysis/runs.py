@@ -1,0 +1,224 @@
+"""The runs under a sweep's directory, as the report reads them: each run's records, the world
+it trained in, and the condition (maze, method, v0 and any setting the jobs differ in) that
+decides which runs are pooled as seeds of one another."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import shutil
+from pathlib import Path
+
+import numpy as np
+from omegaconf import OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from mdac.training.records import complete_rows
+
+log = logging.getLogger(__name__)
+
+
+@dataclasses.dataclass
+class RunRecord:
+    """One finished (or stopped) run as its files recorded it; not the training side's
+    ``Run``, which trains one."""
+
+    maze: str
+    method: str
+    v0: float
+    seed: int
+    path: Path  # the folder with episodes.csv
+    job: Path  # the folder with the job's config.yaml
+    episodes: dict[str, np.ndarray]
+    evals: dict[str, np.ndarray]
+    greedy: dict[str, np.ndarray] | None
+    layout: object  # envs.layout.MazeLayout: the world the run trained in, with its turns
+    variant: str = ""  # the config values that set this run apart from the others (find_runs)
+    commits: tuple[str, ...] = ()  # every commit that trained it, in order (its history)
+
+    @property
+    def condition(self) -> tuple[str, str, float, str]:
+        return (self.maze, self.method, self.v0, self.variant)
+
+
+# Config keys that do not make a different condition: the seed, where and how a job ran,
+# and what the condition already names (maze, method and its definition, v0). Everything
+# else that differs between the jobs of a report (learner.gamma, maze.settings.step_reward,
+# ...) does, so runs of different settings are never pooled.
+NOT_A_CONDITION = ("seed", "seeds", "resume", "threads", "device", "experiment", "code",
+                   "world", "logger", "hydra", "speed", "maze.name", "maze.layout",
+                   "method", "train.progress", "train.compile_physics",
+                   "train.compile_update")  # fmt: skip
+
+
+def _flat(node, prefix: str = "") -> dict[str, str]:
+    if isinstance(node, dict):
+        out = {}
+        for k, v in node.items():
+            out.update(_flat(v, f"{prefix}{k}."))
+        return out
+    return {prefix[:-1]: json.dumps(node)}
+
+
+def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
+    """Per job: ``key=value`` of every setting that differs between jobs of the same maze,
+    method and speed (what the condition names already; e.g. maze3's own episode budget is
+    no variant of maze3), the same keys for every job, so a setting is named wherever it
+    was varied. Where a section's ``name`` differs (``worker=td3``, ``reward=per_module``)
+    the name stands for the section's keys that go with it."""
+    flat = {job: _flat(cfg) for job, cfg in configs.items()}
+    groups: dict[tuple, list[Path]] = {}
+    for job, cfg in configs.items():  # the speed the maze ran at, default or typed
+        v0 = (cfg.get("world") or {}).get("settings", {}).get("v0", cfg.get("speed"))
+        named = (cfg.get("maze", {}).get("name"), json.dumps(cfg.get("method")), v0)
+        groups.setdefault(named, []).append(job)
+    keys = sorted({k for f in flat.values() for k in f})
+    keys = [k for k in keys if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]
+    # A key some jobs lack (written by code older than the setting) counts only where the
+    # jobs that have it disagree: those jobs ran with the default of their time.
+    differing = [k for k in keys if any(len({flat[j][k] for j in jobs if k in flat[j]}) > 1
+                                        for jobs in groups.values())]  # fmt: skip
+    for section in {k[: -len(".name")] for k in differing if k.endswith(".name")}:
+        inside = lambda k, sec=section: k.startswith(sec + ".") and k != sec + ".name"  # noqa: E731
+        named_by = {}  # section name -> its other keys' values, if the name decides them
+        for f in flat.values():
+            own = tuple(f.get(k) for k in differing if inside(k))
+            named_by.setdefault(f.get(section + ".name"), set()).add(own)
+        if all(len(v) == 1 for v in named_by.values()):
+            differing = [k for k in differing if not inside(k)]
+    label = lambda k: k[: -len(".name")] if k.endswith(".name") else k  # noqa: E731
+    return {job: ", ".join(f"{label(k)}={json.loads(f[k])}" for k in differing if k in f)
+            for job, f in flat.items()}  # fmt: skip
+
+
+class UnreadableRun(ValueError):
+    """A run whose files cannot be read: the report skips it, naming the file."""
+
+
+def _read_csv(path: Path) -> dict[str, np.ndarray]:
+    _, rows = complete_rows(path)  # a run still writing (or killed) may have a torn last row
+    if not rows:
+        return {}
+    try:
+        return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    except ValueError as err:
+        raise UnreadableRun(f"{path}: {err}") from None
+
+
+def _commits(summary: dict | None, cfg) -> tuple[str, ...]:
+    """The code that trained a run, from its history (summary.json, else config.yaml), as
+    ``<commit>`` or ``<commit>+dirty`` (uncommitted changes); a run of code that kept no
+    history names the one commit it recorded."""
+    history = (summary or {}).get("history") or OmegaConf.to_container(cfg).get("history")
+    if not history:
+        history = [(summary or {}).get("code") or OmegaConf.to_container(cfg).get("code") or {}]
+    names = [f"{h.get('commit')}{'+dirty' if h.get('dirty') else ''}" for h in history]
+    return tuple(dict.fromkeys(names))  # in order, each once
+
+
+def _summary(path: Path) -> dict | None:
+    if not path.exists():
+        return None
+    try:
+        summary = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise UnreadableRun(f"{path}: not valid JSON ({err})") from None
+    if not isinstance(summary, dict):
+        raise UnreadableRun(f"{path}: not a run's summary")
+    return summary
+
+
+def _job_dir(path: Path, root: Path) -> Path:
+    for parent in [path, *path.parents]:
+        if (parent / "config.yaml").exists():
+            return parent
+        if parent == root:
+            break
+    raise FileNotFoundError(f"no config.yaml for the run in {path} (looked up to {root})")
+
+
+def _run_world(cfg, job: Path):
+    """The world a job trained in, with its turns: its recorded world (runs record it since
+    the turn rate became a setting; older runs are read by ``mdac.compat``), its turns those
+    of the shipped layout of the same walls where the record lists none (recorded before
+    layouts carried them)."""
+    from mdac import compat
+    from mdac.training.provenance import world_from_record
+
+    if cfg.get("world") is not None:
+        layout = world_from_record(OmegaConf.to_container(cfg.world))
+    else:
+        layout = compat.world_of_unrecorded_run(cfg, job)
+    if layout.turns is None:
+        layout = dataclasses.replace(layout, turns=compat.shipped_turns(layout))
+    return layout
+
+
+def find_runs(root: str | Path) -> list[RunRecord]:
+    """Every run below ``root``, with its condition read from its job's resolved config."""
+    root = Path(root)
+    runs, seen = [], {}
+    # Shallowest first: a run and its copies below (``report/runs/`` of --keep-runs) are one
+    # run, identified by what it recorded (its job's config and its seed), not by its path.
+    found = sorted(root.rglob("episodes.csv"), key=lambda p: (len(p.parts), p))
+    for episodes_csv in found:
+        path = episodes_csv.parent
+        try:
+            job = _job_dir(path, root)
+            recorded = (job / "config.yaml").read_text()
+            cfg = OmegaConf.create(recorded)
+            summary = _summary(path / "summary.json")
+            seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
+            identity = (recorded, seed)
+            if identity in seen:
+                log.info("%s: a copy of the run in %s, counted once", path, seen[identity])
+                continue
+            layout = _run_world(cfg, job)
+            greedy = path / "greedy_episode.csv"
+            episodes = _read_csv(episodes_csv)
+            if not episodes:
+                log.warning("skipping %s: no episodes yet", path)
+                continue
+            run = RunRecord(
+                maze=str(cfg.maze.name), method=str(cfg.method.name),
+                v0=float(layout.settings.v0), seed=seed, path=path, job=job, episodes=episodes,
+                evals=_read_csv(path / "eval.csv"),
+                greedy=_read_csv(greedy) if greedy.exists() else None, layout=layout,
+                commits=_commits(summary, cfg),
+            )  # fmt: skip
+        except (UnreadableRun, OmegaConfBaseException, KeyError, TypeError) as err:
+            log.warning("skipping the run in %s: %s", path, err)
+            continue
+        seen[identity] = path
+        runs.append(run)
+    runs.sort(key=lambda r: r.path)
+    if not runs:
+        raise FileNotFoundError(f"no runs (episodes.csv) under {root}")
+    configs = {r.job: OmegaConf.to_container(OmegaConf.load(r.job / "config.yaml"))
+               for r in runs}  # fmt: skip
+    variants = _variants(configs)
+    for r in runs:
+        r.variant = variants[r.job]
+    return runs
+
+
+def _greedy_success(run: RunRecord) -> bool:
+    """Whether the run's final greedy episode reached the target (its summary says)."""
+    summary = run.path / "summary.json"
+    if summary.exists():
+        return bool((_summary(summary) or {}).get("final_greedy", {}).get("success"))
+    return False
+
+
+def keep_runs(runs: list[RunRecord], root: Path, out: Path) -> None:
+    """Copy each run's small files (and its job's config.yaml) to ``out`` (same layout)."""
+    for run in runs:
+        for src_dir, names in ((run.job, ["config.yaml"]),
+                               (run.path, ["episodes.csv", "eval.csv", "greedy_episode.csv",
+                                           "summary.json"])):  # fmt: skip
+            dst_dir = out / src_dir.relative_to(root)
+            dst_dir.mkdir(parents=True, exist_ok=True)
+            for name in names:
+                if (src_dir / name).exists() and (src_dir / name) != (dst_dir / name):
+                    shutil.copy2(src_dir / name, dst_dir / name)

@@ -1,0 +1,101 @@
+"""Readers of the formats earlier releases wrote, in one place, so live code reads only today's.
+
+Every committed run, checkpoint and sweep stays readable and resumable: a checkpoint whose
+settings are one flat record (before the typed config), a stacked-path checkpoint with its
+parameters as lists (before 2026-12-14), a run that recorded no world (6deg, before the
+turn rate became a setting).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from mdac.config import ConfigError, RunConfig, config_from_dict
+
+# Where the settings of checkpoints written before this schema (one flat record) live now.
+_FLAT_KEYS = {
+    "maze": "maze.layout", "method": "method", "speed": "speed", "seed": "seed",
+    "seeds": "seeds", "device": "device", "episodes": "train.episodes",
+    "frames": "train.frames", "num_envs": "train.num_envs", "env_overrides": "maze.settings",
+    "compile_physics": "train.compile_physics", "network": "network", "learner": "learner",
+    "updates_per_step": "train.updates_per_step", "fused_update": "train.fused_update",
+    "compile_update": "train.compile_update", "noise_sigma_init": "noise.sigma_init",
+    "noise_sigma_end": "noise.sigma_end", "noise_anneal_episodes": "noise.anneal_episodes",
+    "eval_interval": "eval.interval", "eval_episodes": "eval.episodes",
+    "checkpoint_interval": "checkpoint.interval", "progress": "train.progress",
+    "hidden": "network.hidden",  # before network.activation existed (ReLU)
+}  # fmt: skip
+
+
+def stored_config(raw: dict) -> RunConfig:
+    """The config a checkpoint recorded (``dataclasses.asdict`` of it), including the flat
+    settings records of earlier releases, read into today's schema."""
+    if "train" not in raw:  # the flat record
+        nested: dict = {}
+        for name, value in raw.items():
+            if name not in _FLAT_KEYS:
+                raise ConfigError(f"unknown training setting {name!r} in a checkpoint")
+            *parents, leaf = _FLAT_KEYS[name].split(".")
+            node = nested
+            for part in parents:
+                node = node.setdefault(part, {})
+            node[leaf] = value
+        maze = nested.setdefault("maze", {})
+        maze["name"] = Path(str(maze.get("layout", "maze1"))).stem
+        raw = nested
+    return config_from_dict(raw)
+
+
+def stacked_state(state: dict, names: dict[str, dict]) -> dict:
+    """A stacked-path checkpoint of the earlier layout (parameters as lists in module order,
+    one noise stream dict) in today's (by name): runs trained before 2026-12-14 stay
+    loadable. ``names``: today's parameter names per group (``actor``, ``critic``)."""
+    if "params" in state:  # today's
+        return state
+
+    def named(actor: list, critic: list) -> dict:
+        return {"actor": dict(zip(names["actor"], actor, strict=True)),
+                "critic": dict(zip(names["critic"], critic, strict=True))}  # fmt: skip
+
+    n = len(names["actor"])
+    streams = state["streams"]
+    return {
+        **state,
+        "params": named(state["actor"], state["critic"]),
+        "target": named(state["target_actor"], state["target_critic"]),
+        "adam": {k: named(v[:n], v[n:]) for k, v in state["adam"].items()},
+        "exploration": {"episodes": state["episodes"], "streams": {
+            k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")}},
+        "streams": {"sample": streams["sample"]},
+    }  # fmt: skip
+
+
+def world_of_unrecorded_run(cfg, job: Path):
+    """The world of a run that recorded none (before the turn rate became a setting), as the
+    report reads it: its config's layout file (beside the job where the path is relative to
+    it) with its maze settings, at the 6deg turn rate all those runs drove at."""
+    from envs.layout import resolve_layout
+
+    layout = str(cfg.maze.layout)
+    if not Path(layout).exists() and (job / layout).exists():
+        layout = str(job / layout)
+    overrides = {k: v for k, v in (cfg.maze.get("settings") or {}).items() if v is not None}
+    overrides.setdefault("max_turn_deg", 6.0)  # runs that recorded no world ran at 6deg
+    return resolve_layout(layout, cfg.speed, **overrides)
+
+
+def shipped_turns(layout) -> dict | None:
+    """The turns of a world recorded before layouts listed them (``MazeLayout.turns``): those
+    of the shipped layout of the same name whose walls are equal; None where there is none
+    (a user's maze, or walls that differ from the shipped ones)."""
+    import numpy as np
+
+    from envs.layout import available_mazes, load_layout
+
+    if layout.name not in available_mazes():
+        return None
+    shipped = load_layout(layout.name)
+    same = len(shipped.walls) == len(layout.walls) and all(
+        np.array_equal(a, b) for a, b in zip(shipped.walls, layout.walls, strict=True)
+    )
+    return shipped.turns if same else None

@@ -1,0 +1,92 @@
+"""Composing conf/ with Hydra: the schema and the resolvers conf/ uses, and the step from a
+composed config to the typed ``RunConfig`` the rest of mdac takes.
+
+The one module of mdac that knows Hydra. ``train.py`` calls ``register`` before
+``hydra.main`` composes; ``compose`` gives code without a command line (tests, notebooks)
+exactly what ``python train.py <overrides>`` composes.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf.errors import OmegaConfBaseException
+
+from mdac.config import ConfigError, RunConfig, omegaconf_message
+
+CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
+
+
+def _variant_tag(worker: str, reward: str, target: bool) -> str:
+    """ "" for the paper's modules, reward and observation, else e.g. "/td3-per_module-target",
+    so a run with a switch on gets a directory of its own."""
+    if (worker, reward, target) == ("ddpg", "shared", False):
+        return ""
+    return "/" + "-".join([worker, reward] + (["target"] if target else []))
+
+
+RESOLVERS = {
+    # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
+    "speed_tag": lambda v: "default" if v is None else f"{v:g}",
+    "first": lambda *v: next((x for x in v if x is not None), None),
+    "variant_tag": _variant_tag,
+    # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each in seeds0-15/seed<k>/)
+    "seed_tag": lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
+}
+
+
+def register() -> None:
+    """Store the schema as ``run_schema`` (conf/config.yaml's defaults list names it first)
+    and the resolvers conf/ uses. Idempotent; ``train.py`` and ``compose`` call it."""
+    from hydra.core.config_store import ConfigStore
+
+    ConfigStore.instance().store(name="run_schema", node=RunConfig)
+    for name, fn in RESOLVERS.items():
+        OmegaConf.register_new_resolver(name, fn, replace=True)
+
+
+def compose(*overrides: str) -> DictConfig:
+    """What ``python train.py <overrides>`` composes from conf/ (Hydra's compose API), with
+    its ``hydra`` node: the same groups, presets (``+experiment=...``) and type checks."""
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+
+    register()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return hydra_compose("config", overrides=list(overrides), return_hydra_config=True)
+
+
+def without_hydra(cfg: DictConfig) -> DictConfig:
+    """The job's config as ``hydra.main`` hands it over (no ``hydra`` node), still typed."""
+    if "hydra" not in cfg:
+        return cfg
+    cfg = cfg.copy()
+    with open_dict(cfg):
+        del cfg["hydra"]
+    return cfg
+
+
+def typed(cfg: DictConfig) -> RunConfig:
+    """A composed config (without its ``hydra`` node) -> the typed, checked ``RunConfig``."""
+    cfg = without_hydra(cfg)
+    try:
+        config: RunConfig = OmegaConf.to_object(cfg)
+    except OmegaConfBaseException as err:
+        raise ConfigError(omegaconf_message(err)) from None
+    except ValueError as err:  # a section's own validation, e.g. the method's modules
+        raise ConfigError(str(err)) from None
+    return config.check()
+
+
+def hydra_files(cfg: DictConfig, hydra_cfg: DictConfig | None) -> dict[str, str]:
+    """Hydra's own record of a job (``.hydra/config.yaml``, ``hydra.yaml``,
+    ``overrides.yaml``) as texts, for the run to write once its settings are accepted
+    (conf/config.yaml stops Hydra writing them itself: ``hydra.output_subdir: null``)."""
+    files = {"config.yaml": OmegaConf.to_yaml(without_hydra(cfg))}
+    if hydra_cfg is not None:
+        files["hydra.yaml"] = OmegaConf.to_yaml(OmegaConf.create({"hydra": hydra_cfg}))
+        files["overrides.yaml"] = OmegaConf.to_yaml(
+            OmegaConf.create(list(hydra_cfg.overrides.task))
+        )
+    return files

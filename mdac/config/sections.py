@@ -1,0 +1,258 @@
+"""The sections of the run config: each key with its type, default and one-line help.
+
+``RunConfig`` (``mdac.config.run``) composes them; conf/ fills them (each group option one
+section). A section checks its own ranges (``check``), naming its keys as a user types them
+(``learner.batch_size``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A bad config value, named by its key as a user types it (``train.frames``)."""
+
+
+def _identity(default=dataclasses.MISSING, factory=dataclasses.MISSING):
+    """A field a resumed run must share with the run that wrote its checkpoint."""
+    return dataclasses.field(default=default, default_factory=factory,
+                             metadata={"identity": True})  # fmt: skip
+
+
+def _section(cls):
+    return dataclasses.field(default_factory=cls)
+
+
+# network.activation: the hidden layers' nonlinearity, by its torch.nn class (the actor's
+# output is always tanh; mdac.agents.networks builds the layers).
+ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU",
+               "gelu": "GELU", "silu": "SiLU"}  # fmt: skip
+
+
+@dataclasses.dataclass
+class NetworkConfig:
+    hidden: tuple[int, ...] = (100, 20)  # hidden widths of every actor and critic
+    activation: str = "relu"  # hidden nonlinearity, one of ACTIVATIONS
+
+    def __post_init__(self):
+        self.hidden = tuple(self.hidden)
+
+    def check(self) -> None:
+        if not self.hidden or any(h < 1 for h in self.hidden):
+            raise ValueError(
+                f"network.hidden={list(self.hidden)}: need a non-empty list of positive widths"
+            )
+        if self.activation not in ACTIVATIONS:
+            raise ValueError(
+                f"network.activation={self.activation!r}: expected one of {sorted(ACTIVATIONS)}"
+            )
+
+
+@dataclasses.dataclass
+class LearnerConfig:
+    buffer_size: int = 1000  # replay memory per module (transitions)
+    batch_size: int = 16  # transitions per gradient step
+    gamma: float = 0.9  # discount
+    tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
+    lr_actor: float = 1e-4
+    lr_critic: float = 1e-4
+    adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
+    adam_eps: float = 1e-8  # Adam's denominator term
+
+    def __post_init__(self):
+        self.adam_betas = tuple(self.adam_betas)
+
+    def check(self) -> None:
+        """Refuse values that would train nothing or diverge, naming ``learner.<key>``."""
+        if self.buffer_size < 1:
+            raise ValueError(f"learner.buffer_size must be >= 1, got {self.buffer_size}")
+        if not 1 <= self.batch_size <= self.buffer_size:
+            raise ValueError(
+                f"learner.batch_size must be in [1, learner.buffer_size = {self.buffer_size}] "
+                f"(a batch is drawn from the memory), got {self.batch_size}"
+            )
+        if not 0 <= self.gamma <= 1:  # also refuses nan
+            raise ValueError(f"learner.gamma must be in [0, 1], got {self.gamma}")
+        if not 0 < self.tau <= 1:
+            raise ValueError(f"learner.tau must be in (0, 1], got {self.tau}")
+        for name in ("lr_actor", "lr_critic"):
+            lr = getattr(self, name)
+            if not (math.isfinite(lr) and lr > 0):
+                raise ValueError(f"learner.{name} must be a finite number > 0, got {lr}")
+        if len(self.adam_betas) != 2 or not all(0 <= b < 1 for b in self.adam_betas):
+            raise ValueError(
+                f"learner.adam_betas must be two numbers in [0, 1), got {list(self.adam_betas)}"
+            )
+        if not (math.isfinite(self.adam_eps) and self.adam_eps > 0):
+            raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
+
+
+# The worker algorithms: one file each in mdac/agents/workers/, found by its name.
+WORKER_DIR = Path(__file__).resolve().parents[1] / "agents" / "workers"
+
+
+def worker_algorithms() -> list[str]:
+    return sorted(p.stem for p in WORKER_DIR.glob("*.py") if not p.stem.startswith("_"))
+
+
+@dataclasses.dataclass
+class WorkerConfig:
+    """What every module learns with: DDPG (the paper) or TD3, which is DDPG with three
+    tricks switched on (Fujimoto et al. 2018); each trick is a switch of its own."""
+
+    name: str = "ddpg"  # the algorithm: mdac/agents/workers/<name>.py (conf/worker/<name>.yaml)
+    twin_critics: bool = False  # two critics; the target takes the smaller of their values
+    policy_noise: float = 0.0  # std of the noise on the target action (target smoothing)
+    noise_clip: float = 0.5  # ... clipped to +-noise_clip, then the action to [-1, 1]
+    policy_delay: int = 1  # the actor and the targets update every policy_delay critic steps
+
+    @property
+    def is_ddpg(self) -> bool:
+        """Are TD3's loss tricks (twin critics, smoothing) off? The delay is the update's."""
+        return not self.twin_critics and self.policy_noise == 0
+
+    def check(self) -> None:
+        if self.name not in worker_algorithms():
+            raise ValueError(
+                f"worker.name={self.name!r}: expected one of {worker_algorithms()} "
+                "(the files of mdac/agents/workers/)"
+            )
+        if self.policy_delay < 1:
+            raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")
+        for key in ("policy_noise", "noise_clip"):
+            value = getattr(self, key)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"worker.{key} must be a finite number >= 0, got {value}")
+        if self.policy_noise > 0 and self.noise_clip == 0:
+            raise ValueError("worker.noise_clip=0 would switch worker.policy_noise off: set it > 0")
+        tricks = [k for k, on in (("twin_critics", self.twin_critics),
+                                  ("policy_noise", self.policy_noise > 0),
+                                  ("policy_delay", self.policy_delay > 1)) if on]  # fmt: skip
+        if self.name == "ddpg" and tricks:  # the label names the run (directories, reports)
+            raise ValueError(
+                f"worker.name=ddpg with TD3's {', '.join(f'worker.{k}' for k in tricks)}: "
+                "use worker=td3 (and switch off the tricks you do not want)"
+            )
+
+
+@dataclasses.dataclass
+class MazeConfig:
+    name: str = "maze1"  # the maze's name, in run directories and titles
+    layout: str = _identity("maze1")  # a shipped layout name or the path to a layout .yaml
+    episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
+    noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
+    # Overrides of the layout's settings (envs.layout.MazeSettings: step_reward,
+    # collision_reward, success_divisor, max_steps, pose_in_obs, max_turn_deg); null keeps
+    # the layout's value (and is dropped). Checked by the layout, which names the key.
+    settings: dict[str, Any] = _identity(factory=dict)
+
+    def __post_init__(self):
+        self.settings = {k: v for k, v in self.settings.items() if v is not None}
+        # A relative layout path is made absolute, so the run records where its maze came from.
+        if Path(self.layout).suffix in (".yaml", ".yml"):
+            self.layout = str(Path(self.layout).resolve())
+
+
+@dataclasses.dataclass
+class TrainConfig:
+    episodes: int | None = None  # episode budget per seed; null: the maze's (maze.episodes)
+    frames: int | None = None  # optional cap on env steps x robots; whichever ends first
+    num_envs: int = _identity(1)  # robots collecting in parallel for each seed (paper: 1)
+    updates_per_step: int = _identity(1)  # gradient steps per module per env step (UTD ratio)
+    compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
+    # The stacked fast path, all modules (and seeds) in one update; false: the reference
+    # path, one TorchRL DDPGLoss per module (one seed per process).
+    fused_update: bool = _identity(True)
+    compile_update: bool = True  # torch.compile the fused update (~10 s once)
+    progress: bool = True  # tqdm progress bar
+
+
+@dataclasses.dataclass
+class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma_init, ...)
+    sigma_init: float | None = None
+    sigma_end: float | None = None
+    anneal_episodes: int | None = None
+
+
+@dataclasses.dataclass
+class PerModuleNoise:
+    manager: ModuleNoise = _section(ModuleNoise)  # M0's gate decisions
+    steer: ModuleNoise = _section(ModuleNoise)  # M1, the steering worker
+    speed: ModuleNoise = _section(ModuleNoise)  # M2, the speed worker
+
+
+@dataclasses.dataclass
+class NoiseConfig:  # Gaussian exploration noise on every module's action
+    sigma_init: float = 0.5  # standard deviation at the start
+    sigma_end: float = 0.0  # ... decaying linearly to this
+    anneal_episodes: int | None = None  # over this many episodes; null: the maze's
+    # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
+    per_module: PerModuleNoise = _section(PerModuleNoise)
+
+    def own(self, module: str) -> dict:
+        """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
+        return {k: v for k, v in dataclasses.asdict(getattr(self.per_module, module)).items()
+                if v is not None}  # fmt: skip
+
+    def schedule(self, module: str) -> dict:
+        """``module``'s sigma_init, sigma_end and anneal_episodes."""
+        shared = {k: getattr(self, k) for k in ("sigma_init", "sigma_end", "anneal_episodes")}
+        return shared | self.own(module)
+
+
+@dataclasses.dataclass
+class ObsConfig:
+    target: bool = False  # append the target's bearing and distance (3 values)
+
+
+@dataclasses.dataclass
+class ModuleWeights:
+    manager: float = 0.0
+    steer: float = 0.0
+    speed: float = 0.0
+
+
+REWARDS = ("shared", "per_module")
+LOGGER_BACKENDS = ("csv", "wandb", "tensorboard", "none")
+WANDB_MODES = ("offline", "online", "disabled")
+
+
+@dataclasses.dataclass
+class RewardConfig:
+    # shared: every module learns from the maze's reward (the paper); per_module: each module
+    # also gets its own term, ``progress.<module>`` x the step's geodesic progress toward the
+    # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
+    name: str = "shared"
+    progress: ModuleWeights = _section(ModuleWeights)
+
+    def weights(self) -> dict[str, float]:
+        return dataclasses.asdict(self.progress)
+
+
+@dataclasses.dataclass
+class EvalConfig:
+    interval: int = 10  # greedy evaluation every this many episodes (0: never)
+    episodes: int = 1  # greedy episodes per evaluation (world and policy are deterministic)
+
+
+@dataclasses.dataclass
+class CheckpointConfig:
+    interval: int = 50  # episodes between checkpoints; one is always written at the end
+
+
+@dataclasses.dataclass
+class LoggerConfig:
+    backend: str = "csv"  # csv, tensorboard, wandb or none (TorchRL loggers, <run dir>/logs)
+    project: str = "mdac"  # wandb project
+    mode: str = "offline"  # wandb: offline (sync later), online or disabled
+    group: str | None = None  # wandb group (conf/logger/wandb.yaml: the experiment's name)
+
+    def check(self) -> None:
+        if self.backend not in LOGGER_BACKENDS:
+            raise ValueError(f"logger.backend={self.backend!r}: expected one of {LOGGER_BACKENDS}")
+        if self.mode not in WANDB_MODES:
+            raise ValueError(f"logger.mode={self.mode!r}: expected one of {WANDB_MODES}")

@@ -1,0 +1,246 @@
+"""The contract of an exported policy: the JSON beside the file that says what each input
+and output number means, which world and code the weights came from, and the check of an
+observation's width against it (``mdac.export``'s file format; docs/export.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import logging
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from envs.layout import layout_digest, layout_to_dict
+from envs.physics import (
+    N_RAYS,
+    POSE_DIM,
+    RAY_FAN,
+    RAY_RANGE,
+    SPEED_RATE_MIN,
+    SPEED_RATE_SPAN,
+    TARGET_DIM,
+)
+from envs.registration import GYM_IDS
+from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
+from mdac.training.builders import seed_dirs
+from mdac.training.checkpoint import CHECKPOINT
+
+log = logging.getLogger(__name__)
+
+FORMATS = ("pt2", "onnx")
+CONTRACT_VERSION = 1
+
+
+class ObservationWidthError(ValueError):
+    """An observation whose width is not the one the exported policy was traced with."""
+
+
+def contract_path(path: str | Path) -> Path:
+    """The JSON beside an exported file: same stem, ``.json``."""
+    return Path(path).with_suffix(".json")
+
+
+def check_observation(shape: Sequence[int], contract: dict) -> None:
+    """Refuse an observation that is not ``(B, width)``, naming the width the file expects.
+
+    The graph itself refuses a wrong width as well: the pt2 module fails a guard
+    (``observation.size()[1] == 25``) and onnxruntime reports invalid dimensions. Neither
+    message says where the expected width comes from, so callers check first.
+    """
+    width = contract["observation"]["width"]
+    if len(shape) != 2:
+        raise ObservationWidthError(
+            f"observation has shape {tuple(shape)}, the policy expects (B, {width}): "
+            "a batch of observations (the JSON's observation layout)"
+        )
+    if shape[-1] != width:
+        raise ObservationWidthError(
+            f"observation has width {shape[-1]}, the policy expects {width} "
+            "(the JSON's observation layout)"
+        )
+
+
+# -- the contract (the JSON) ------------------------------------------------------------
+
+
+def observation_layout(width: int, pose_in_obs: bool, target_in_obs: bool) -> dict:
+    """Which entries of the observation are which (``envs.physics.MazePhysics.observe``)."""
+    parts = [{
+        "name": "rays", "start": 0, "stop": N_RAYS,
+        "meaning": f"{N_RAYS} ray readings: distance to the first wall / {RAY_RANGE:g} "
+                   f"(1 = nothing within range), rays at heading + linspace("
+                   f"{-np.degrees(RAY_FAN):g}, {np.degrees(RAY_FAN):g}, {N_RAYS}) degrees, "
+                   "from the robot's right to its left",
+    }]  # fmt: skip
+    at = N_RAYS
+    if pose_in_obs:
+        parts.append({
+            "name": "pose", "start": at, "stop": at + POSE_DIM,
+            "meaning": "x / world_size, y / world_size, theta / (2 pi), "
+                       f"v / ({SPEED_RATE_MIN + SPEED_RATE_SPAN:g} v0), each clipped to [0, 1]",
+        })  # fmt: skip
+        at += POSE_DIM
+    if target_in_obs:
+        parts.append({
+            "name": "target", "start": at, "stop": at + TARGET_DIM,
+            "meaning": "the target centre's bearing in the robot's frame as (cos + 1) / 2 "
+                       "and (sin + 1) / 2, and its distance / world_size clipped to [0, 1]",
+        })  # fmt: skip
+        at += TARGET_DIM
+    if at != width:
+        raise ValueError(f"observation layout adds up to {at} entries, the env gives {width}")
+    return {"width": width, "dtype": "float32", "shape": ["B", width], "range": [0.0, 1.0],
+            "parts": parts}  # fmt: skip
+
+
+def action_contract(method_name: str, v0: float) -> list[dict]:
+    """Each output: its name, dtype, shape, range and meaning, in output order."""
+    method = get_method(method_name)
+    rate_max = SPEED_RATE_MIN + SPEED_RATE_SPAN
+    outputs = [{
+        "name": ACTION_KEYS["steer"], "dtype": "float32", "shape": ["B", 1],
+        "range": [-1.0, 1.0],
+        "meaning": "steering: heading change = steer x max_turn_deg this step",
+    }]  # fmt: skip
+    if not method.speed_control:
+        return outputs
+    gate = GATES[method.gate]
+    rule = {"always": "always True (double DDPG: the speed worker acts every step)",
+            "manager": "manager > 0 (MDAC: the manager lets the speed worker act)"}  # fmt: skip
+    outputs += [
+        {
+            "name": ACTION_KEYS["speed"], "dtype": "float32", "shape": ["B", 1],
+            "range": [-1.0, 1.0],
+            "meaning": f"speed command u: v = v0 x ({SPEED_RATE_MIN:g} + "
+                       f"{0.5 * SPEED_RATE_SPAN:g} (u + 1)), i.e. {SPEED_RATE_MIN:g} .. "
+                       f"{rate_max:g} x v0 (v0 = {v0:g}; u = 0.2 keeps v0); applies only "
+                       "where speed_on is True",
+        },
+        {
+            "name": GATE_KEY, "dtype": "bool", "shape": ["B", 1], "range": [False, True],
+            "meaning": "does the speed command apply this step? False: the speed is held. "
+                       f"Here: {rule.get(method.gate, f'the {gate.gates} gate of {gate.reads}')}",
+        },
+    ]  # fmt: skip
+    return outputs
+
+
+def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
+                       target_in_obs: bool) -> dict:  # fmt: skip
+    """How to make the Gymnasium env of this world and feed it the outputs.
+
+    The Gymnasium env applies a speed command on every step and has no ``speed_on``. Where
+    the gate is closed, a driver sends the command that keeps the current speed, which it
+    reads from ``info["speed"]``.
+    """
+    env_id = {maze: gym_id for gym_id, maze in GYM_IDS.items()}.get(world_name)
+    overrides = {k: v for k, v in settings.items() if k != "v0"}
+    return {
+        "id": env_id,  # None: not a shipped maze; pass the recorded world as ``maze``
+        "kwargs": {"speed": settings["v0"], "speed_control": speed_control,
+                   "target_in_obs": target_in_obs, **overrides},  # fmt: skip
+        "action": "[steer, u] with speed control, else [steer]; where speed_on is False, "
+                  "u = hold_command(info['speed'])" if speed_control else "[steer]",
+        "hold_command": f"u = 2 (v / v0 - {SPEED_RATE_MIN:g}) / {SPEED_RATE_SPAN:g} - 1",
+        "speed_rate_min": SPEED_RATE_MIN,
+        "speed_rate_span": SPEED_RATE_SPAN,
+    }  # fmt: skip
+
+
+def weights_digest(policy: torch.nn.Module) -> str:
+    """A short hash of the policy's weights: it tells one export's JSON from another's."""
+    h = hashlib.sha256()
+    for name, p in sorted(policy.state_dict().items()):
+        h.update(name.encode())
+        h.update(p.detach().cpu().contiguous().numpy().tobytes())
+    return h.hexdigest()[:16]
+
+
+def _checkpoint_path(run_dir: Path) -> Path:
+    # As ``load_run`` finds it: a seed's directory of a seed-batched run reads <run>/.
+    path = run_dir / CHECKPOINT
+    return path if path.exists() else run_dir.parent / CHECKPOINT
+
+
+def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
+    """The JSON beside the file: the input and outputs, the world and the run it came from."""
+    method = get_method(settings.method)
+    layout = env.layout
+    record = torch.load(
+        _checkpoint_path(run_dir), weights_only=False, map_location="cpu", mmap=True
+    )  # fmt: skip  (mmap: the replay memory is not read)
+    digest = layout_digest(layout)
+    recorded = record.get("world", {}).get("digest")
+    if recorded is not None and recorded != digest:
+        raise RuntimeError(f"{run_dir}: the rebuilt world has digest {digest}, the run "
+                           f"recorded {recorded}")  # fmt: skip
+    width = env.observation_spec["observation"].shape[-1]
+    outputs = action_contract(method.name, layout.settings.v0)
+    dirs = seed_dirs(settings, _checkpoint_path(run_dir).parent)
+    seed = settings.seed_list[dirs.index(run_dir)] if run_dir in dirs else settings.seed
+    world_settings = dataclasses.asdict(layout.settings)
+    return {
+        "contract_version": CONTRACT_VERSION,
+        "method": method.name,
+        "modules": list(method.modules),
+        "input_names": ["observation"],
+        "output_names": [o["name"] for o in outputs],
+        "observation": observation_layout(
+            width, layout.settings.pose_in_obs, settings.obs.target
+        ),  # fmt: skip
+        "outputs": outputs,
+        "world": {
+            "name": layout.name,
+            "digest": digest,
+            "settings": world_settings,
+            "target_in_obs": settings.obs.target,
+            "layout": layout_to_dict(layout),  # the exact world, to rebuild it anywhere
+        },
+        "gymnasium": gymnasium_contract(
+            layout.name, world_settings, method.speed_control, settings.obs.target
+        ),  # fmt: skip
+        "run": {
+            "run_dir": str(run_dir.resolve()),
+            "seed": seed,
+            "trained_episodes": counters["episodes"],
+            "worker": settings.worker.name,
+            "reward": settings.reward.name,
+            "code": record.get("code"),  # the commit the run trained from, and a dirty flag
+            "world_digest": recorded,  # as the run recorded it (None: an early run)
+        },
+        "weights_digest": weights_digest(policy),
+        "exported_with": {"torch": torch.__version__},
+    }
+
+
+# -- the graph --------------------------------------------------------------------------
+
+
+def _dumps(contract: dict) -> str:
+    """Indented JSON with each list of numbers on one line: the walls stay readable."""
+    text = json.dumps(contract, indent=2)
+    numbers = re.compile(r"\[\s*(-?[\d.eE+-]+(?:,\s*-?[\d.eE+-]+)*)\s*\]")
+    return numbers.sub(lambda m: "[" + ", ".join(re.split(r",\s*", m.group(1))) + "]", text) + "\n"
+
+
+def _refuse_foreign_contract(out: Path, contract: dict) -> None:
+    """The JSON is shared by ``x.pt2`` and ``x.onnx``. Refuse to overwrite it with another
+    policy's contract while the other format's file still relies on it."""
+    json_path = contract_path(out)
+    if not json_path.exists():
+        return
+    old = json.loads(json_path.read_text())
+    siblings = [out.with_suffix(f".{f}") for f in FORMATS if out.with_suffix(f".{f}") != out]
+    if old.get("weights_digest") != contract["weights_digest"] and any(
+        s.exists() for s in siblings
+    ):
+        raise FileExistsError(
+            f"{json_path} describes another policy, and {[str(s) for s in siblings if s.exists()]}"
+            " still uses it: choose another --out"
+        )

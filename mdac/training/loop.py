@@ -1,0 +1,104 @@
+"""Training one method on one maze: env, modules, collector, memories, losses, loop.
+
+Reads top to bottom like TorchRL's ``sota-implementations/ddpg``. Everything comes in as
+one typed config (``mdac.config.RunConfig``); ``train.py`` composes it with Hydra.
+
+One training step, for every robot of the batched env:
+1. the collector runs the hierarchical policy (manager -> workers -> speed gate, each with
+   its exploration noise) and steps the env;
+2. every module stores its own transitions (``mdac.agents.storage``: the speed worker of
+   MDAC only where it acted);
+3. every module whose memory holds a batch takes ``updates_per_step`` gradient steps;
+4. finished episodes become CSV rows; at episode boundaries the noise anneals, greedy
+   evaluations and checkpoints happen (``mdac.training.run.TrainingRun``).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from torchrl.collectors import Collector
+
+from mdac.agents import make_agent
+from mdac.config import RunConfig
+from mdac.training.builders import make_env, make_layout
+from mdac.training.checkpoint import load_resume_point, seed_everything, set_rng_state
+from mdac.training.greedy import greedy_episodes
+from mdac.training.provenance import code_version, world_record
+from mdac.training.records import write_summaries
+from mdac.training.run import TrainingRun, finished_summary
+from mdac.training.runlock import run_lock
+
+log = logging.getLogger(__name__)
+
+
+def train(config: RunConfig, run_dir: str | Path, logger=None, resume: bool = False,
+          resolved: dict | None = None) -> dict:  # fmt: skip
+    """Train one method for ``config.seeds`` seeds; each seed's directory gets episodes.csv,
+    eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
+
+    ``resolved`` (the run's resolved config, as config.yaml holds it) is saved in the
+    checkpoint beside the typed settings. Returns a summary of the run.
+    """
+    config.check()
+    run_dir = Path(run_dir)
+    with run_lock(run_dir):
+        return _train(config, run_dir, logger, resume, resolved)
+
+
+def _train(config: RunConfig, run_dir: Path, logger, resume: bool, resolved: dict | None):
+    # The world, and the checkpoint to continue from: both checked before anything is written.
+    layout = make_layout(config)
+    world, code = world_record(layout), code_version()
+    restored = load_resume_point(run_dir, config, world, resume)
+    finished = finished_summary(config, run_dir, restored)
+    if finished is not None:
+        return finished
+
+    # Env (every robot of every seed in one batch), agent, the run's records, collector.
+    seed_everything(config.seed)
+    env = make_env(config, layout=layout)
+    eval_env = make_env(config, batch=config.seeds, layout=layout)  # an evaluation slot a seed
+    obs_dim = env.observation_spec["observation"].shape[-1]
+    agent = make_agent(config, obs_dim)
+    record = {"config": resolved, "world": world, "code": code, "obs_dim": obs_dim}
+    run = TrainingRun(config, run_dir, agent, eval_env, logger, restored, record)
+    collector = Collector(
+        env,
+        agent.policy,
+        frames_per_batch=config.seeds * config.train.num_envs,  # one env step of every robot
+        total_frames=-1,
+        trust_policy=True,
+        auto_register_policy_transforms=False,
+        track_traj_ids=False,
+    )
+    if restored is not None:  # after the collector: its construction runs the policy once
+        agent.load_state_dict(restored["agent"])  # (which draws exploration noise)
+        set_rng_state(restored["rng"])
+    run.freeze_spent()
+
+    # The loop: one env step of every robot, then store, learn, record.
+    try:
+        for data in collector if not run.finished() else ():  # a finished run stays so
+            steps = data.reshape(-1)  # seed after seed, robot after robot
+            losses = run.learn(steps)
+            run.record_episodes(steps, losses)
+            if run.finished():
+                break
+            run.checkpoint_if_due()
+    finally:
+        run.bar.close()
+        collector.shutdown()
+    run.checkpoint()  # counts the loop's time; the final greedy episode and summaries are not in it
+    run.close()
+
+    # Each seed's final greedy episode and summary.
+    for i in range(config.seeds):
+        agent.snapshot(i, i)
+    final = greedy_episodes(agent.eval_policy, eval_env)
+    provenance = {"world": {k: world[k] for k in ("name", "digest", "settings")}, "code": code,
+                  "history": run.counters["history"]}  # fmt: skip
+    summary = write_summaries(config, agent, final, run_dir, run.counters, provenance)
+    log.info("finished: %s", summary)
+    return summary

@@ -1,0 +1,12 @@
+- method=mdac
+- train.episodes=3
+- learner.buffer_size=64
+- network.hidden=[8]
+- eval.interval=1
+- checkpoint.interval=0
+- train.compile_physics=false
+- train.compile_update=false
+- train.progress=false
+- logger.backend=none
+- threads=1
+- train.fused_update=false

@@ -1,0 +1,56 @@
+"""Runs trained by earlier code stay usable: a run directory written by 7407ec7 (the last
+commit before the package was laid out by concept; tests/data/run_7407ec7_<path>, made by
+``python train.py`` of that commit with the overrides in its .hydra/overrides.yaml)
+evaluates, and resumes on today's code exactly as a run of today's code would have gone on."""
+
+from __future__ import annotations
+
+import csv
+import shutil
+from pathlib import Path
+
+import pytest
+
+from mdac.analysis.evaluate import load_run
+from mdac.composition import compose, hydra_files, typed
+from mdac.training.job import run_job
+
+DATA = Path(__file__).parent / "data"
+
+
+def overrides_of(run: Path) -> list[str]:
+    text = (run / ".hydra" / "overrides.yaml").read_text()
+    return [line.removeprefix("- ") for line in text.splitlines() if line.startswith("- ")]
+
+
+def job(run_dir: Path, *overrides: str) -> dict:
+    cfg = compose(*overrides)
+    return run_job(typed(cfg), run_dir, hydra_files(cfg, cfg.hydra))
+
+
+def rows(path: Path) -> list[dict]:
+    with path.open(newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize("path", ["stacked", "reference"])
+def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, path):
+    old = DATA / f"run_7407ec7_{path}"
+    resumed, fresh = tmp_path / "resumed", tmp_path / "fresh"
+    shutil.copytree(old, resumed)
+    more = [o for o in overrides_of(old) if not o.startswith("train.episodes=")]
+    job(resumed, *more, "train.episodes=5", "resume=true")
+    job(fresh, *more, "train.episodes=5")
+    for name in ("episodes.csv", "eval.csv"):
+        kept = rows(resumed / name)
+        assert kept[:3] == rows(old / name)  # the old episodes are the run's, untouched
+        assert kept == rows(fresh / name)  # ... and it went on exactly as today's code does
+    assert len(kept) == 5
+
+
+@pytest.mark.parametrize("path", ["stacked", "reference"])
+def test_a_run_of_7407ec7_evaluates(path):
+    settings, policy, env, counters = load_run(DATA / f"run_7407ec7_{path}")
+    assert counters["episodes"] == 3 and settings.method.name == "mdac"
+    assert settings.train.fused_update == (path == "stacked")
+    assert env.layout.settings.max_turn_deg == 5.0
