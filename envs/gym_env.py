@@ -99,6 +99,8 @@ class MazeGymEnv(gym.Env):
                 out = self._step_fn(self._state, a[0:1], a[1:2], None)
             else:
                 out = self._step_fn(self._state, a[0:1], None, None)
+        if not bool(out.state_finite):
+            raise ValueError("the robot's pose would not be finite after this step")
         self._state, self._obs = out.state, out.observation
         success, collision = bool(out.success), bool(out.collision)
         return (

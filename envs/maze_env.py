@@ -173,14 +173,18 @@ class MazeEnv(EnvBase):
         # the state, or the graph grows every step, across resets, into the policy.
         with torch.no_grad():
             out = self._step_fn(self._state, steer, speed_cmd, speed_on)
-        if self.validate_actions and not out.actions_finite:  # before any state changes
+        # One flag for both checks (one host sync per step), before any state changes.
+        if self.validate_actions and not bool(out.actions_finite & out.state_finite):
             self._raise_not_finite(
                 {"steer": steer, "speed_cmd": speed_cmd} if self.speed_control else {"steer": steer}
             )
+            bad = (~torch.isfinite(out.state).all(-1)).nonzero().flatten().tolist()
+            raise ValueError(f"the pose of robot(s) {bad[:10]} would not be finite after this "
+                             "step: the world refuses it rather than drive on")  # fmt: skip
         self._state.copy_(out.state)
         self._obs.copy_(out.observation)
         values = out._asdict()
-        del values["state"], values["actions_finite"]
+        del values["state"], values["actions_finite"], values["state_finite"]
         if values["progress"] is None:
             del values["progress"]
         return self._shaped(values)

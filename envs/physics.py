@@ -58,6 +58,7 @@ class StepOutput(NamedTuple):
     success: torch.Tensor  # (N, 1) bool
     collision: torch.Tensor  # (N, 1) bool
     actions_finite: torch.Tensor  # () bool: False if any steer or speed command was NaN/inf
+    state_finite: torch.Tensor  # () bool: False if any robot's new pose or speed is NaN/inf
     progress: torch.Tensor | None  # (N, 1) geodesic progress of the step; None when not asked
 
 
@@ -243,6 +244,7 @@ class MazePhysics(nn.Module):
             success=success[:, None],
             collision=collision[:, None],
             actions_finite=actions_finite,
+            state_finite=torch.isfinite(new_state).all(),
             progress=(self.geodesic_fraction(p0) - self.geodesic_fraction(p))[:, None]
             if self.progress
             else None,

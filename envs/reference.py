@@ -9,66 +9,29 @@ wall arrays); numpy only vectorizes over rays x wall segments.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
+import yaml
 
 TWO_PI = 2.0 * math.pi
 
-# Vertex lists keep the spec's layout, several vertices a line.
-# fmt: off
-LAYOUTS: dict[str, dict] = {
-    "maze1": {
-        "walls": [[(20, 20), (60, 20), (60, 160), (300, 160), (300, 200), (20, 200)]],
-        "start": (40.0, 40.0, 90.0),
-        "target": (260.0, 160.0, 300.0, 200.0),
-        "step_reward": 0.001,
-        "collision_reward": -1.0,
-        "success_divisor": 700.0,
-        "max_steps": 1000,
-        "v0": 40.0,
-        "pose_in_obs": False,
-        "max_turn_deg": 5.0,
-    },
-    "maze2": {
-        "walls": [
-            [
-                (20, 20), (260, 20), (310, 70), (310, 260), (270, 320), (20, 320), (20, 140),
-                (55, 140), (55, 285), (250, 285), (260, 255), (260, 90), (240, 70), (20, 70),
-            ]
-        ],
-        "start": (45.0, 45.0, 0.0),
-        "target": (20.0, 140.0, 55.0, 180.0),
-        "step_reward": 0.0001,
-        "collision_reward": -1.0,
-        "success_divisor": 600.0,
-        "max_steps": 1000,
-        "v0": 50.0,
-        "pose_in_obs": False,
-        "max_turn_deg": 5.0,
-    },
-    "maze3": {
-        "walls": [
-            [
-                (20, 20), (150, 20), (150, 30), (170, 30), (170, 20), (460, 20), (460, 180),
-                (150, 180), (150, 170), (130, 170), (130, 180), (60, 180), (60, 260), (200, 260),
-                (200, 270), (220, 270), (220, 260), (460, 260), (460, 300), (340, 300),
-                (340, 290), (320, 290), (320, 300), (20, 300), (20, 140), (250, 140), (250, 150),
-                (270, 150), (270, 140), (420, 140), (420, 60), (320, 60), (320, 50), (300, 50),
-                (300, 60), (20, 60),
-            ]
-        ],
-        "start": (40.0, 40.0, 0.0),
-        "target": (420.0, 260.0, 460.0, 300.0),
-        "step_reward": 0.0002,
-        "collision_reward": -4.0,
-        "success_divisor": 800.0,
-        "max_steps": 800,
-        "v0": 40.0,
-        "pose_in_obs": True,
-        "max_turn_deg": 5.0,
-    },
-}
-# fmt: on
+LAYOUT_DIR = Path(__file__).parent / "layouts"
+
+
+def _spec_layout(name: str) -> dict:
+    """A shipped maze as this oracle takes it, read from its layout file (the one home of a
+    maze's geometry; tests/test_layouts.py pins the files to the worlds checked against
+    MAZES.md by their digests). Read with yaml alone, not with ``envs.layout``'s loader: the
+    oracle shares no code with the simulator it checks. Rings lose their closing vertex."""
+    raw = yaml.safe_load((LAYOUT_DIR / f"{name}.yaml").read_text())
+    walls = [[tuple(v) for v in (ring[:-1] if ring[0] == ring[-1] else ring)]
+             for ring in raw["walls"]]  # fmt: skip
+    return {"walls": walls, "start": tuple(float(c) for c in raw["start"]),
+            "target": tuple(float(c) for c in raw["target"]), **raw["settings"]}  # fmt: skip
+
+
+LAYOUTS: dict[str, dict] = {name: _spec_layout(name) for name in ("maze1", "maze2", "maze3")}
 
 
 def _cross(ax, ay, bx, by):

@@ -1,25 +1,39 @@
-"""Layouts are data: the shipped files match the spec, user files load, bad files are refused."""
+"""Layouts are data: the shipped files are the spec's worlds, user files load, bad files are
+refused."""
 
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
+import yaml
 
 from envs import LayoutError, MazeEnv, available_mazes, load_layout
+from envs.layout import LAYOUT_DIR, layout_digest
 from envs.reference import LAYOUTS
+
+# maze1's wall ring, read from its layout file: the bad layouts below are variants of it.
+MAZE1_RING = yaml.safe_load((LAYOUT_DIR / "maze1.yaml").read_text())["walls"][0]
+
+# The shipped worlds as they were checked against MAZES.md, vertex by vertex, against a
+# transcription of the spec (7407ec7's envs/reference.py): the layout files are now the one
+# home of the geometry (the oracle reads them too), so their digests pin them to that check.
+SPEC_DIGESTS = {"maze1": "7098c1a4ff431ae2", "maze2": "5cd269ec5ea7eda1",
+                "maze3": "dd7a17968caf240f"}  # fmt: skip
 
 
 @pytest.mark.parametrize("maze", ["maze1", "maze2", "maze3"])
-def test_shipped_layout_files_match_the_spec(maze):
-    layout, spec = load_layout(maze), LAYOUTS[maze]
-    assert len(layout.walls) == 1
+def test_shipped_layout_files_are_the_worlds_checked_against_the_spec(maze):
+    layout = load_layout(maze)
+    assert layout_digest(layout) == SPEC_DIGESTS[maze]
+    assert len(layout.walls) == 1 and layout.settings.max_turn_deg == 5.0  # MAZES.md, revised
+    spec = LAYOUTS[maze]  # ... and the float64 oracle reads the same world
     np.testing.assert_array_equal(layout.walls[0][:-1], np.asarray(spec["walls"][0], float))
     assert layout.start == spec["start"] and layout.target == spec["target"]
-    s = layout.settings
-    assert dataclasses.asdict(s) == {k: spec[k] for k in dataclasses.asdict(s)}
-    assert s.max_turn_deg == 5.0  # MAZES.md, revised 2026-12-14 (was 6)
+    assert dataclasses.asdict(layout.settings) == {k: spec[k] for k in
+                                                   dataclasses.asdict(layout.settings)}  # fmt: skip
 
 
 def test_available_mazes_lists_the_three_paper_mazes():
@@ -48,7 +62,7 @@ def test_missing_layout_file_is_named(tmp_path):
 
 BAD_LAYOUTS = {
     "open polygon": (
-        {"walls": "[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200]]]"},
+        {"walls": json.dumps([MAZE1_RING[:-1]])},  # maze1's ring without its closing vertex
         r"walls\[0\] is an open polygon",
     ),
     "self-crossing polygon": (
@@ -74,8 +88,9 @@ BAD_LAYOUTS = {
     "unreachable target": (
         # A wall across the road (as a second polygon, a thin box) blocks the way.
         {
-            "walls": "[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200], [20, 20]],"
-            " [[150, 161], [152, 161], [152, 199], [150, 199], [150, 161]]]"
+            "walls": json.dumps(
+                [MAZE1_RING, [[150, 161], [152, 161], [152, 199], [150, 199], [150, 161]]]
+            )  # fmt: skip
         },
         r"target \[260.0, 160.0, 300.0, 200.0\] cannot be reached",
     ),
@@ -131,8 +146,9 @@ def test_bad_layout_is_refused_naming_file_and_problem(write_layout, case):
 
 def test_walls_of_two_polygons_crossing_are_refused(write_layout):
     path = write_layout(
-        walls="[[[20, 20], [60, 20], [60, 160], [300, 160], [300, 200], [20, 200],"
-        " [20, 20]], [[100, 150], [120, 150], [120, 170], [100, 170], [100, 150]]]"
+        walls=json.dumps(
+            [MAZE1_RING, [[100, 150], [120, 150], [120, 170], [100, 170], [100, 150]]]
+        )  # fmt: skip
     )
     with pytest.raises(LayoutError, match=r"walls\[0\] edge \d+ crosses walls\[1\]"):
         load_layout(path)

@@ -279,3 +279,14 @@ def test_a_refused_command_leaves_no_empty_run_directory(tmp_path):
                           f"hydra.run.dir={run_dir}"], capture_output=True, text=True)  # fmt: skip
     assert out.returncode != 0 and "speed must be > 0" in out.stderr
     assert not run_dir.exists()
+
+
+def test_a_pose_that_would_not_be_finite_is_refused_not_driven_on():
+    """On 7407ec7 ``speed=1e38`` drove robots to inf/nan poses with a reward every step; the
+    speed is now bounded, and the step refuses a non-finite pose whatever caused it."""
+    env = MazeEnv("maze1", batch_size=[2])
+    td = env.reset()
+    env._state[1, 0] = float("inf")  # a pose gone bad, as overflow made it
+    td["steer"] = torch.zeros(2, 1)
+    with pytest.raises(ValueError, match=r"pose of robot\(s\) \[1\] would not be finite"):
+        env.step(td)
