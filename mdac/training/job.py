@@ -13,12 +13,8 @@ from pathlib import Path
 import torch
 
 from mdac.config import RunConfig
-from mdac.training.builders import make_layout
-from mdac.training.checkpoint import load_resume_point
 from mdac.training.loggers import close_logger, make_logger
-from mdac.training.loop import train
-from mdac.training.provenance import code_version, world_record
-from mdac.training.run import finished_summary
+from mdac.training.loop import run_start, train
 from mdac.training.runlock import run_lock
 
 log = logging.getLogger(__name__)
@@ -36,17 +32,15 @@ def run_job(config: RunConfig, run_dir: str | Path,
     """
     run_dir = Path(run_dir)
     config.check()
-    world = world_record(make_layout(config))
     if config.threads is not None:
         torch.set_num_threads(config.threads)
     with run_lock(run_dir):
-        restored = load_resume_point(run_dir, config, world, config.resume)
-        finished = finished_summary(config, run_dir, restored)
-        if finished is not None:  # resuming a finished run changes nothing
-            return finished
+        start = run_start(config, run_dir, config.resume)
+        if start.finished is not None:  # resuming a finished run changes nothing
+            return start.finished
         # config.yaml (with the run's history) is written by the run itself, as it starts
         # and at each checkpoint (mdac.training.run.TrainingRun).
-        resolved = {**dataclasses.asdict(config), "world": world, "code": code_version()}
+        resolved = {**dataclasses.asdict(config), "world": start.world, "code": start.code}
         if hydra_files:
             (run_dir / ".hydra").mkdir(exist_ok=True)
             for name, text in hydra_files.items():
@@ -58,7 +52,7 @@ def run_job(config: RunConfig, run_dir: str | Path,
         )  # fmt: skip
         try:
             summary = train(config, run_dir, logger=logger, resume=config.resume,
-                            resolved=resolved)  # fmt: skip
+                            resolved=resolved, start=start)  # fmt: skip
         finally:
             close_logger(logger)
     log.info("run directory: %s", run_dir)

@@ -17,9 +17,11 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
+from typing import NamedTuple
 
 from torchrl.collectors import Collector
 
+from envs.layout import MazeLayout
 from mdac.agents import make_agent
 from mdac.config import RunConfig
 from mdac.training.builders import make_env, make_layout
@@ -33,28 +35,46 @@ from mdac.training.runlock import run_lock
 log = logging.getLogger(__name__)
 
 
+class RunStart(NamedTuple):
+    """Where a run starts from, all checked before anything of it is written."""
+
+    layout: MazeLayout  # its world
+    world: dict  # ... as the run records it
+    code: dict  # the code this process runs
+    restored: dict | None  # the checkpoint it continues (None: a fresh run)
+    finished: dict | None  # the summary of a run that has finished its budget, else None
+
+
+def run_start(config: RunConfig, run_dir: Path, resume: bool) -> RunStart:
+    """The world, and the checkpoint to continue from once it is known to be the same run in
+    the same world (``load_resume_point``); read once per process (``run_job`` hands it on)."""
+    layout = make_layout(config)
+    world = world_record(layout)
+    restored = load_resume_point(run_dir, config, world, resume)
+    return RunStart(layout, world, code_version(), restored,
+                    finished_summary(config, run_dir, restored))  # fmt: skip
+
+
 def train(config: RunConfig, run_dir: str | Path, logger=None, resume: bool = False,
-          resolved: dict | None = None) -> dict:  # fmt: skip
+          resolved: dict | None = None, start: RunStart | None = None) -> dict:  # fmt: skip
     """Train one method for ``config.seeds`` seeds; each seed's directory gets episodes.csv,
     eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
 
     ``resolved`` (the run's resolved config, as config.yaml holds it) is saved in the
-    checkpoint beside the typed settings. Returns a summary of the run.
+    checkpoint beside the typed settings; ``start``: the ``run_start`` a caller already
+    checked under the run's lock. Returns a summary of the run.
     """
     config.check()
     run_dir = Path(run_dir)
     with run_lock(run_dir):
-        return _train(config, run_dir, logger, resume, resolved)
+        start = start or run_start(config, run_dir, resume)
+        if start.finished is not None:  # resuming a finished run changes nothing
+            return start.finished
+        return _train(config, run_dir, logger, start, resolved)
 
 
-def _train(config: RunConfig, run_dir: Path, logger, resume: bool, resolved: dict | None):
-    # The world, and the checkpoint to continue from: both checked before anything is written.
-    layout = make_layout(config)
-    world, code = world_record(layout), code_version()
-    restored = load_resume_point(run_dir, config, world, resume)
-    finished = finished_summary(config, run_dir, restored)
-    if finished is not None:
-        return finished
+def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: dict | None):
+    layout, world, code, restored = start.layout, start.world, start.code, start.restored
 
     # Env (every robot of every seed in one batch), agent, the run's records, collector.
     seed_everything(config.seed)
