@@ -40,7 +40,6 @@ import logging
 from pathlib import Path
 
 import numpy as np
-from omegaconf import OmegaConf
 
 from mdac.analysis import metrics
 from mdac.analysis.plots import (
@@ -162,7 +161,7 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     groups: dict = {}
     for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.variant, r.seed)):
         groups.setdefault(run.condition, []).append(run)
-    experiments = {OmegaConf.load(r.job / "config.yaml").get("experiment") for r in runs}
+    experiments = {r.config.get("experiment") for r in runs}
     title = title or (experiments.pop() if len(experiments) == 1 and None not in experiments
                       else root.name)  # fmt: skip
     plot_curves(groups, "return", "reward per episode", out / "reward.png", smooth, title)

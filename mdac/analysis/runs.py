@@ -36,6 +36,7 @@ class RunRecord:
     layout: object  # envs.layout.MazeLayout: the world the run trained in, with its turns
     variant: str = ""  # the config values that set this run apart from the others (find_runs)
     commits: tuple[str, ...] = ()  # every commit that trained it, in order (its history)
+    config: dict = dataclasses.field(default_factory=dict)  # its job's config.yaml, as read
 
     @property
     def condition(self) -> tuple[str, str, float, str]:
@@ -106,13 +107,13 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
         raise UnreadableRun(f"{path}: {err}") from None
 
 
-def _commits(summary: dict | None, cfg) -> tuple[str, ...]:
+def _commits(summary: dict | None, config: dict) -> tuple[str, ...]:
     """The code that trained a run, from its history (summary.json, else config.yaml), as
     ``<commit>`` or ``<commit>+dirty`` (uncommitted changes); a run of code that kept no
     history names the one commit it recorded."""
-    history = (summary or {}).get("history") or OmegaConf.to_container(cfg).get("history")
+    history = (summary or {}).get("history") or config.get("history")
     if not history:
-        history = [(summary or {}).get("code") or OmegaConf.to_container(cfg).get("code") or {}]
+        history = [(summary or {}).get("code") or config.get("code") or {}]
     names = [f"{h.get('commit')}{'+dirty' if h.get('dirty') else ''}" for h in history]
     return tuple(dict.fromkeys(names))  # in order, each once
 
@@ -162,19 +163,22 @@ def find_runs(root: str | Path) -> list[RunRecord]:
     # Shallowest first: a run and its copies below (``report/runs/`` of --keep-runs) are one
     # run, identified by what it recorded (its job's config and its seed), not by its path.
     found = sorted(root.rglob("episodes.csv"), key=lambda p: (len(p.parts), p))
+    jobs: dict[Path, tuple] = {}  # a job's config and world, read (and validated) once
     for episodes_csv in found:
         path = episodes_csv.parent
         try:
             job = _job_dir(path, root)
-            recorded = (job / "config.yaml").read_text()
-            cfg = OmegaConf.create(recorded)
+            if job not in jobs:
+                recorded = (job / "config.yaml").read_text()
+                cfg = OmegaConf.create(recorded)
+                jobs[job] = (recorded, cfg, OmegaConf.to_container(cfg), _run_world(cfg, job))
+            recorded, cfg, config, layout = jobs[job]
             summary = _summary(path / "summary.json")
             seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
             identity = (recorded, seed)
             if identity in seen:
                 log.info("%s: a copy of the run in %s, counted once", path, seen[identity])
                 continue
-            layout = _run_world(cfg, job)
             greedy = path / "greedy_episode.csv"
             episodes = _read_csv(episodes_csv)
             if not episodes:
@@ -185,7 +189,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
                 v0=float(layout.settings.v0), seed=seed, path=path, job=job, episodes=episodes,
                 evals=_read_csv(path / "eval.csv"),
                 greedy=_read_csv(greedy) if greedy.exists() else None, layout=layout,
-                commits=_commits(summary, cfg),
+                commits=_commits(summary, config), config=config,
             )  # fmt: skip
         except (UnreadableRun, OmegaConfBaseException, KeyError, TypeError) as err:
             log.warning("skipping the run in %s: %s", path, err)
@@ -195,9 +199,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
     runs.sort(key=lambda r: r.path)
     if not runs:
         raise FileNotFoundError(f"no runs (episodes.csv) under {root}")
-    configs = {r.job: OmegaConf.to_container(OmegaConf.load(r.job / "config.yaml"))
-               for r in runs}  # fmt: skip
-    variants = _variants(configs)
+    variants = _variants({r.job: r.config for r in runs})
     for r in runs:
         r.variant = variants[r.job]
     return runs
