@@ -26,6 +26,14 @@ def train_job(run_dir: str | Path, *overrides: str, compiled: bool = False) -> d
     return run_job(typed(cfg), run_dir, hydra_files(cfg, cfg.hydra))
 
 
+def recorded_overrides(run_dir: str | Path, *but: str) -> list[str]:
+    """The command-line overrides a run was started with (its ``.hydra/overrides.yaml``),
+    without those of the keys in ``but`` (e.g. ``train.episodes``, to give a new budget)."""
+    lines = (Path(run_dir) / ".hydra" / "overrides.yaml").read_text().splitlines()
+    overrides = [line.removeprefix("- ") for line in lines if line.startswith("- ")]
+    return [o for o in overrides if o.split("=", 1)[0] not in but]
+
+
 def rows(path: str | Path) -> list[dict[str, str]]:
     with open(path, newline="") as f:
         return list(csv.DictReader(f))

@@ -5,13 +5,13 @@ makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_pop
 
 from __future__ import annotations
 
-import csv
 import math
 
 import numpy as np
 import pytest
 import torch
 from configs import config
+from jobs import rows
 from omegaconf import OmegaConf
 
 from envs import MazeEnv
@@ -47,11 +47,6 @@ AS_KEYS = {
 def composed(*overrides):
     """The typed config of ``python train.py <overrides>``, not yet range-checked."""
     return OmegaConf.to_object(without_hydra(compose(*overrides)))
-
-
-def rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 @pytest.mark.parametrize("switch", list(SWITCHES))

@@ -5,32 +5,15 @@ evaluates, and resumes on today's code exactly as a run of today's code would ha
 
 from __future__ import annotations
 
-import csv
 import shutil
 from pathlib import Path
 
 import pytest
+from jobs import recorded_overrides, rows, train_job
 
 from mdac.analysis.evaluate import load_run
-from mdac.composition import compose, hydra_files, typed
-from mdac.training.job import run_job
 
 DATA = Path(__file__).parent / "data"
-
-
-def overrides_of(run: Path) -> list[str]:
-    text = (run / ".hydra" / "overrides.yaml").read_text()
-    return [line.removeprefix("- ") for line in text.splitlines() if line.startswith("- ")]
-
-
-def job(run_dir: Path, *overrides: str) -> dict:
-    cfg = compose(*overrides)
-    return run_job(typed(cfg), run_dir, hydra_files(cfg, cfg.hydra))
-
-
-def rows(path: Path) -> list[dict]:
-    with path.open(newline="") as f:
-        return list(csv.DictReader(f))
 
 
 @pytest.mark.parametrize("path", ["stacked", "reference"])
@@ -38,9 +21,9 @@ def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, pa
     old = DATA / f"run_7407ec7_{path}"
     resumed, fresh = tmp_path / "resumed", tmp_path / "fresh"
     shutil.copytree(old, resumed)
-    more = [o for o in overrides_of(old) if not o.startswith("train.episodes=")]
-    job(resumed, *more, "train.episodes=5", "resume=true")
-    job(fresh, *more, "train.episodes=5")
+    more = recorded_overrides(old, "train.episodes")
+    train_job(resumed, *more, "train.episodes=5", "resume=true")
+    train_job(fresh, *more, "train.episodes=5")
     for name in ("episodes.csv", "eval.csv"):
         kept = rows(resumed / name)
         assert kept[:3] == rows(old / name)  # the old episodes are the run's, untouched

@@ -3,11 +3,10 @@ and S seeds in one process are S independent runs."""
 
 from __future__ import annotations
 
-import csv
-
 import pytest
 import torch
 from configs import config
+from jobs import rows
 from tensordict import TensorDict
 
 from mdac.agents import make_agent
@@ -217,11 +216,6 @@ def test_a_seeds_stream_does_not_depend_on_its_companions():
     batched = SeedStream([2, 5, 9], 1, (3,), "uniform", "cpu", chunk=4)
     for _ in range(9):
         assert torch.equal(alone.next()[0], batched.next()[1])
-
-
-def rows(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
 
 
 # mdac (three modules, one masked) by default; double_ddpg, the same equality, under -m slow.

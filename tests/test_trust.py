@@ -221,16 +221,14 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
 ):
     """On 7407ec7 every start rewrote config.yaml with its own commit: a resumed run named
     only the last, and config.yaml and summary.json could name different commits."""
+    from jobs import recorded_overrides, train_job
+
     from mdac.analysis.report import report
-    from mdac.composition import compose, hydra_files, typed
-    from mdac.training.job import run_job
     from mdac.training.provenance import code_version
 
-    overrides = [line.removeprefix("- ") for line in
-                 (shared_run / ".hydra" / "overrides.yaml").read_text().splitlines()]  # fmt: skip
-    overrides = [o for o in overrides if not o.startswith("train.episodes=")]
-    cfg = compose(*overrides, "train.episodes=5", "resume=true")
-    run_job(typed(cfg), shared_run, hydra_files(cfg, cfg.hydra))
+    overrides = [*recorded_overrides(shared_run, "train.episodes"), "train.episodes=5",
+                 "resume=true"]  # fmt: skip
+    train_job(shared_run, *overrides)
     old, code = "7407ec7f7d6c2121368bec527da85f4f77990db5", code_version()
     now = code["commit"]
     recorded = yaml.safe_load((shared_run / "config.yaml").read_text())["history"]
@@ -242,7 +240,7 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
     assert recorded[1]["ended"]["episodes"] == [5]
     # Resuming the finished run writes nothing: its record stays as it is.
     before = (shared_run / "config.yaml").read_text()
-    run_job(typed(cfg), shared_run, hydra_files(cfg, cfg.hydra))
+    train_job(shared_run, *overrides)
     assert (shared_run / "config.yaml").read_text() == before
     result = report(shared_run.parent)
     today = f"{str(now)[:7]}{'+dirty' if code['dirty'] else ''}"
