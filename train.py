@@ -25,6 +25,7 @@ from omegaconf import DictConfig
 
 from mdac.composition import hydra_files, register, typed
 from mdac.training.job import run_job
+from mdac.training.runlock import LOCK_FILE
 
 register()  # the schema (mdac/config/) conf/config.yaml is composed onto, and its resolvers
 
@@ -42,8 +43,8 @@ def main(cfg: DictConfig) -> dict:
 
 def _remove_if_empty(run_dir: Path) -> None:
     """Hydra makes the run directory (and its train.log) before the job runs: a job refused
-    before it wrote anything leaves no empty run directory behind."""
-    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {"train.log"}:
+    before it wrote anything (its lock aside) leaves no empty run directory behind."""
+    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {"train.log", LOCK_FILE}:
         shutil.rmtree(run_dir, ignore_errors=True)
 
 

@@ -17,10 +17,10 @@ defaults:
 
 hydra:
   run:
-    dir: outputs/${maze.name}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+    dir: outputs/${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
   sweep:
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${maze.name}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+    subdir: ${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
   job:
     chdir: false     # never change the working directory: outputs go to the run dir
   output_subdir: null  # train.py writes .hydra/ itself, once the run's settings are accepted

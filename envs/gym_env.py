@@ -8,6 +8,12 @@ Spaces: observation ``Box(0, 1, (25,) or (29,), float32)`` (3 more with
 (steer) or, with ``speed_control=True``, ``Box(-1, 1, (2,))`` (steer, speed command u of
 MAZES.md, applied every step). ``info`` carries success, collision, x, y, theta, speed and
 steps.
+
+``mdac/Corridor-v0`` is the same env over a level set of the generated ``corridor`` family
+(``envs.levels``): ``gymnasium.make("mdac/Corridor-v0", levels=200)`` plays the training
+levels [0, 200) (``levels="infinite"``: any training seed; ``split="test"``: the held-out
+levels from 1,000,000), each reset a level drawn with the env's ``np_random`` or the one
+named by ``reset(options={"level": seed})``; ``info["level"]`` says which.
 """
 
 from __future__ import annotations
@@ -19,7 +25,9 @@ import numpy as np
 import torch
 
 from envs.compilation import CompiledOrEager
-from envs.layout import MazeLayout, resolve_layout
+from envs.generation import CorridorFamily
+from envs.layout import LayoutError, MazeLayout, resolve_layout
+from envs.levels import INFINITE, TEST_START, LevelSet
 from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
 
 
@@ -47,7 +55,14 @@ class MazeGymEnv(gym.Env):
                 raise TypeError(f"{name}={value!r}: expected {kinds.__name__}")
         if speed is not None and (isinstance(speed, bool) or not isinstance(speed, (int, float))):
             raise TypeError(f"speed={speed!r}: expected a number or None")
-        self.layout = resolve_layout(maze, speed, **overrides)
+        self.levels = (
+            maze.with_overrides(speed, **overrides) if isinstance(maze, LevelSet) else None
+        )
+        self.level = None if self.levels is None else self.levels.start
+        if self.levels is not None:
+            self.layout = self.levels.layout(self.level)
+        else:
+            self.layout = resolve_layout(maze, speed, **overrides)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(
                 f"render_mode={render_mode!r}: expected one of "
@@ -56,14 +71,17 @@ class MazeGymEnv(gym.Env):
         self.render_mode = render_mode
         self.render_size = render_size
         self.speed_control = bool(speed_control)
-        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs)
+        per_robot = {}
+        if self.levels is not None:  # a world of its own, changed at each reset
+            per_robot = {"robots": 1, "max_segments": self.levels.max_segments()}
+        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs, **per_robot)
         self._step_fn = (
             CompiledOrEager(self.physics.forward) if compile_physics else self.physics.forward
         )
         self.observation_space = gym.spaces.Box(0.0, 1.0, (self.physics.obs_dim,), np.float32)
         n_actions = 2 if self.speed_control else 1
         self.action_space = gym.spaces.Box(-1.0, 1.0, (n_actions,), np.float32)
-        self._state = self.physics.start_state[None].clone()
+        self._state = self.physics.start_state.reshape(1, -1).clone()
         self._obs = self.physics.observe(self._state)
 
     def _info(self, success: bool = False, collision: bool = False) -> dict:
@@ -76,11 +94,33 @@ class MazeGymEnv(gym.Env):
             "theta": s[THETA],
             "speed": s[V],
             "steps": int(s[STEPS]),
+            **({} if self.level is None else {"level": self.level}),
         }
 
+    def _next_level(self, options: dict | None) -> int:
+        """The level seed of the episode that begins: ``options["level"]``, else a draw."""
+        levels = self.levels
+        if options and "level" in options:
+            level = options["level"]
+            inside = (levels.count is None and 0 <= level < TEST_START) or (
+                levels.count is not None and level in levels.seeds
+            )
+            if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not inside:
+                where = (f"[0, {TEST_START})" if levels.count is None else
+                         f"[{levels.start}, {levels.start + levels.count})")  # fmt: skip
+                raise ValueError(f"options['level']={level!r}: not a level of this set {where}")
+            return int(level)
+        if levels.count is None:
+            return int(self.np_random.integers(TEST_START))
+        return levels.start + int(self.np_random.integers(levels.count))
+
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)  # the world is deterministic; seeds only the spaces' RNG
-        self._state = self.physics.start_state[None].clone()
+        super().reset(seed=seed)  # the world is deterministic; seeds the spaces' and levels' RNG
+        if self.levels is not None:
+            self.level = self._next_level(options)
+            self.layout = self.levels.layout(self.level)
+            self.physics.place([0], [self.physics.world_tensors(self.layout)])
+        self._state = self.physics.start_state.reshape(1, -1).clone()
         self._obs = self.physics.observe(self._state)
         return self._obs[0].numpy().copy(), self._info()
 
@@ -118,3 +158,17 @@ class MazeGymEnv(gym.Env):
 
         readings = self._obs[0, :N_RAYS].numpy()
         return render_frame(self.layout, self._state[0].numpy(), readings, size=self.render_size)
+
+
+def corridor_env(levels: int | str = 200, split: str = "train", family: dict | None = None,
+                 **kwargs) -> MazeGymEnv:  # fmt: skip
+    """``mdac/Corridor-v0``: the ``corridor`` family's training levels [0, ``levels``)
+    (``"infinite"``: every training seed) or, ``split="test"``, ``levels`` held-out ones;
+    ``family``: parameters of ``envs.generation.CorridorFamily`` to change."""
+    if split not in ("train", "test"):
+        raise ValueError(f"split={split!r}: expected 'train' or 'test'")
+    if split == "test" and levels == INFINITE:
+        raise LayoutError("split='test' needs a number of levels")
+    parameters = CorridorFamily.from_dict(family or {})
+    build = LevelSet.train if split == "train" else LevelSet.test
+    return MazeGymEnv(build(parameters, levels), **kwargs)

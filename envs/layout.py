@@ -72,6 +72,9 @@ class MazeLayout:
     # turn and of the tightest turn(s), {"corners": ((x, y), ...), "tightest": (...)}, where
     # the report measures corner and straight speeds. None: the file lists no turns.
     turns: dict[str, tuple[tuple[float, float], ...]] | None = None
+    # Also an annotation: for a generated level (envs.generation), its family, seed and the
+    # bounds of its turns and blocks. None: a drawn maze.
+    generated: dict | None = None
 
     @property
     def segments(self) -> np.ndarray:
@@ -111,15 +114,17 @@ def layout_to_dict(layout: MazeLayout) -> dict:
     }
     if layout.turns is not None:
         world["turns"] = {k: [list(p) for p in points] for k, points in layout.turns.items()}
+    if layout.generated is not None:
+        world["generated"] = layout.generated
     return world
 
 
 def layout_digest(layout: MazeLayout | dict) -> str:
     """A short hash of the world (walls, start, target, settings; not the name, the file or
-    the ``turns``, which annotate the world rather than make it: runs recorded before layouts
-    listed their turns keep their digests), of a layout or of its ``layout_to_dict`` mapping.
-    Numbers are hashed as floats (max_steps as an integer), so ``v0: 40`` and ``v0: 40.0``
-    are the same world."""
+    the ``turns`` and ``generated`` annotations, which annotate the world rather than make
+    it: runs recorded before layouts listed their turns keep their digests), of a layout or
+    of its ``layout_to_dict`` mapping. Numbers are hashed as floats (max_steps as an
+    integer), so ``v0: 40`` and ``v0: 40.0`` are the same world."""
     world = layout_to_dict(layout) if isinstance(layout, MazeLayout) else layout
     settings = {
         k: v if isinstance(v, bool) or k == "max_steps" else float(v)
@@ -223,6 +228,10 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     _check_inside_world(walls, start, target, world_size)
     _check_step(settings, world_size, "settings.v0")
     turns = _turns(raw["turns"], world_size) if raw.get("turns") is not None else None
+    generated = raw.get("generated")
+    if generated is not None and not (isinstance(generated, dict) and
+                                      {"family", "seed"} <= set(generated)):  # fmt: skip
+        raise LayoutError(f"'generated' must be a mapping with family and seed, got {generated!r}")
     layout = MazeLayout(
         name=str(raw.get("name", Path(source).stem)),
         source=source,
@@ -232,6 +241,7 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
         settings=settings,
         world_size=world_size,
         turns=turns,
+        generated=generated,
     )
     _check_crossings(layout)
     _check_start(layout)

@@ -33,6 +33,7 @@ from torchrl.envs import EnvBase
 
 from envs.compilation import CompiledOrEager
 from envs.layout import MazeLayout, resolve_layout
+from envs.levels import LevelSet
 from envs.physics import N_RAYS, STATE_DIM, THETA, MazePhysics, V, X
 
 log = logging.getLogger(__name__)
@@ -42,8 +43,9 @@ class MazeEnv(EnvBase):
     """The maze world of MAZES.md for a batch of robots.
 
     Args:
-        maze: a maze name (``"maze1"``, ``"maze2"``, ``"maze3"``), a layout file path, or a
-            loaded ``MazeLayout``.
+        maze: a maze name (``"maze1"``, ``"maze2"``, ``"maze3"``), a layout file path, a
+            loaded ``MazeLayout``, or a ``LevelSet`` (``envs.levels``): then every robot has
+            a world of its own, and on each of its resets draws its next level from the set.
         batch_size: ``[B]`` for B robots, ``[]`` for a single unbatched robot.
         speed: the default speed v0 (None: the maze's own).
         speed_control: add the ``speed_cmd``/``speed_on`` actions; off, the speed stays v0.
@@ -57,6 +59,8 @@ class MazeEnv(EnvBase):
         target_in_obs: append the target's bearing (cos, sin) and distance to the
             observation (3 more values in [0, 1]; the spec follows).
         progress: also report ``progress`` on every step (geodesic, see ``MazePhysics``).
+        level_streams: with a level set, each robot's stream of level draws (int, one per
+            robot; default 0 .. B - 1): robots with equal streams play equal sequences.
         **overrides: any ``MazeSettings`` field (step_reward, collision_reward,
             success_divisor, max_steps, v0, pose_in_obs).
     """
@@ -74,24 +78,43 @@ class MazeEnv(EnvBase):
         validate_actions: bool = True,
         target_in_obs: bool = False,
         progress: bool = False,
+        level_streams: list[int] | torch.Tensor | None = None,
         **overrides,
     ):
         super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
-        self.layout = resolve_layout(maze, speed, **overrides)
+        self.n_robots = self.batch_size.numel()
+        self.levels = (
+            maze.with_overrides(speed, **overrides) if isinstance(maze, LevelSet) else None
+        )
+        per_robot = {}
+        if self.levels is not None:
+            streams = torch.arange(self.n_robots) if level_streams is None else level_streams
+            self._streams = torch.as_tensor(streams, dtype=torch.int64).reshape(-1)
+            if len(self._streams) != self.n_robots:
+                raise ValueError(f"level_streams has {len(self._streams)} entries for "
+                                 f"{self.n_robots} robots")  # fmt: skip
+            # Each robot's level now and the episodes it has begun (its next draw's input).
+            self._level = self.levels.draw(self._streams, torch.zeros_like(self._streams))
+            self._episodes = torch.zeros_like(self._streams)
+            self._worlds = _WorldCache(256 if progress else 4096)
+            per_robot = {"robots": self.n_robots, "max_segments": self.levels.max_segments()}
+            self.layout = self.levels.layout(int(self._level[0]))  # robot 0's (see robot_layout)
+        else:
+            self.layout = resolve_layout(maze, speed, **overrides)
         self.speed_control = bool(speed_control)
         self.validate_actions = bool(validate_actions)
-        self.n_robots = self.batch_size.numel()
         self._flat_batch = len(self.batch_size) == 1
-        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs,
-                                   progress=progress).to(self.device)  # fmt: skip
+        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs, progress=progress,
+                                   **per_robot).to(self.device)  # fmt: skip
         # A plain callable, not a submodule attribute (nn.Module would register it). The bound
         # forward is what gets compiled: compiling the module ran ~15x slower at B=4096 here.
         forward = self.physics.forward
         self._step_fn = CompiledOrEager(forward) if compile_physics else forward
         start = self.physics.start_state.expand(self.n_robots, STATE_DIM)
         self.register_buffer("_state", start.clone())
-        self.register_buffer("_start_obs", self.physics.observe(start[:1]).clone())
-        self.register_buffer("_obs", self._start_obs.expand(self.n_robots, -1).clone())
+        self.register_buffer("_obs", self.physics.start_obs.expand(self.n_robots, -1).clone())
+        if self.levels is not None:
+            self._place(list(range(self.n_robots)), self._level.tolist())
         self._make_specs()
 
     # -- specs --------------------------------------------------------------------------
@@ -122,6 +145,45 @@ class MazeEnv(EnvBase):
             shape=b,
             device=d,
         )
+
+    # -- levels -------------------------------------------------------------------------
+    def _place(self, robots: list[int], seeds: list[int]) -> None:
+        worlds = [self._worlds.get(seed, lambda s=seed: self.physics.world_tensors(
+            self.levels.layout(s))) for seed in seeds]  # fmt: skip
+        self.physics.place(robots, worlds)
+
+    def _draw_levels(self, robots: list[int]) -> None:
+        """Each of ``robots`` begins its next episode: it draws its level and it is put in."""
+        index = torch.as_tensor(robots, dtype=torch.int64)
+        seeds = self.levels.draw(self._streams[index], self._episodes[index])
+        self._episodes[index] += 1
+        self._level[index] = seeds
+        self._place(robots, seeds.tolist())
+        if 0 in robots:
+            self.layout = self.levels.layout(int(self._level[0]))
+
+    @property
+    def level(self) -> torch.Tensor:
+        """The level seed each robot plays now, ``(*B,)`` (a level set only)."""
+        if self.levels is None:
+            raise AttributeError("level: this env has one maze, not a level set")
+        return self._level.reshape(self.batch_size).clone()
+
+    @property
+    def level_episodes(self) -> torch.Tensor:
+        """The episodes each robot has begun, ``(N,)``: with its stream, what decides its
+        next level. A resumed run sets it (``set_level_episodes``) to continue the sequence."""
+        return self._episodes.clone()
+
+    def set_level_episodes(self, episodes: torch.Tensor | list[int]) -> None:
+        episodes = torch.as_tensor(episodes, dtype=torch.int64).reshape(-1)
+        if episodes.shape != self._episodes.shape or bool((episodes < 0).any()):
+            raise ValueError(f"level episodes must be {self.n_robots} counts >= 0")
+        self._episodes.copy_(episodes)
+
+    def robot_layout(self, index: int) -> MazeLayout:
+        """The layout robot ``index`` drives in now."""
+        return self.layout if self.levels is None else self.levels.layout(int(self._level[index]))
 
     # -- readable state -----------------------------------------------------------------
     @property
@@ -196,14 +258,18 @@ class MazeEnv(EnvBase):
                 f"_reset must be a bool mask of shape {(*self.batch_size, 1)}, got "
                 f"{mask.dtype} of shape {tuple(mask.shape)}"
             )
+        if self.levels is not None:  # every robot that restarts draws its next level
+            robots = (range(self.n_robots) if mask is None
+                      else mask.reshape(-1).nonzero().flatten().tolist())  # fmt: skip
+            self._draw_levels(list(robots))
         if mask is None:
             self._state.copy_(self.physics.start_state.expand_as(self._state))
-            self._obs.copy_(self._start_obs.expand_as(self._obs))
+            self._obs.copy_(self.physics.start_obs.expand_as(self._obs))
         else:
             # torch.where, not index_put with nonzero: shapes stay static for compilers.
             rows = mask.reshape(self.n_robots, 1)
             self._state.copy_(torch.where(rows, self.physics.start_state, self._state))
-            self._obs.copy_(torch.where(rows, self._start_obs, self._obs))
+            self._obs.copy_(torch.where(rows, self.physics.start_obs, self._obs))
         no = torch.zeros(self.n_robots, 1, dtype=torch.bool, device=self.device)
         values = {
             "observation": self._obs.clone(),
@@ -230,4 +296,20 @@ class MazeEnv(EnvBase):
 
         state = self._state[index].detach().cpu().numpy()
         readings = self._obs[index, :N_RAYS].detach().cpu().numpy()
-        return render_frame(self.layout, state, readings, size=size)
+        return render_frame(self.robot_layout(index), state, readings, size=size)
+
+
+class _WorldCache:
+    """The world tensors of the levels seen last (least recently used out): a level's walls
+    are small, but with ``progress`` each holds a geodesic field of the world's grid."""
+
+    def __init__(self, size: int):
+        self.size, self.worlds = size, {}
+
+    def get(self, seed: int, make):
+        world = self.worlds.pop(seed, None)
+        world = make() if world is None else world
+        self.worlds[seed] = world
+        if len(self.worlds) > self.size:
+            del self.worlds[next(iter(self.worlds))]
+        return world

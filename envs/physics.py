@@ -34,6 +34,7 @@ POSE_DIM = 4  # x, y, theta, v appended to the readings when pose is observed
 TARGET_DIM = 3  # the target's bearing (cos, sin) and distance, when it is observed
 X, Y, THETA, V, STEPS = range(5)
 STATE_DIM = 5
+PAD_AT = -1.0e4  # where per-robot worlds park their padding segments: far outside any world
 TWO_PI = 2 * math.pi
 
 
@@ -75,7 +76,8 @@ class MazePhysics(nn.Module):
     """
 
     def __init__(self, layout: MazeLayout, dtype: torch.dtype = torch.float32,
-                 target_in_obs: bool = False, progress: bool = False):  # fmt: skip
+                 target_in_obs: bool = False, progress: bool = False,
+                 robots: int | None = None, max_segments: int | None = None):  # fmt: skip
         super().__init__()
         s = layout.settings
         self.v0 = float(s.v0)
@@ -89,19 +91,57 @@ class MazePhysics(nn.Module):
         self.target_in_obs, self.progress = bool(target_in_obs), bool(progress)
         self.obs_dim = N_RAYS + (POSE_DIM if self.pose_in_obs else 0)
         self.obs_dim += TARGET_DIM if self.target_in_obs else 0
-        segs = torch.as_tensor(layout.segments, dtype=dtype)
-        self.register_buffer("wall_a", segs[:, :2].contiguous())  # (S, 2) segment starts
-        self.register_buffer("wall_e", (segs[:, 2:] - segs[:, :2]).contiguous())  # (S, 2) edges
-        self.register_buffer("target", torch.as_tensor(layout.target, dtype=dtype))
+        self.dtype = dtype
         self.register_buffer(
             "ray_offsets", torch.linspace(-RAY_FAN, RAY_FAN, N_RAYS, dtype=torch.float64).to(dtype)
         )
+        # One world for every robot, or (``robots``) a world per robot: then every buffer of
+        # ``world_tensors`` gets a leading robot dimension, the walls padded to
+        # ``max_segments`` (``place`` puts a layout in a robot's slot). The step's code is
+        # the same for both: it broadcasts over the walls either way.
+        self.per_robot = robots is not None
+        self.max_segments = max_segments
+        world = self.world_tensors(layout)
+        for name, value in world.items():
+            if self.per_robot:
+                value = value.expand(robots, *value.shape).clone()
+            self.register_buffer(name, value)
+        if self.progress:
+            self.grid_size = self.geodesic.shape[-2:]
+
+    def world_tensors(self, layout: MazeLayout) -> dict[str, torch.Tensor]:
+        """The tensors of one layout's world: its walls (as segment starts and edges), its
+        target, its start state and, with ``progress``, its geodesic field and grid origin.
+        Per-robot worlds pad the walls to ``max_segments`` with zero-length segments far
+        outside the world (a ray is parallel to them, a move never comes near them: they
+        change no reading and no collision) and the field to the world's grid."""
+        dtype, s = self.dtype, layout.settings
+        if (float(s.v0), int(s.max_steps), math.radians(s.max_turn_deg), float(layout.world_size),
+                bool(s.pose_in_obs)) != (self.v0, self.max_steps, self.max_turn,
+                                         self.world_size, self.pose_in_obs):  # fmt: skip
+            raise LayoutError(f"{layout.source}: its settings differ from the other worlds' "
+                              "(one physics steps worlds of one set of settings)")  # fmt: skip
+        segs = torch.as_tensor(layout.segments, dtype=dtype)
+        wall_a, wall_e = segs[:, :2].contiguous(), (segs[:, 2:] - segs[:, :2]).contiguous()
+        if self.per_robot:
+            pad = self.max_segments - len(segs)
+            if pad < 0:
+                raise LayoutError(f"{layout.source}: {len(segs)} wall segments, more than the "
+                                  f"{self.max_segments} this physics holds per robot")  # fmt: skip
+            far = torch.full((pad, 2), PAD_AT, dtype=dtype)
+            wall_a = torch.cat([wall_a, far])
+            wall_e = torch.cat([wall_e, torch.zeros(pad, 2, dtype=dtype)])
         x, y, heading = layout.start
-        start = torch.tensor([x, y, math.radians(heading) % TWO_PI, s.v0, 0.0], dtype=dtype)
-        self.register_buffer("start_state", start)
         tx0, ty0, tx1, ty1 = layout.target
-        self.register_buffer("target_centre", torch.tensor([(tx0 + tx1) / 2, (ty0 + ty1) / 2],
-                                                           dtype=dtype))  # fmt: skip
+        world = {
+            "wall_a": wall_a,  # (S, 2) segment starts
+            "wall_e": wall_e,  # (S, 2) edges
+            "target": torch.as_tensor(layout.target, dtype=dtype),
+            "start_state": torch.tensor(
+                [x, y, math.radians(heading) % TWO_PI, s.v0, 0.0], dtype=dtype
+            ),  # fmt: skip
+            "target_centre": torch.tensor([(tx0 + tx1) / 2, (ty0 + ty1) / 2], dtype=dtype),
+        }
         if self.progress:
             xs, ys, dist = geodesic_field(layout)
             dist = _fill_walled(dist)
@@ -109,20 +149,43 @@ class MazePhysics(nn.Module):
             if not (math.isfinite(g_start) and g_start > 0):  # the layout's checks exclude it
                 raise LayoutError(f"{layout.source}: the geodesic distance from the start to "
                                   f"the target is {g_start}: progress is undefined")  # fmt: skip
-            self.register_buffer("geodesic", torch.as_tensor(dist / g_start, dtype=dtype))
-            self.grid_origin = (float(xs[0]), float(ys[0]))  # 1-unit grid
+            dist = dist / g_start
+            if self.per_robot:  # edge values repeated: clamping to the grid reads the same
+                side = int(math.ceil(self.world_size)) + 4  # nodes of a 1-unit grid, +-1
+                dist = np.pad(dist, [(0, side - dist.shape[0]), (0, side - dist.shape[1])],
+                              mode="edge")  # fmt: skip
+            world["geodesic"] = torch.as_tensor(dist, dtype=dtype)
+            world["grid_origin"] = torch.tensor([xs[0], ys[0]], dtype=torch.float64)
+        world["start_obs"] = self.observe(world["start_state"][None], world)[0]
+        return world
+
+    def place(self, robots: list[int], worlds: list[dict[str, torch.Tensor]]) -> None:
+        """Put ``worlds`` (``world_tensors`` of each) in the slots of ``robots``."""
+        if not self.per_robot:
+            raise RuntimeError("place() needs a physics made with robots=N")
+        if not robots:
+            return
+        index = torch.as_tensor(robots, device=self.wall_a.device)
+        for name in worlds[0]:
+            buffer = getattr(self, name)
+            rows = torch.stack([w[name] for w in worlds]).to(buffer.device)
+            buffer.index_copy_(0, index, rows)
 
     def speed_from_command(self, u: torch.Tensor) -> torch.Tensor:
         """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0)."""
         return self.v0 * (SPEED_RATE_MIN + 0.5 * SPEED_RATE_SPAN * (u.clamp(-1, 1) + 1))
 
-    def readings(self, xy: torch.Tensor, theta: torch.Tensor) -> torch.Tensor:
-        """Normalized ray distances (N, 25): first wall crossing, clipped to the range."""
+    def readings(self, xy: torch.Tensor, theta: torch.Tensor,
+                 walls: tuple[torch.Tensor, ...] | None = None) -> torch.Tensor:  # fmt: skip
+        """Normalized ray distances (N, 25): first wall crossing, clipped to the range.
+        ``walls``: (starts, edges) of another world than this physics' own."""
+        wall_a, wall_e = walls if walls is not None else (self.wall_a, self.wall_e)
         angles = theta[:, None] + self.ray_offsets  # (N, R)
         dx, dy = torch.cos(angles)[..., None], torch.sin(angles)[..., None]  # (N, R, 1)
-        ex, ey = self.wall_e[:, 0], self.wall_e[:, 1]  # (S,)
-        wx = (self.wall_a[:, 0] - xy[:, 0:1])[:, None, :]  # (N, 1, S): wall start - robot
-        wy = (self.wall_a[:, 1] - xy[:, 1:2])[:, None, :]
+        # (1, S), or (N, 1, S) with a world per robot: broadcast over the rays either way.
+        ex, ey = wall_e[..., 0].unsqueeze(-2), wall_e[..., 1].unsqueeze(-2)
+        wx = (wall_a[..., 0] - xy[:, 0:1])[:, None, :]  # (N, 1, S): wall start - robot
+        wy = (wall_a[..., 1] - xy[:, 1:2])[:, None, :]
         # Solve p + t d = a + s e:  t = (w x e) / (d x e),  s = (w x d) / (d x e).
         denom = dx * ey - dy * ex  # (N, R, S)
         t = (wx * ey - wy * ex) / denom
@@ -138,7 +201,7 @@ class MazePhysics(nn.Module):
         endpoint-to-segment distances. Testing the whole swept segment, not p1 alone, is
         what rules out tunnelling through a wall at high speed.
         """
-        a, e = self.wall_a, self.wall_e  # (S, 2)
+        a, e = self.wall_a, self.wall_e  # (S, 2), or (N, S, 2): broadcast with (N, 1, 2)
         m = p1 - p0  # (N, 2) the move
         p0_ = p0[:, None, :]  # (N, 1, 2)
         m_ = m[:, None, :]
@@ -162,8 +225,12 @@ class MazePhysics(nn.Module):
         crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
         return torch.where(crossing, 0.0, d2).amin(-1)
 
-    def observe(self, state: torch.Tensor) -> torch.Tensor:
-        obs = self.readings(state[:, X:THETA], state[:, THETA])
+    def observe(self, state: torch.Tensor, world: dict[str, torch.Tensor] | None = None):
+        """The observation (N, obs_dim) of robots in ``state``, in this physics' worlds or
+        in ``world`` (``world_tensors`` of one layout)."""
+        walls = None if world is None else (world["wall_a"], world["wall_e"])
+        target_centre = self.target_centre if world is None else world["target_centre"]
+        obs = self.readings(state[:, X:THETA], state[:, THETA], walls)
         if self.pose_in_obs:
             pose = torch.stack(
                 [
@@ -176,7 +243,7 @@ class MazePhysics(nn.Module):
             )
             obs = torch.cat([obs, pose.clamp(0, 1)], dim=-1)
         if self.target_in_obs:
-            to_target = self.target_centre - state[:, X:THETA]  # (N, 2)
+            to_target = target_centre - state[:, X:THETA]  # (N, 2)
             bearing = torch.atan2(to_target[:, 1], to_target[:, 0]) - state[:, THETA]
             distance = torch.linalg.vector_norm(to_target, dim=-1) / self.world_size
             target = torch.stack([(torch.cos(bearing) + 1) / 2, (torch.sin(bearing) + 1) / 2,
@@ -186,9 +253,12 @@ class MazePhysics(nn.Module):
 
     def geodesic_fraction(self, xy: torch.Tensor) -> torch.Tensor:
         """g(p) / g(start) at each position (N, 2), from the nearest grid node."""
-        nx, ny = self.geodesic.shape
-        i = torch.round(xy[:, 0] - self.grid_origin[0]).long().clamp(0, nx - 1)
-        j = torch.round(xy[:, 1] - self.grid_origin[1]).long().clamp(0, ny - 1)
+        nx, ny = self.grid_size
+        origin = self.grid_origin.to(xy.dtype)
+        i = torch.round(xy[:, 0] - origin[..., 0]).long().clamp(0, nx - 1)
+        j = torch.round(xy[:, 1] - origin[..., 1]).long().clamp(0, ny - 1)
+        if self.per_robot:
+            return self.geodesic[torch.arange(len(xy), device=xy.device), i, j]
         return self.geodesic[i, j]
 
     def forward(
@@ -220,7 +290,7 @@ class MazePhysics(nn.Module):
         collision = self.swept_clearance2(p0, p1) < ROBOT_RADIUS**2
         p = torch.where(collision[:, None], p0, p1)
         steps = steps + 1
-        tx0, ty0, tx1, ty1 = self.target.unbind()
+        tx0, ty0, tx1, ty1 = self.target.unbind(-1)  # scalars, or (N,) per robot
         success = (
             ~collision & (p[:, 0] >= tx0) & (p[:, 0] <= tx1) & (p[:, 1] >= ty0) & (p[:, 1] <= ty1)
         )

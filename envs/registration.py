@@ -20,10 +20,11 @@ import importlib.machinery
 import sys
 
 GYM_IDS = {"mdac/Maze1-v0": "maze1", "mdac/Maze2-v0": "maze2", "mdac/Maze3-v0": "maze3"}
+CORRIDOR_ID = "mdac/Corridor-v0"
 
 
 def register_envs() -> None:
-    """Register the three mazes (idempotent)."""
+    """Register the three mazes and the corridor family (idempotent)."""
     import gymnasium
 
     for env_id, maze in GYM_IDS.items():
@@ -31,6 +32,8 @@ def register_envs() -> None:
             gymnasium.register(
                 id=env_id, entry_point="envs.gym_env:MazeGymEnv", kwargs={"maze": maze}
             )
+    if CORRIDOR_ID not in gymnasium.registry:  # generated levels (envs.levels)
+        gymnasium.register(id=CORRIDOR_ID, entry_point="envs.gym_env:corridor_env")
 
 
 class _AfterGymnasiumImport(importlib.abc.MetaPathFinder):

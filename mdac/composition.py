@@ -33,6 +33,8 @@ RESOLVERS = {
     "variant_tag": _variant_tag,
     # seed3 for one seed; seeds0-15 for a seed-batched run of 16 (each in seeds0-15/seed<k>/)
     "seed_tag": lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
+    # corridor_levels200, corridor_levelsinfinite: a level set's size names its runs' folder
+    "levels_tag": lambda levels: "" if levels is None else f"_levels{levels}",
 }
 
 

@@ -3,6 +3,7 @@ Collector), the Gymnasium env, and the plain float64 numpy loop they are measure
 
     python scripts/bench_env.py                      # maze1 and maze3, B = 1, 64, 1024, 4096
     python scripts/bench_env.py --mazes maze3 --batch-sizes 4096 --seconds 5
+    python scripts/bench_env.py --levels 100 --batch-sizes 1 64 4096   # one maze per robot
 
 Compile time is paid before timing starts (a warm-up batch) and reported apart. Actions
 are uniform random steers from a one-line policy module, so the figures are the env's cost
@@ -22,6 +23,8 @@ from torch import nn
 from torchrl.collectors import Collector
 
 from envs import MazeEnv, MazeGymEnv
+from envs.generation import CorridorFamily
+from envs.levels import LevelSet
 from envs.reference import ReferenceMaze
 
 
@@ -69,7 +72,7 @@ def bench_gym(maze: str, seconds: float, compile_physics: bool) -> tuple[float, 
     return timed(run, seconds), warmup
 
 
-def bench_collector(maze: str, batch: int, seconds: float, mode: str, device: str):
+def bench_collector(maze, batch: int, seconds: float, mode: str, device: str):
     env = MazeEnv(
         maze,
         batch_size=[batch],
@@ -110,7 +113,12 @@ def main() -> None:
     )
     parser.add_argument("--seconds", type=float, default=3.0, help="timing window per figure")
     parser.add_argument("--device", default="cpu")
+    parser.add_argument("--levels", type=int, default=None,
+                        help="instead: the corridor family's first N training levels, one maze "
+                             "per robot, against single-maze envs of its levels")  # fmt: skip
     args = parser.parse_args()
+    if args.levels:
+        return bench_levels(args)
 
     print(
         f"# {platform.processor() or platform.machine()}, {torch.get_num_threads()} threads, "
@@ -132,6 +140,38 @@ def main() -> None:
                     print(
                         f"{maze:6} {'torchrl collector ' + mode:28} {batch:5d} {rate:14,.0f} "
                         f"{warmup:9.1f}{extra}",
+                        flush=True,
+                    )
+
+
+def bench_levels(args) -> None:
+    """The per-robot-world env (each robot its own level, redrawn on every reset: random
+    steering ends episodes every few steps, so resets are far more frequent than in training)
+    against one env per maze: the set's median level (by its walls), and its largest (the
+    walls every robot of the set is padded to)."""
+    levels = LevelSet.train(CorridorFamily(), args.levels)
+    padded = levels.max_segments()
+    by_size = sorted(levels.seeds, key=lambda seed: len(levels.layout(seed).segments))
+    median, largest = by_size[len(by_size) // 2], by_size[-1]
+    worlds = {
+        f"single: level {median} ({len(levels.layout(median).segments)} walls)": levels.layout(
+            median
+        ),
+        f"single: level {largest} ({padded} walls)": levels.layout(largest),
+        f"{args.levels} levels, per robot ({padded})": levels,
+    }
+    print(f"# {platform.processor() or platform.machine()}, {torch.get_num_threads()} threads, "
+          f"torch {torch.__version__}, device {args.device}")  # fmt: skip
+    print(f"{'world':34} {'mode':8} {'B':>5} {'robot-steps/s':>14} {'cost vs median':>15}")
+    with torch.no_grad():
+        for mode in args.modes:
+            for batch in args.batch_sizes:
+                base = None
+                for name, world in worlds.items():
+                    rate, _ = bench_collector(world, batch, args.seconds, mode, args.device)
+                    base = base or rate
+                    print(
+                        f"{name:34} {mode:8} {batch:5d} {rate:14,.0f} {base / rate:14.2f}x",
                         flush=True,
                     )
 

@@ -140,7 +140,7 @@ def test_every_group_option_fills_its_whole_section():
 
 def test_what_a_resume_must_share_is_marked_in_the_schema():
     assert identity_keys() == ["seed", "seeds", "speed", "maze.layout", "maze.settings",
-                               "method", "train.num_envs", "train.updates_per_step",
+                               "maze.family", "maze.levels", "maze.family_parameters", "method", "train.num_envs", "train.updates_per_step",
                                "train.fused_update", "learner", "worker", "reward", "obs",
                                "network", "noise"]  # fmt: skip
 

@@ -184,7 +184,7 @@ def test_the_progress_reward_on_maze1_against_hand_computed_values():
     straight step up the first corridor at v0 = 40 covers 4 of it; a collision step none;
     an episode that arrives sums to 1."""
     env = MazeEnv("maze1", batch_size=[1], progress=True)
-    xs0, ys0 = env.physics.grid_origin
+    xs0, ys0 = env.physics.grid_origin.tolist()
     _, _, dist = geodesic_field(resolve_layout("maze1"))
     g_start = dist[int(round(40 - xs0)), int(round(40 - ys0))]
     r, (cx, cy) = ROBOT_RADIUS, (60.0, 160.0)

@@ -20,7 +20,7 @@ IDS = {"mdac/Maze1-v0": "maze1", "mdac/Maze2-v0": "maze2", "mdac/Maze3-v0": "maz
 def test_ids_are_registered_without_importing_the_package_first_even_after_an_availability_probe():
     """At interpreter start (the installed .pth), in a fresh interpreter: an availability
     probe of gymnasium first (as torchrl makes one) must not use up the hook, and the import
-    after it registers the three ids, which make an env."""
+    after it registers the ids (three mazes and the corridor levels), which make an env."""
     code = (
         "import importlib.util\n"
         "assert importlib.util.find_spec('gymnasium') is not None\n"
@@ -31,7 +31,8 @@ def test_ids_are_registered_without_importing_the_package_first_even_after_an_av
         "assert obs.shape == (25,), obs.shape\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "['mdac/Maze1-v0', 'mdac/Maze2-v0', 'mdac/Maze3-v0']"
+    assert out.stdout.strip() == ("['mdac/Corridor-v0', 'mdac/Maze1-v0', 'mdac/Maze2-v0', "
+                                  "'mdac/Maze3-v0']")  # fmt: skip
 
 
 @pytest.mark.parametrize("env_id", IDS)

@@ -1,5 +1,8 @@
 name: maze3
 layout: maze3            # a shipped layout name or the path to a layout .yaml file
+family: null             # or generated levels instead (conf/maze/corridor.yaml)
+levels: null
+family_parameters: {}
 episodes: 3000            # the paper's episode budget for this maze
 noise_anneal_episodes: 2400  # exploration noise reaches sigma_end after this many episodes
 settings:                 # overrides of the layout's settings; null keeps the layout's value

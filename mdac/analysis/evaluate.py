@@ -1,6 +1,15 @@
 """Evaluate a trained run: greedy success rate and steps, and the paper's pictures.
 
     python -m mdac.evaluate outputs/maze1/mdac/v0_default/seed0 --episodes 5 --video gif
+    python -m mdac.evaluate RUN --levels train test --episodes 100   # generated levels
+    python -m mdac.evaluate RUN --maze maze2                         # zero-shot elsewhere
+
+``--levels``: one greedy episode on each of ``--episodes`` levels of the corridor family,
+the run's training levels (``train``: seeds 0, 1, ...) and/or held-out ones (``test``:
+seeds from 1,000,000), with success, steps and speed per set and the train - test gap; a
+run trained on a paper maze is evaluated on the family's levels at its own speed. ``--maze``
+evaluates in another maze (a name or a layout file) at the run's speed and turn rate. The
+observation must have the width the policy was trained on.
 
 The architecture and the world come from the run's own checkpoint (its saved settings),
 not from today's defaults, so an old run evaluates as it was trained. Writes into
@@ -18,13 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.layout import layout_digest
+from envs.generation import CorridorFamily
+from envs.layout import MazeLayout, layout_digest, resolve_layout
+from envs.levels import INFINITE, LevelSet
 from mdac.agents import make_agent
 from mdac.compat import stored_config
 from mdac.methods import get_method
 from mdac.training.builders import make_env, seed_dirs
 from mdac.training.checkpoint import CHECKPOINT, read_checkpoint
-from mdac.training.greedy import evaluate
+from mdac.training.greedy import evaluate, greedy_episodes, summarize
 from mdac.training.provenance import world_from_record
 
 log = logging.getLogger(__name__)
@@ -55,8 +66,46 @@ def load_run(run_dir: str | Path, device: str | None = None):
     agent.load_state_dict(state["agent"])
     # The world the run trained in, as it stored it (not what the layout file says today).
     layout = world_from_record(state["world"]) if "world" in state else None
-    env = make_env(dataclasses.replace(settings, seeds=1), batch=1, layout=layout)
+    one = dataclasses.replace(settings, seeds=1)
+    if isinstance(layout, LevelSet):  # one robot on the first training level
+        env = make_env(one, batch=1, layout=layout.replace(draw_mode="fixed"), streams=[0])
+    else:
+        env = make_env(one, batch=1, layout=layout)
     return settings, agent.single_policy(i), env, state["counters"]["seeds"][i]
+
+
+def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelSet:
+    """``episodes`` levels of ``split`` (train or test), each played once by its own robot:
+    the run's own family and settings, or (a run in one maze) the corridor family's levels
+    with the run's speed and turn rate."""
+    if isinstance(world, MazeLayout):
+        s = world.settings
+        world = LevelSet.train(CorridorFamily(), INFINITE).with_overrides(
+            v0=s.v0, max_turn_deg=s.max_turn_deg, pose_in_obs=s.pose_in_obs
+        )
+    if split == "train":
+        count = episodes if world.count is None else min(episodes, world.count)
+        return world.replace(count=count, start=0, draw_mode="fixed")
+    return LevelSet.test(world.family, episodes, draw_mode="fixed", settings=world.settings)
+
+
+def zero_shot_world(world: MazeLayout | LevelSet, maze: str) -> MazeLayout:
+    """``maze`` with the run's speed and turn rate (its own rewards and limits)."""
+    s = world.settings
+    return resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
+
+
+def evaluate_levels(settings, policy, world, split: str, episodes: int) -> dict:
+    """One greedy episode on each level of ``level_set(world, split, episodes)``."""
+    levels = level_set(world, split, episodes)
+    env = make_env(dataclasses.replace(settings, seeds=1), batch=levels.count, layout=levels,
+                   streams=list(range(levels.count)))  # fmt: skip
+    seeds = env.level.tolist()
+    result = summarize(greedy_episodes(policy, env))
+    for seed, episode in zip(seeds, result["episodes"], strict=True):
+        episode["level"] = seed
+    return {"split": split, "levels": [levels.start, levels.start + levels.count],
+            **result, "env": env}  # fmt: skip
 
 
 def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
@@ -86,63 +135,121 @@ def episode_frames(episode: dict, layout, size: int = 400) -> list[np.ndarray]:
     ]
 
 
+def _figures(result: dict) -> dict:
+    keys = ("success_rate", "mean_steps", "mean_return", "mean_speed")
+    return {k: result[k] for k in keys}
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir", help="a training run directory (holds checkpoint.pt)")
-    parser.add_argument("--episodes", type=int, default=1, help="greedy episodes to run")
+    parser.add_argument("--episodes", type=int, default=None,
+                        help="greedy episodes to run (default 1; with --levels: levels per "
+                             "set, default 100)")  # fmt: skip
+    parser.add_argument(
+        "--levels",
+        nargs="+",
+        choices=["train", "test"],
+        default=None,
+        help="evaluate on generated levels: the training and/or test set",
+    )
+    parser.add_argument(
+        "--maze",
+        default=None,
+        help="evaluate in this maze (name or layout file) instead of the run's",
+    )
     parser.add_argument("--video", choices=["gif", "mp4"], help="also save an episode video")
     parser.add_argument("--device", default=None, help="override the run's device")
     parser.add_argument("--out", default=None, help="output folder (default <run>/eval)")
     args = parser.parse_args(argv)
-    if args.episodes < 1:
-        parser.error(f"--episodes must be >= 1, got {args.episodes}")
+    episodes = args.episodes if args.episodes is not None else (100 if args.levels else 1)
+    if episodes < 1:
+        parser.error(f"--episodes must be >= 1, got {episodes}")
+    if args.levels and args.maze:
+        parser.error("--levels and --maze: one evaluation world at a time")
 
     if not Path(args.run_dir).is_dir():
         parser.error(f"{args.run_dir} is not a directory")
     try:
         settings, policy, env, counters = load_run(args.run_dir, args.device)
+        world = env.levels if env.levels is not None else env.layout
+        width = env.observation_spec["observation"].shape[-1]  # what the policy reads
+        if args.maze:
+            one = dataclasses.replace(settings, seeds=1)
+            env = make_env(one, batch=1, layout=zero_shot_world(world, args.maze))
+            if env.observation_spec["observation"].shape[-1] != width:
+                raise ValueError(
+                    f"--maze {args.maze}: its observation has width "
+                    f"{env.observation_spec['observation'].shape[-1]} (pose_in_obs="
+                    f"{env.layout.settings.pose_in_obs}), the policy expects {width}"
+                )
+        sets = {split: evaluate_levels(settings, policy, world, split, episodes)
+                for split in args.levels or ()}  # fmt: skip
     except (FileNotFoundError, ValueError) as err:
         parser.error(str(err))
     method = get_method(settings.method)
     out = Path(args.out) if args.out else Path(args.run_dir) / "eval"
     out.mkdir(parents=True, exist_ok=True)
-    result = evaluate(policy, env, args.episodes)
-    first = result["episodes"][0]
-    title = f"{method.name} on {settings.maze.name}, v0 = {env.layout.settings.v0:g}"
-
-    from PIL import Image
-
-    from envs.rendering import render_frame
-
-    poses = first["poses"]
-    route_img = render_frame(env.layout, poses[-1], None, size=500, route=poses[:, :2])
-    Image.fromarray(route_img).save(out / "route.png")
-    plot_speed(first["speeds"], env.layout.settings.v0, out / "speed.png", title)
-    if args.video:
-        from envs.rendering import save_episode
-
-        save_episode(episode_frames(first, env.layout), out / f"episode.{args.video}")
     report = {
         "run_dir": str(args.run_dir),
         "trained_episodes": counters["episodes"],
         "settings": dataclasses.asdict(settings),
-        "world": {
-            "name": env.layout.name,
-            "digest": layout_digest(env.layout),
-            "settings": dataclasses.asdict(env.layout.settings),
-        },
-        "success_rate": result["success_rate"],
-        "mean_steps": result["mean_steps"],
-        "mean_return": result["mean_return"],
-        "mean_speed": result["mean_speed"],
     }
+    if sets:  # generated levels: the figures per set, the gap, a route per set
+        for split, result in sets.items():
+            level_env = result.pop("env")
+            first = result["episodes"][0]
+            _pictures(first, level_env.robot_layout(0), out, f"{split}_", method.name,
+                      f"{split} level {first['level']}", level_env.layout.settings.v0)  # fmt: skip
+            report[split] = {**_figures(result), "levels": result["levels"],
+                             "per_level": [{k: e[k] for k in ("level", "success", "steps",
+                                                               "mean_speed")}
+                                           for e in result["episodes"]]}  # fmt: skip
+        if len(sets) == 2:
+            report["gap"] = {k: report["train"][k] - report["test"][k]
+                             for k in ("success_rate", "mean_steps", "mean_speed")}  # fmt: skip
+        summary = "; ".join(f"{split} levels {r['levels'][0]}..{r['levels'][1] - 1}: greedy "
+                            f"success {r['success_rate']:.2f}" for split, r in
+                            ((s, report[s]) for s in sets))  # fmt: skip
+        world_name = "corridor"
+    else:
+        result = evaluate(policy, env, episodes)
+        first = result["episodes"][0]
+        _pictures(first, env.layout, out, "", method.name, env.layout.name,
+                  env.layout.settings.v0, args.video)  # fmt: skip
+        report.update({
+            "world": {"name": env.layout.name, "digest": layout_digest(env.layout),
+                      "settings": dataclasses.asdict(env.layout.settings)},
+            **_figures(result),
+        })  # fmt: skip
+        summary = (f"greedy success rate {result['success_rate']:.2f} over {episodes} "
+                   f"episode(s), mean steps {result['mean_steps']:.1f}, mean speed "
+                   f"{result['mean_speed']:.1f}")  # fmt: skip
+        world_name = env.layout.name
     (out / "report.json").write_text(json.dumps(report, indent=2, default=str))
     print(
-        f"{title}: greedy success rate {result['success_rate']:.2f} over {args.episodes} "
-        f"episode(s), mean steps {result['mean_steps']:.1f}, mean speed "
-        f"{result['mean_speed']:.1f}; pictures in {out}"
+        f"{method.name} (trained on {settings.maze.name}) on {world_name}: {summary}; "
+        f"pictures and report.json in {out}"
     )
     return report
+
+
+def _pictures(episode: dict, layout, out: Path, prefix: str, method: str, where: str,
+              v0: float, video: str | None = None) -> None:  # fmt: skip
+    """route.png (the greedy route on the maze), speed.png, and optionally a video."""
+    from PIL import Image
+
+    from envs.rendering import render_frame
+
+    title = f"{method} on {where}, v0 = {v0:g}"
+    poses = episode["poses"]
+    route_img = render_frame(layout, poses[-1], None, size=500, route=poses[:, :2])
+    Image.fromarray(route_img).save(out / f"{prefix}route.png")
+    plot_speed(episode["speeds"], v0, out / f"{prefix}speed.png", title)
+    if video:
+        from envs.rendering import save_episode
+
+        save_episode(episode_frames(episode, layout), out / f"{prefix}episode.{video}")
 
 
 if __name__ == "__main__":

@@ -97,6 +97,7 @@ class RunConfig:
             raise ConfigError(f"train.frames must be >= 1 or null, got {t.frames}")
         if self.speed is not None and not (math.isfinite(self.speed) and self.speed > 0):
             raise ConfigError(f"speed must be > 0, got {self.speed}")
+        self._check_world()
         self._check_noise()
         self._check_reward()
         if self.seeds > 1 and not t.fused_update:
@@ -135,6 +136,31 @@ class RunConfig:
         if self.learner.adam_eps < FLOAT32_TINY:  # would round to 0 in float32
             raise ConfigError(f"learner.adam_eps={self.learner.adam_eps!r}: below float32's "
                               f"smallest normal number {FLOAT32_TINY:.4g}")  # fmt: skip
+
+    def _check_world(self) -> None:
+        """One world: a layout, or a family's levels (their parameters are checked where the
+        levels are made, ``mdac.training.builders.make_layout``, before anything is written)."""
+        from envs.generation import FAMILIES
+        from envs.levels import INFINITE, TEST_START
+
+        m = self.maze
+        if m.family is None:
+            if m.layout is None:
+                raise ConfigError("maze.layout=null needs maze.family (e.g. maze=corridor)")
+            if m.levels is not None or m.family_parameters:
+                raise ConfigError(f"maze.levels / maze.family_parameters need maze.family; "
+                                  f"maze.layout={m.layout!r} is one drawn maze")  # fmt: skip
+            return
+        if m.family not in FAMILIES:
+            raise ConfigError(f"maze.family={m.family!r}: expected one of {sorted(FAMILIES)}")
+        if m.layout is not None:
+            raise ConfigError(f"maze.layout={m.layout!r} and maze.family={m.family!r}: a run "
+                              "has one world (maze.layout=null for generated levels)")  # fmt: skip
+        levels = m.levels
+        if levels != INFINITE and (isinstance(levels, bool) or not isinstance(levels, int)
+                                   or not 1 <= levels <= TEST_START):  # fmt: skip
+            raise ConfigError(f"maze.levels={levels!r}: expected a number of training levels "
+                              f"in [1, {TEST_START}] or {INFINITE!r}")  # fmt: skip
 
     def _check_reward(self) -> None:
         r = self.reward

@@ -142,18 +142,22 @@ class WorkerConfig:
 @dataclasses.dataclass
 class MazeConfig:
     name: str = "maze1"  # the maze's name, in run directories and titles
-    layout: str = _identity("maze1")  # a shipped layout name or the path to a layout .yaml
+    layout: str | None = _identity("maze1")  # a shipped layout name or a layout .yaml's path
     episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
     noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
     # Overrides of the layout's settings (envs.layout.MazeSettings: step_reward,
     # collision_reward, success_divisor, max_steps, pose_in_obs, max_turn_deg); null keeps
     # the layout's value (and is dropped). Checked by the layout, which names the key.
     settings: dict[str, Any] = _identity(factory=dict)
+    # Generated levels instead of one layout (envs.generation, envs.levels): set layout=null.
+    family: str | None = _identity(None)  # the family's name (corridor); null: one layout
+    levels: Any = _identity(None)  # training levels: seeds [0, levels), or "infinite"
+    family_parameters: dict[str, Any] = _identity(factory=dict)  # CorridorFamily fields to change
 
     def __post_init__(self):
         self.settings = {k: v for k, v in self.settings.items() if v is not None}
         # A relative layout path is made absolute, so the run records where its maze came from.
-        if Path(self.layout).suffix in (".yaml", ".yml"):
+        if self.layout is not None and Path(self.layout).suffix in (".yaml", ".yml"):
             self.layout = str(Path(self.layout).resolve())
 
 

@@ -26,10 +26,10 @@ from envs.physics import (
     SPEED_RATE_SPAN,
     TARGET_DIM,
 )
-from envs.registration import GYM_IDS
+from envs.registration import CORRIDOR_ID, GYM_IDS
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
 from mdac.training.builders import seed_dirs
-from mdac.training.checkpoint import CHECKPOINT
+from mdac.training.checkpoint import CHECKPOINT, read_checkpoint
 
 log = logging.getLogger(__name__)
 
@@ -140,6 +140,8 @@ def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
     reads from ``info["speed"]``.
     """
     env_id = {maze: gym_id for gym_id, maze in GYM_IDS.items()}.get(world_name)
+    if world_name == "corridor":
+        env_id = CORRIDOR_ID  # plus levels=..., split=... (the recorded world says which)
     overrides = {k: v for k, v in settings.items() if k != "v0"}
     return {
         "id": env_id,  # None: not a shipped maze; pass the recorded world as ``maze``
@@ -171,11 +173,9 @@ def _checkpoint_path(run_dir: Path) -> Path:
 def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
     """The JSON beside the file: the input and outputs, the world and the run it came from."""
     method = get_method(settings.method)
-    layout = env.layout
-    record = torch.load(
-        _checkpoint_path(run_dir), weights_only=False, map_location="cpu", mmap=True
-    )  # fmt: skip  (mmap: the replay memory is not read)
-    digest = layout_digest(layout)
+    layout = env.layout  # of a level set: its first level (the settings are the set's)
+    record = read_checkpoint(_checkpoint_path(run_dir), mmap=True)  # data only, as evaluate
+    digest = layout_digest(layout) if env.levels is None else env.levels.record()["digest"]
     recorded = record.get("world", {}).get("digest")
     if recorded is not None and recorded != digest:
         raise RuntimeError(f"{run_dir}: the rebuilt world has digest {digest}, the run "
@@ -196,14 +196,22 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         ),  # fmt: skip
         "outputs": outputs,
         "world": {
-            "name": layout.name,
+            "name": layout.name if env.levels is None else env.levels.name,
             "digest": digest,
             "settings": world_settings,
             "target_in_obs": settings.obs.target,
-            "layout": layout_to_dict(layout),  # the exact world, to rebuild it anywhere
+            # the exact world, to rebuild it anywhere: the layout, or the level set's family
+            **(
+                {"layout": layout_to_dict(layout)}
+                if env.levels is None
+                else {"levels": env.levels.record()}
+            ),  # fmt: skip
         },
         "gymnasium": gymnasium_contract(
-            layout.name, world_settings, method.speed_control, settings.obs.target
+            layout.name if env.levels is None else env.levels.name,
+            world_settings,
+            method.speed_control,
+            settings.obs.target,
         ),  # fmt: skip
         "run": {
             "run_dir": str(run_dir.resolve()),

@@ -7,23 +7,59 @@ from __future__ import annotations
 from pathlib import Path
 
 from envs import MazeEnv
-from envs.layout import MazeLayout, resolve_layout
+from envs.generation import FAMILIES
+from envs.layout import LayoutError, MazeLayout, resolve_layout
+from envs.levels import LevelSet
 from mdac.config import RunConfig
 from mdac.methods import get_method
 
 
-def make_layout(config: RunConfig) -> MazeLayout:
-    """The world of a run: the maze's layout with the run's speed and setting overrides."""
-    return resolve_layout(config.maze.layout, config.speed, overrides_key="maze.settings",
-                          **config.maze.settings)  # fmt: skip
+def make_layout(config: RunConfig) -> MazeLayout | LevelSet:
+    """The world of a run: the maze's layout with the run's speed and setting overrides, or
+    (``maze.family``) the family's training levels with them."""
+    m = config.maze
+    if m.family is None:
+        return resolve_layout(m.layout, config.speed, overrides_key="maze.settings",
+                              **m.settings)  # fmt: skip
+    try:
+        family = FAMILIES[m.family].from_dict(m.family_parameters)
+        levels = LevelSet.train(family, m.levels)
+    except LayoutError as err:
+        raise LayoutError(f"maze.family_parameters: {err}") from None
+    return levels.with_overrides(config.speed, overrides_key="maze.settings", **m.settings)
 
 
-def make_env(config: RunConfig, batch: int | None = None, layout: MazeLayout | None = None):
+def greedy_levels(world: MazeLayout | LevelSet, config: RunConfig):
+    """The world and streams of the training's greedy evaluations, one robot per seed: with a
+    level set seed s always drives training level s (cyclically), so that one evaluation
+    compares with the next."""
+    if not isinstance(world, LevelSet):
+        return world, None
+    return world.replace(draw_mode="fixed"), config.seed_list
+
+
+def level_streams(config: RunConfig, batch: int) -> list[int]:
+    """Each robot's stream of level draws: robot j of seed s draws as stream s x num_envs
+    + j, so a seed plays the same levels trained alone or beside other seeds."""
+    n = config.train.num_envs
+    return [(config.seed + i // n) * n + i % n for i in range(batch)]
+
+
+def make_env(config: RunConfig, batch: int | None = None,
+             layout: MazeLayout | LevelSet | None = None,
+             streams: list[int] | None = None):  # fmt: skip
     """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots),
-    in ``layout`` (already resolved, e.g. the world a run stored) or the config's world."""
+    in ``layout`` (already resolved, e.g. the world a run stored) or the config's world.
+    With a level set each robot draws its own levels, from ``streams`` (one per robot;
+    default ``level_streams``)."""
+    world = layout or make_layout(config)
+    batch = batch or config.train.num_envs * config.seeds
+    if isinstance(world, LevelSet) and streams is None:
+        streams = level_streams(config, batch)
     return MazeEnv(
-        layout or make_layout(config),
-        batch_size=[batch or config.train.num_envs * config.seeds],
+        world,
+        batch_size=[batch],
+        level_streams=streams,
         speed_control=get_method(config.method).speed_control,
         device=config.device,
         compile_physics=config.train.compile_physics,

@@ -81,12 +81,13 @@ def save_checkpoint(path: Path, payload: dict) -> None:
     os.replace(tmp, path)
 
 
-def read_checkpoint(path: str | Path) -> dict:
-    """A run's checkpoint, read as data (on the CPU: RNG states must be CPU tensors)."""
+def read_checkpoint(path: str | Path, mmap: bool = False) -> dict:
+    """A run's checkpoint, read as data (on the CPU: RNG states must be CPU tensors);
+    ``mmap``: tensors mapped from the file, read only where used (the replay memory not)."""
     path = Path(path)
     try:
         with torch.serialization.safe_globals(_NUMPY_ARRAY):
-            state = torch.load(path, weights_only=True, map_location="cpu")
+            state = torch.load(path, weights_only=True, map_location="cpu", mmap=mmap)
     except pickle.UnpicklingError as err:
         # A global the weights-only unpickler will not call (os.system, a class...): named in
         # its message. Anything else it cannot parse is a damaged file.

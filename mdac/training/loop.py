@@ -22,9 +22,10 @@ from typing import NamedTuple
 from torchrl.collectors import Collector
 
 from envs.layout import MazeLayout
+from envs.levels import LevelSet
 from mdac.agents import make_agent
 from mdac.config import RunConfig
-from mdac.training.builders import make_env, make_layout
+from mdac.training.builders import greedy_levels, make_env, make_layout
 from mdac.training.checkpoint import load_resume_point, seed_everything, set_rng_state
 from mdac.training.greedy import greedy_episodes
 from mdac.training.provenance import code_version, world_record
@@ -38,7 +39,7 @@ log = logging.getLogger(__name__)
 class RunStart(NamedTuple):
     """Where a run starts from, all checked before anything of it is written."""
 
-    layout: MazeLayout  # its world
+    layout: MazeLayout | LevelSet  # its world: one layout, or a family's training levels
     world: dict  # ... as the run records it
     code: dict  # the code this process runs
     restored: dict | None  # the checkpoint it continues (None: a fresh run)
@@ -79,11 +80,14 @@ def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: 
     # Env (every robot of every seed in one batch), agent, the run's records, collector.
     seed_everything(config.seed)
     env = make_env(config, layout=layout)
-    eval_env = make_env(config, batch=config.seeds, layout=layout)  # an evaluation slot a seed
+    greedy_world, greedy_streams = greedy_levels(layout, config)  # an evaluation slot a seed
+    eval_env = make_env(config, batch=config.seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(config, obs_dim)
     record = {"config": resolved, "world": world, "code": code, "obs_dim": obs_dim}
-    run = TrainingRun(config, run_dir, agent, eval_env, logger, restored, record)
+    run = TrainingRun(config, run_dir, agent, eval_env, logger, restored, record, env)
+    if restored is not None and env.levels is not None:  # each robot's next level, as if
+        env.set_level_episodes(run.level_episodes())  # the run had not stopped
     collector = Collector(
         env,
         agent.policy,

@@ -17,7 +17,8 @@ import functools
 import subprocess
 from pathlib import Path
 
-from envs.layout import MazeLayout, layout_digest, layout_to_dict, parse_layout
+from envs.layout import LayoutError, MazeLayout, layout_digest, layout_to_dict, parse_layout
+from envs.levels import LevelSet
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -72,19 +73,38 @@ def history_of(restored: dict | None) -> list[dict]:
              "ended": _position(counters)}]  # fmt: skip
 
 
-def world_record(layout: MazeLayout) -> dict:
-    """The resolved world as stored with a run: the layout mapping, its source and digest."""
+def world_record(layout: MazeLayout | LevelSet) -> dict:
+    """The resolved world as stored with a run: the layout mapping, its source and digest;
+    of a level set, its family's parameters, its seeds and settings (``LevelSet.record``)."""
+    if isinstance(layout, LevelSet):
+        return layout.record()
     return {**layout_to_dict(layout), "source": layout.source, "digest": layout_digest(layout)}
 
 
-def world_from_record(record: dict) -> MazeLayout:
+def world_from_record(record: dict) -> MazeLayout | LevelSet:
     """Rebuild (and re-validate) the world a run stored with ``world_record``."""
+    if "family" in record:  # rebuilt from its family's parameters: the generator must agree
+        levels = LevelSet.from_record(record)
+        digest = levels.record()["digest"]
+        if record.get("digest") not in (None, digest):
+            raise LayoutError(
+                f"{record.get('source', 'the run')}: its levels were made by a "
+                f"generator that has changed since (digest {record['digest']}, "
+                f"today {digest}): they cannot be rebuilt as the run saw them"
+            )
+        return levels
     raw = {k: v for k, v in record.items() if k not in ("source", "digest")}
     return parse_layout(raw, source=f"{record.get('source', '<run>')} (as stored by the run)")
 
 
 def world_changes(saved: dict, now: dict) -> list[str]:
     """What differs between two world records, in words (empty when the worlds are equal)."""
+    if "family" in saved or "family" in now:  # level sets: their records, key by key
+        if saved.get("digest") == now.get("digest"):
+            return []
+        keys = sorted(set(saved) | set(now) - {"digest", "source"})
+        return [f"{k}: {saved.get(k)!r} -> {now.get(k)!r}" for k in keys
+                if saved.get(k) != now.get(k)] or ["the levels' generator changed"]  # fmt: skip
     if layout_digest(saved) == layout_digest(now):  # from the contents: robust to int/float
         return []
     changes = [

@@ -66,8 +66,11 @@ class TrainingRun:
     logger, the evaluation slots, the checkpoint. One method per step of the loop."""
 
     def __init__(self, config: RunConfig, run_dir: Path, agent: TrainingAgent, eval_env, logger,
-                 restored: dict | None, record: dict):  # fmt: skip
+                 restored: dict | None, record: dict, env=None):  # fmt: skip
         self.config, self.agent, self.eval_env, self.logger = config, agent, eval_env, logger
+        # A level set's training env: each checkpoint records the episodes each robot has
+        # finished, which (with its stream) decides the levels it plays next.
+        self.level_env = env if env is not None and env.levels is not None else None
         self.record = record  # config, world, code, obs_dim: saved with every checkpoint
         self.checkpoint_path = run_dir / CHECKPOINT
         fresh = {"episodes": 0, "frames": 0, "first_greedy_success": None}
@@ -111,6 +114,10 @@ class TrainingRun:
         # Training time over all the processes of a run (a resumed run adds its own).
         self.started, self.seconds_before = time.perf_counter(), self.counters.get("seconds", 0.0)
         self.episodes_at_checkpoint = self.episodes()
+
+    def level_episodes(self) -> list[int]:
+        """The episodes each robot of a level set had finished at the checkpoint."""
+        return self.counters["level_episodes"]
 
     def episodes(self) -> int:
         return sum(c["episodes"] for c in self.per_seed)
@@ -216,6 +223,8 @@ class TrainingRun:
         self.run_evaluations()  # their rows belong to episodes the checkpoint has counted
         self.counters["seconds"] = self.seconds_before + time.perf_counter() - self.started
         advance_history(self.counters["history"], self.counters)
+        if self.level_env is not None:  # every robot is inside an episode it began: not done
+            self.counters["level_episodes"] = (self.level_env.level_episodes - 1).tolist()
         self._write_config()
         save_checkpoint(self.checkpoint_path, {
             "kind": type(self.agent).__name__,

@@ -33,6 +33,7 @@ def run_lock(run_dir: str | Path):
         finally:
             _held[run_dir][1] -= 1
         return
+    created = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
     f = (run_dir / LOCK_FILE).open("a+")
     try:
@@ -58,3 +59,8 @@ def run_lock(run_dir: str | Path):
             del _held[run_dir]
             fcntl.flock(f, fcntl.LOCK_UN)
             f.close()
+            # A job refused under the lock (a bad layout, a resume of another run) leaves
+            # no directory behind that it made only to hold the lock.
+            if created and {p.name for p in run_dir.iterdir()} == {LOCK_FILE}:
+                (run_dir / LOCK_FILE).unlink(missing_ok=True)
+                run_dir.rmdir()

@@ -1,0 +1,160 @@
+"""Level sets: which generated levels a robot plays, split into train and test by seed.
+
+As in Procgen, a level is a seed of a family (``envs.generation``): the training levels are
+seeds [0, N) (or ``infinite``: a new seed nearly every episode), the test levels a disjoint
+range from ``TEST_START``. On each reset a robot draws its next level (``LevelSet.draw``)
+from a counter-based hash of its *stream* and its episode number, not from a generator's
+state: a robot's sequence of levels is the same whether it trains alone or beside other
+seeds, and a resumed run continues it from the episode count alone.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import hashlib
+import json
+from typing import Any
+
+import torch
+
+from envs.generation import FAMILIES, CorridorFamily
+from envs.layout import LayoutError, MazeLayout, MazeSettings, layout_digest
+
+TEST_START = 1_000_000  # test levels are seeds from here; training seeds stay below it
+INFINITE = "infinite"
+DRAWS = ("random", "fixed")  # random: hashed draws from the set; fixed: robot i plays level i
+_PRIME = 2_147_483_647  # 2^31 - 1: the hash's products stay inside int64
+
+
+@dataclasses.dataclass(frozen=True)
+class LevelSet:
+    """Seeds ``start .. start + count - 1`` of ``family`` (``count`` None: infinite), every
+    level with the same world ``settings`` (the family's, or a run's overrides of them: the
+    geometry is generated at the family's own v0, so the levels do not depend on the speed a
+    run drives at)."""
+
+    family: CorridorFamily
+    count: int | None
+    start: int = 0
+    draw_mode: str = "random"
+    settings: MazeSettings | None = None
+
+    def __post_init__(self):
+        count = self.count
+        if count is not None and (isinstance(count, bool) or not isinstance(count, int)
+                                  or count < 1):  # fmt: skip
+            raise LayoutError(f"levels must be a positive integer or {INFINITE!r}, got "
+                              f"{self.count!r}")  # fmt: skip
+        if self.count is None and self.start != 0:
+            raise LayoutError("an infinite level set is the training set (start 0)")
+        if self.draw_mode not in DRAWS:
+            raise LayoutError(f"draw_mode={self.draw_mode!r}: expected one of {DRAWS}")
+        if self.count is not None and self.start < TEST_START < self.start + self.count:
+            raise LayoutError(f"levels [{self.start}, {self.start + self.count}) straddle the "
+                              f"test range's start {TEST_START}")  # fmt: skip
+        if self.settings is None:
+            object.__setattr__(self, "settings", MazeSettings(**self.family.settings))
+
+    @classmethod
+    def train(cls, family: CorridorFamily, levels: int | str, **kw) -> LevelSet:
+        count = None if levels == INFINITE else levels
+        if count is not None and count > TEST_START:
+            raise LayoutError(f"levels={count}: training seeds must stay below {TEST_START}")
+        return cls(family, count, 0, **kw)
+
+    @classmethod
+    def test(cls, family: CorridorFamily, levels: int = 100, **kw) -> LevelSet:
+        return cls(family, levels, TEST_START, **kw)
+
+    @property
+    def name(self) -> str:
+        return "corridor"
+
+    @property
+    def world_size(self) -> float:
+        return self.family.world_size
+
+    @property
+    def seeds(self) -> range:
+        if self.count is None:
+            raise LayoutError("an infinite level set has no list of seeds")
+        return range(self.start, self.start + self.count)
+
+    def replace(self, **changes) -> LevelSet:
+        return dataclasses.replace(self, **changes)
+
+    def with_overrides(self, speed: float | None = None, overrides_key: str = "overrides",
+                       **overrides) -> LevelSet:  # fmt: skip
+        """This set with its world settings overridden as ``resolve_layout`` overrides a
+        layout's (``speed`` is v0); the levels' geometry stays the family's."""
+        from envs.layout import _check_step
+
+        if speed is not None:
+            overrides["v0"] = speed
+        if not overrides:
+            return self
+        settings = self.settings.replace(what=overrides_key, **overrides)
+        _check_step(settings, self.world_size, "speed" if speed is not None else
+                    f"{overrides_key}.v0")  # fmt: skip
+        return dataclasses.replace(self, settings=settings)
+
+    def layout(self, seed: int) -> MazeLayout:
+        """Level ``seed`` with this set's settings (generated once per process)."""
+        layout = _generated(json.dumps(self.family.to_dict(), sort_keys=True), int(seed))
+        return dataclasses.replace(layout, settings=self.settings)
+
+    def max_segments(self) -> int:
+        """Wall segments of the set's largest level: what a per-robot world is padded to
+        (a step's cost grows with it). A finite set's own largest; an infinite one's, the
+        largest the family can make (each turn a miter point per side, each room 4 more
+        points per side and a 4-edge block)."""
+        if self.count is not None:
+            return max(len(self.layout(seed).segments) for seed in self.seeds)
+        turns, straights = self.family.turns[1], self.family.turns[1] + 1
+        return 2 * (turns + 2 + 4 * straights) + 4 * straights
+
+    def draw(self, streams: torch.Tensor, episodes: torch.Tensor) -> torch.Tensor:
+        """The level seed of each robot's episode (int64 tensors of equal shape)."""
+        if self.draw_mode == "fixed":
+            return self.start + (streams % self.count if self.count else streams)
+        x = streams.to(torch.int64) * 1_000_003 + episodes.to(torch.int64) * 7_919 + 12_345
+        x = x % _PRIME
+        for salt in (0x9E3779B1 % _PRIME, 0x85EBCA77 % _PRIME, 0xC2B2AE3D % _PRIME):
+            x = (x * x + salt) % _PRIME  # x < 2^31: x * x < 2^62
+            x = x ^ (x >> 13)
+        return self.start + x % (TEST_START if self.count is None else self.count)
+
+    def record(self) -> dict[str, Any]:
+        """What a run stores of its world: the family, the seeds, the settings, a digest."""
+        record = {
+            "name": self.name,
+            "family": self.family.to_dict(),
+            "levels": {"start": self.start, "count": self.count or INFINITE},
+            "settings": dataclasses.asdict(self.settings),
+            "world_size": self.world_size,
+        }
+        # The first levels' own digests stand for the generator: a change to how levels are
+        # made changes the digest even where the parameters are the same.
+        first_seeds = range(self.start, self.start + min(self.count or 4, 4))
+        first = [layout_digest(self.layout(s)) for s in first_seeds]
+        text = json.dumps({**record, "first_levels": first}, sort_keys=True)
+        return {**record, "digest": hashlib.sha256(text.encode()).hexdigest()[:16],
+                "source": f"{self.name} family"}  # fmt: skip
+
+    @classmethod
+    def from_record(cls, record: dict) -> LevelSet:
+        family = FAMILIES[record["name"]]
+        levels = record["levels"]
+        count = None if levels["count"] == INFINITE else int(levels["count"])
+        return cls(family.from_dict(record["family"]), count, int(levels["start"]),
+                   settings=MazeSettings(**record["settings"]))  # fmt: skip
+
+
+@functools.lru_cache(maxsize=4096)
+def _generated(family_json: str, seed: int) -> MazeLayout:
+    return CorridorFamily.from_dict(json.loads(family_json)).generate(seed)
+
+
+def is_level_set(world: Any) -> bool:
+    return isinstance(world, LevelSet)

@@ -1,0 +1,290 @@
+"""Generated levels (issue 19): the corridor family, level sets split by seed, one maze per
+robot in the batched env, training on levels and evaluating on held-out ones."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import sys
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+import pytest
+import torch
+from drivers import reactive_steer
+from gymnasium.utils.env_checker import check_env
+from jobs import train_job
+from torchrl.envs.utils import check_env_specs
+
+from envs import MazeEnv
+from envs.generation import (
+    CorridorFamily,
+    generate_corridor,
+    sensing_radius,
+    turn_radius_bound,
+)
+from envs.layout import (
+    LayoutError,
+    _check_crossings,
+    layout_digest,
+    layout_to_dict,
+    parse_layout,
+)
+from envs.levels import INFINITE, TEST_START, LevelSet
+from envs.physics import DT, RAY_RANGE, SPEED_RATE_MIN
+from mdac.analysis.evaluate import main as evaluate_main
+from mdac.config import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+FAMILY = CorridorFamily()
+V0 = FAMILY.settings["v0"]
+MAX_TURN = math.radians(FAMILY.settings["max_turn_deg"])
+# Levels 0-3 and the first test level of the default family, as generated when the family
+# was made: the same on every machine (a change to the generator changes them).
+DIGESTS = {0: "39649fdcf6373f3d", 1: "25f0f392e4a9c54a", 2: "d969e37d62eebad4",
+           3: "b7219c786b0a1b75", 1_000_000: "8ebd0b558032a1a8"}  # fmt: skip
+# A fixed-action rollout of each paper maze with every measurement on, on the commit before
+# levels existed (542364c): a single-maze env steps bitwise as it did.
+SINGLE_MAZE_ROLLOUTS = {"maze1": "577a7cb8ed4ee727", "maze2": "1880bd68f7fb6d39",
+                        "maze3": "d1329a8b3b11f60c"}  # fmt: skip
+
+
+# -- the family ------------------------------------------------------------------------------
+
+
+def test_a_level_is_the_same_layout_whenever_and_wherever_it_is_generated():
+    for seed, digest in DIGESTS.items():
+        first, again = generate_corridor(FAMILY, seed), generate_corridor(FAMILY, seed)
+        assert layout_to_dict(first) == layout_to_dict(again)
+        assert layout_digest(first) == digest
+
+
+def test_generate_mazes_writes_the_same_files_each_time(tmp_path):
+    sys.path.insert(0, str(REPO / "scripts"))
+    from generate_mazes import main
+
+    for out in ("a", "b"):
+        main(["--family", "corridor", "--seeds", "0", "1", "2", "3", "--out", str(tmp_path / out)])
+    names = sorted(p.name for p in (tmp_path / "a").iterdir())
+    assert names == ["corridor-0.yaml", "corridor-1.yaml", "corridor-2.yaml", "corridor-3.yaml",
+                     "sheet.png"]  # fmt: skip
+    for name in names:
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+    env = MazeEnv(tmp_path / "a" / "corridor-2.yaml")  # a level file loads like any layout
+    assert layout_digest(env.layout) == DIGESTS[2]
+
+
+def test_two_hundred_levels_meet_every_guarantee():
+    slowest_radius = SPEED_RATE_MIN * V0 * DT / MAX_TURN
+    sensing_limited = 0
+    for seed in [*range(150), *range(TEST_START, TEST_START + 50)]:
+        level = FAMILY.generate(seed)
+        again = parse_layout(layout_to_dict(level), source=f"level {seed}")  # every layout check
+        assert layout_digest(again) == layout_digest(level)
+        points = np.concatenate(level.walls)
+        assert points.min() >= FAMILY.margin and points.max() <= FAMILY.world_size - FAMILY.margin
+        _check_crossings(level)  # no self-overlap (raises)
+        features = level.generated["features"]
+        assert any(f["kind"] == "turn" for f in features)
+        for f in features:  # passable at the slowest speed, by each feature's geometry
+            assert f["radius_bound"] >= slowest_radius
+            assert f["speed_bound"] >= SPEED_RATE_MIN * V0
+            if f["kind"] == "turn":  # the stored bounds are the formulas'
+                assert f["radius_bound"] <= turn_radius_bound(f["angle_deg"], f["width"]) + 0.01
+                sensing = sensing_radius(f["angle_deg"], RAY_RANGE) * MAX_TURN / DT
+                assert f["sensing_speed"] == pytest.approx(sensing, abs=0.01)
+        sensing_limited += any(f["kind"] == "turn" and f["sensing_speed"] < V0 for f in features)
+    assert sensing_limited >= 0.6 * 200  # most levels have a turn a reacting robot misses at v0
+
+
+def test_the_turn_bounds_are_the_world_notes_right_angle_figures():
+    assert turn_radius_bound(90, 40) == pytest.approx(78.28, abs=0.01)  # maze1's road
+    assert turn_radius_bound(-90, 35) == pytest.approx(61.21, abs=0.01)  # maze2's upper left
+    assert sensing_radius(90, RAY_RANGE) == pytest.approx(40.0)  # 50 - 10
+    assert sensing_radius(90, RAY_RANGE) * MAX_TURN / DT == pytest.approx(34.9, abs=0.01)
+
+
+def test_a_robot_reacting_to_its_rays_finishes_block_free_levels_slowly_but_not_at_v0():
+    finished = {V0 * SPEED_RATE_MIN: 0, V0: 0}
+    levels = [s for s in range(24) if all(f["kind"] == "turn" for f in
+                                          FAMILY.generate(s).generated["features"])]  # fmt: skip
+    for speed in finished:
+        for seed in levels:
+            env = MazeEnv(FAMILY.generate(seed), speed=speed)
+            td = env.reset()
+            while not td["done"]:
+                td["steer"] = torch.tensor([reactive_steer(td["observation"].numpy())])
+                td = env.step(td)["next"]
+            finished[speed] += bool(td["success"])
+    assert finished[V0 * SPEED_RATE_MIN] == len(levels)
+    assert finished[V0] <= len(levels) // 2
+
+
+def test_bad_family_parameters_are_refused_by_name():
+    with pytest.raises(LayoutError, match="unknown parameter.*'widht'"):
+        CorridorFamily.from_dict({"widht": [40, 50]})
+    with pytest.raises(LayoutError, match="width 15 leaves no room"):
+        CorridorFamily.from_dict({"width": [15, 30]})
+    with pytest.raises(LayoutError, match="no drivable level"):
+        CorridorFamily.from_dict({"straight": [600, 700]}).generate(0)
+
+
+# -- level sets ------------------------------------------------------------------------------
+
+
+def test_training_and_test_levels_are_disjoint_and_resets_draw_from_their_own_set():
+    streams, episodes = torch.arange(64).repeat(50), torch.arange(50).repeat_interleave(64)
+    train = LevelSet.train(FAMILY, 1000).draw(streams, episodes)
+    infinite = LevelSet.train(FAMILY, INFINITE).draw(streams, episodes)
+    test = LevelSet.test(FAMILY, 100).draw(streams, episodes)
+    assert int(train.min()) >= 0 and int(train.max()) < 1000
+    assert int(infinite.max()) < TEST_START and len(set(infinite.tolist())) > 0.99 * 3200
+    assert set(test.tolist()) <= set(range(TEST_START, TEST_START + 100))
+    assert len(set(train.tolist())) > 900  # the draws cover the set
+
+    env = MazeEnv(LevelSet.train(FAMILY, 5), batch_size=[6])
+    seen = set(env.level.tolist())
+    td = env.reset()
+    for _ in range(150):  # straight ahead: every robot collides and redraws, again and again
+        td["steer"] = torch.zeros(6, 1)
+        td, td_root = env.step_and_maybe_reset(td)
+        seen |= set(env.level.tolist())
+        td = td_root
+    assert seen == set(range(5))
+
+
+def test_a_robot_plays_the_same_levels_alone_as_beside_others():
+    family_set = LevelSet.train(FAMILY, 50)
+    together = MazeEnv(family_set, batch_size=[4], level_streams=[0, 1, 2, 3])
+    alone = MazeEnv(family_set, batch_size=[1], level_streams=[2])
+    others = torch.tensor([[1], [1], [0], [1]])  # robot 2's neighbours end episodes too
+    for _ in range(5):
+        together.reset(together.reset().set("_reset", others.bool()))
+        alone.reset()
+    assert int(together.level[2]) == int(alone.level[0])
+
+
+def _rollout(env: MazeEnv, steps: int, seed: int = 0):
+    """(observation, reward, done, progress) of every step under fixed random actions."""
+    g = torch.Generator().manual_seed(seed)
+    n = env.batch_size.numel()
+    td, out = env.reset(), []
+    for _ in range(steps):
+        td["steer"] = torch.rand(n, 1, generator=g) * 2 - 1
+        td["speed_cmd"] = torch.rand(n, 1, generator=g) * 2 - 1
+        td["speed_on"] = torch.rand(n, 1, generator=g) < 0.5
+        td, root = env.step_and_maybe_reset(td)
+        nxt = td["next"]
+        out.append(torch.cat([nxt["observation"], nxt["reward"], nxt["done"].float(),
+                              nxt["progress"], nxt["pose"]], -1))  # fmt: skip
+        td = root
+    return torch.stack(out)  # (T, B, k)
+
+
+@pytest.mark.parametrize("compiled", [False, True])
+def test_robots_in_their_own_levels_step_bitwise_like_one_env_per_level(compiled):
+    """Eager, bitwise; compiled (``torch.compile`` may fuse float operations differently from
+    eager, for one maze as for many), to float32 rounding with the same episode ends."""
+    levels = LevelSet.train(FAMILY, 6, draw_mode="fixed")  # robot i keeps level i
+    kw = dict(speed_control=True, progress=True, target_in_obs=True)
+    batched = MazeEnv(levels, batch_size=[6], compile_physics=compiled, **kw)
+    many = _rollout(batched, 300)
+    g = torch.Generator().manual_seed(0)
+    singles = [MazeEnv(levels.layout(i), batch_size=[1], **kw) for i in range(6)]
+    tds = [env.reset() for env in singles]
+    for t in range(300):
+        actions = (torch.rand(6, 1, generator=g) * 2 - 1, torch.rand(6, 1, generator=g) * 2 - 1,
+                   torch.rand(6, 1, generator=g) < 0.5)  # fmt: skip
+        for i, env in enumerate(singles):
+            td = tds[i]
+            td["steer"], td["speed_cmd"], td["speed_on"] = (a[i : i + 1] for a in actions)
+            td, tds[i] = env.step_and_maybe_reset(td)
+            nxt = td["next"]
+            row = torch.cat([nxt["observation"], nxt["reward"], nxt["done"].float(),
+                             nxt["progress"], nxt["pose"]], -1)[0]  # fmt: skip
+            if compiled:
+                torch.testing.assert_close(row, many[t, i], atol=1e-3, rtol=1e-5)
+                done = row.shape[-1] - 5  # the done flag's column
+                assert row[done] == many[t, i, done], (t, i)
+            else:
+                assert torch.equal(row, many[t, i]), (t, i)
+
+
+def test_a_single_maze_env_steps_bitwise_as_before_levels_existed():
+    for maze, digest in SINGLE_MAZE_ROLLOUTS.items():
+        g = torch.Generator().manual_seed(7)
+        env = MazeEnv(maze, batch_size=[8], speed_control=True, progress=True, target_in_obs=True)
+        td, h = env.reset(), hashlib.sha256()
+        for _ in range(400):
+            td["steer"] = torch.rand(8, 1, generator=g) * 2 - 1
+            td["speed_cmd"] = torch.rand(8, 1, generator=g) * 2 - 1
+            td["speed_on"] = torch.rand(8, 1, generator=g) < 0.5
+            td, root = env.step_and_maybe_reset(td)
+            for k in ("observation", "pose", "speed", "reward", "done", "progress"):
+                h.update(td["next", k].numpy().tobytes())
+            td = root
+        assert h.hexdigest()[:16] == digest, maze
+
+
+def test_the_level_env_passes_torchrl_and_gymnasium_checks():
+    check_env_specs(MazeEnv(LevelSet.train(FAMILY, 10), batch_size=[3], speed_control=True))
+    env = gymnasium.make("mdac/Corridor-v0", levels=10)
+    check_env(env.unwrapped, skip_render_check=True)
+    _, info = env.reset(seed=1, options={"level": 7})
+    assert info["level"] == 7
+    levels = {env.reset()[1]["level"] for _ in range(40)}
+    assert levels <= set(range(10)) and len(levels) > 5
+    with pytest.raises(ValueError, match=r"options\['level'\]=12: not a level of this set"):
+        env.reset(options={"level": 12})
+    test = gymnasium.make("mdac/Corridor-v0", levels=5, split="test")
+    assert test.reset(seed=0)[1]["level"] in range(TEST_START, TEST_START + 5)
+
+
+# -- training and evaluating on levels --------------------------------------------------------
+
+
+def test_training_on_five_levels_then_evaluating_on_held_out_ones(tmp_path, capsys):
+    run = tmp_path / "run"
+    summary = train_job(run, "maze=corridor", "maze.levels=5", "method=mdac", "train.episodes=4",
+                        "eval.interval=2")  # fmt: skip
+    assert summary["episodes"] == 4 and summary["world"]["name"] == "corridor"
+    world = json.loads((run / "summary.json").read_text())["world"]
+    assert world["digest"] == summary["world"]["digest"]
+    report = evaluate_main([str(run), "--levels", "train", "test", "--episodes", "3"])
+    assert report["train"]["levels"] == [0, 3] and report["test"]["levels"] == [TEST_START,
+                                                                               TEST_START + 3]  # fmt: skip
+    assert [e["level"] for e in report["test"]["per_level"]] == [TEST_START + k for k in range(3)]
+    assert report["gap"]["success_rate"] == (report["train"]["success_rate"]
+                                             - report["test"]["success_rate"])  # fmt: skip
+    saved = json.loads((run / "eval" / "report.json").read_text())
+    assert saved["test"] == report["test"]
+    assert (run / "eval" / "test_route.png").exists()
+    zero_shot = evaluate_main([str(run), "--maze", "maze1"])
+    assert zero_shot["world"]["name"] == "maze1" and zero_shot["world"]["settings"]["v0"] == V0
+    assert "on maze1" in capsys.readouterr().out
+
+
+def test_a_resumed_level_run_plays_the_levels_it_would_have_played(tmp_path):
+    args = ("maze=corridor", "maze.levels=20", "method=ddpg", "checkpoint.interval=3")
+    straight = train_job(tmp_path / "straight", *args, "train.episodes=6")
+    train_job(tmp_path / "stopped", *args, "train.episodes=3")
+    resumed = train_job(tmp_path / "stopped", *args, "train.episodes=6", "resume=true")
+    for name in ("episodes.csv", "eval.csv"):
+        assert (tmp_path / "straight" / name).read_text() == (
+            tmp_path / "stopped" / name
+        ).read_text()
+    assert straight["final_greedy"] == resumed["final_greedy"]
+
+
+def test_level_options_are_checked_before_anything_is_written(tmp_path):
+    for overrides, message in (
+        (("maze.levels=0",), "maze.levels=0"),
+        (("maze.levels=lots",), "maze.levels='lots'"),
+        (("maze.layout=maze1",), "maze.layout='maze1' and maze.family='corridor'"),
+        (("+maze.family_parameters.width=[5,10]",), "maze.family_parameters: corridor family"),
+    ):
+        with pytest.raises((ConfigError, LayoutError), match=message):
+            train_job(tmp_path / "refused", "maze=corridor", *overrides)
+        assert not (tmp_path / "refused").exists()
