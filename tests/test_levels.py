@@ -106,6 +106,7 @@ def test_the_turn_bounds_are_the_world_notes_right_angle_figures():
     assert sensing_radius(90, RAY_RANGE) * MAX_TURN / DT == pytest.approx(34.9, abs=0.01)
 
 
+@pytest.mark.slow  # ~5 s: the same figures as scripts/family_stats.py, on fewer levels
 def test_a_robot_reacting_to_its_rays_finishes_block_free_levels_slowly_but_not_at_v0():
     finished = {V0 * SPEED_RATE_MIN: 0, V0: 0}
     levels = [s for s in range(24) if all(f["kind"] == "turn" for f in
@@ -183,7 +184,7 @@ def _rollout(env: MazeEnv, steps: int, seed: int = 0):
     return torch.stack(out)  # (T, B, k)
 
 
-@pytest.mark.parametrize("compiled", [False, True])
+@pytest.mark.parametrize("compiled", [False, pytest.param(True, marks=pytest.mark.slow)])
 def test_robots_in_their_own_levels_step_bitwise_like_one_env_per_level(compiled):
     """Eager, bitwise; compiled (``torch.compile`` may fuse float operations differently from
     eager, for one maze as for many), to float32 rounding with the same episode ends."""
@@ -288,3 +289,48 @@ def test_level_options_are_checked_before_anything_is_written(tmp_path):
         with pytest.raises((ConfigError, LayoutError), match=message):
             train_job(tmp_path / "refused", "maze=corridor", *overrides)
         assert not (tmp_path / "refused").exists()
+
+
+def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuilds_from_kept_runs(
+    tmp_path,
+):
+    from mdac.analysis.report import main as report_main
+
+    sweep = tmp_path / "sweep"
+    short = ("seeds=2", "train.episodes=3", "eval.interval=3")
+    train_job(sweep / "corridor_levels4/mdac", "maze=corridor", "maze.levels=4", "+arm=mdac",
+              *short)  # fmt: skip
+    train_job(sweep / "corridor_levelsinfinite/ddpg", "maze=corridor", "maze.levels=infinite",
+              "+arm=ddpg_30", *short)  # fmt: skip
+    train_job(sweep / "maze1/mdac", "maze=maze1", "+arm=mdac", *short)  # tested on levels too
+    out = tmp_path / "report"
+    result = report_main([str(sweep), "--out", str(out), "--test-levels", "3", "--keep-runs"])
+    rows = result["generalization"]["rows"]
+    assert sorted((r["arm"], str(r["levels"]), r["seed"]) for r in rows) == [
+        ("ddpg at 30", "infinite", 0), ("ddpg at 30", "infinite", 1),
+        ("mdac", "4", 0), ("mdac", "4", 1), ("mdac", "maze1", 0), ("mdac", "maze1", 1)]  # fmt: skip
+    for row in rows:  # each seed on its own training levels and the held-out ones
+        saved = json.loads((sweep / _seed_dir(row) / "levels_eval.json").read_text())
+        assert [e["level"] for e in saved["test"]["per_level"]] == [
+            TEST_START + k for k in range(3)
+        ]
+        assert row["test_success"] == saved["test"]["success_rate"]
+        if row["levels"] == "maze1":
+            assert "train" not in saved and math.isnan(row["train_success"])
+        else:
+            assert row["gap"] == row["train_success"] - row["test_success"]
+            assert len(saved["train"]["per_level"]) == 3
+    for name in ("generalization.csv", "generalization.md", "test_success_vs_levels.png",
+                 "routes_test_levels.png"):  # fmt: skip
+        assert (out / name).exists(), name
+    rebuilt = report_main(
+        [str(out / "runs"), "--out", str(tmp_path / "again"), "--test-levels", "3"]
+    )
+    # from the kept evaluations, with no checkpoint (json: NaN is equal to itself there)
+    assert json.dumps(rebuilt["generalization"]["rows"]) == json.dumps(rows)
+
+
+def _seed_dir(row: dict) -> str:
+    job = {"4": "corridor_levels4/mdac", "infinite": "corridor_levelsinfinite/ddpg",
+           "maze1": "maze1/mdac"}[str(row["levels"])]  # fmt: skip
+    return f"{job}/seed{row['seed']}"

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from mdac.analysis import metrics
+from mdac.analysis.generalization import TEST_LEVELS, generalization
 from mdac.analysis.plots import (
     _label,
     _names,
@@ -149,15 +150,14 @@ def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
 
 
 def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
-           title: str | None = None, keep: bool = False) -> dict:  # fmt: skip
+           title: str | None = None, keep: bool = False,
+           test_levels: int = TEST_LEVELS) -> dict:  # fmt: skip
     """Every figure and table of the runs under ``root`` into ``out`` (default
     ``<root>/report``); ``keep``: copy the runs' small files to ``<out>/runs``."""
     root = Path(root)
     out = Path(out) if out is not None else root / "report"
     out.mkdir(parents=True, exist_ok=True)
     runs = find_runs(root)
-    if keep:
-        keep_runs(runs, root, out / "runs")
     groups: dict = {}
     for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.variant, r.seed)):
         groups.setdefault(run.condition, []).append(run)
@@ -183,6 +183,9 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
         )
     (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n"
                                     + markdown)  # fmt: skip
+    levels = generalization(runs, out, title, test_levels)  # level-set runs: held-out levels
+    if keep:  # last: with each seed's evaluation on held-out levels
+        keep_runs(runs, root, out / "runs")
     (out / "results.json").write_text(json.dumps(
         {"source": str(root), "runs_read": sorted({str(r.job) for r in runs}),
          "commits": {str(r.path.relative_to(root)): list(r.commits) for r in runs},
@@ -192,7 +195,13 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     ))  # fmt: skip
     log.info("report of %d runs in %d conditions written to %s; read the jobs %s", len(runs),
              len(groups), out, ", ".join(sorted({str(r.job) for r in runs})))  # fmt: skip
-    return {"out": out, "runs": len(runs), "conditions": rows, "markdown": markdown}
+    return {
+        "out": out,
+        "runs": len(runs),
+        "conditions": rows,
+        "markdown": markdown,
+        "generalization": levels,
+    }
 
 
 def main(argv: list[str] | None = None) -> dict:
@@ -204,13 +213,22 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--title", default=None, help=title_help)
     keep_help = "copy the runs' CSVs to <out>/runs (rebuild without retraining)"
     parser.add_argument("--keep-runs", action="store_true", help=keep_help)
+    parser.add_argument(
+        "--test-levels",
+        type=int,
+        default=TEST_LEVELS,
+        help="held-out levels each seed of a level-trained run is tested on",
+    )
     args = parser.parse_args(argv)
     if args.smooth < 1:
         parser.error(f"--smooth must be >= 1, got {args.smooth}")
+    if args.test_levels < 1:
+        parser.error(f"--test-levels must be >= 1, got {args.test_levels}")
     if not Path(args.sweep_dir).is_dir():
         parser.error(f"{args.sweep_dir} is not a directory")
     try:
-        result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs)
+        result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs,
+                        args.test_levels)  # fmt: skip
     except FileNotFoundError as err:
         parser.error(str(err))
     print(result["markdown"])

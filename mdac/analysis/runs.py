@@ -14,9 +14,12 @@ import numpy as np
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from mdac.training.builders import greedy_level
 from mdac.training.records import complete_rows
 
 log = logging.getLogger(__name__)
+# A seed's evaluation on held-out levels (mdac.analysis.generalization), kept with its CSVs.
+LEVELS_EVAL = "levels_eval.json"
 
 
 @dataclasses.dataclass
@@ -151,6 +154,8 @@ def _run_world(cfg, job: Path):
         layout = world_from_record(OmegaConf.to_container(cfg.world))
     else:
         layout = compat.world_of_unrecorded_run(cfg, job)
+    if not hasattr(layout, "turns"):  # a level set: each seed's level is its own (find_runs)
+        return layout
     if layout.turns is None:
         layout = dataclasses.replace(layout, turns=compat.shipped_turns(layout))
     return layout
@@ -175,6 +180,8 @@ def find_runs(root: str | Path) -> list[RunRecord]:
             recorded, cfg, config, layout = jobs[job]
             summary = _summary(path / "summary.json")
             seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
+            if not hasattr(layout, "turns"):  # a level set: the level of the seed's greedy
+                layout = layout.layout(greedy_level(layout, seed))  # episodes (training's)
             identity = (recorded, seed)
             if identity in seen:
                 log.info("%s: a copy of the run in %s, counted once", path, seen[identity])
@@ -218,7 +225,7 @@ def keep_runs(runs: list[RunRecord], root: Path, out: Path) -> None:
     for run in runs:
         for src_dir, names in ((run.job, ["config.yaml"]),
                                (run.path, ["episodes.csv", "eval.csv", "greedy_episode.csv",
-                                           "summary.json"])):  # fmt: skip
+                                           "summary.json", LEVELS_EVAL])):  # fmt: skip
             dst_dir = out / src_dir.relative_to(root)
             dst_dir.mkdir(parents=True, exist_ok=True)
             for name in names:

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import torch
+
 from envs import MazeEnv
 from envs.generation import FAMILIES
 from envs.layout import LayoutError, MazeLayout, resolve_layout
@@ -36,6 +38,12 @@ def greedy_levels(world: MazeLayout | LevelSet, config: RunConfig):
     if not isinstance(world, LevelSet):
         return world, None
     return world.replace(draw_mode="fixed"), config.seed_list
+
+
+def greedy_level(world: LevelSet, seed: int) -> int:
+    """The training level seed ``seed``'s greedy evaluations drive (``greedy_levels``)."""
+    fixed = world.replace(draw_mode="fixed")
+    return int(fixed.draw(torch.tensor([seed]), torch.tensor([0]))[0])
 
 
 def level_streams(config: RunConfig, batch: int) -> list[int]:

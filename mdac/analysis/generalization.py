@@ -1,0 +1,293 @@
+"""Generalization of level-trained runs: what a policy does on levels it has never seen.
+
+For every seed of every run trained on a level set (``maze=corridor``), greedy episodes on
+``TEST_LEVELS`` held-out levels and on as many of its training levels (the same command as
+``python -m mdac.evaluate RUN --levels train test``), and zero-shot on the paper's maze1 and
+maze2; each seed's figures are kept beside its CSVs (``levels_eval.json``, recomputed when
+its checkpoint changes). The report (``mdac.report``, which calls ``generalization``)
+writes ``generalization.csv`` (one row per seed), ``generalization.md`` (mean over seeds
+with 95% bootstrap CIs per method and N) and the figures: test success against the number
+of training levels (Procgen's figure), the train - test gap, corner speeds on test levels,
+and routes coloured by speed on unseen levels.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import hashlib
+import json
+import logging
+import math
+from pathlib import Path
+
+import numpy as np
+
+from envs.levels import INFINITE, LevelSet
+from mdac.analysis.metrics import corner_speeds
+from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
+from mdac.analysis.statistics import mean_ci
+
+log = logging.getLogger(__name__)
+
+TEST_LEVELS = 100  # held-out levels each seed is evaluated on (and as many training levels)
+ZERO_SHOT = ("maze1", "maze2")  # the paper's mazes with the same observation (no pose)
+ROUTES_KEPT = 4  # test levels whose routes the cache keeps (the route figure's)
+FIGURES = ("success_rate", "mean_steps", "mean_speed")
+CORNER = ("straight_speed", "corner_speed", "after_speed", "slows_at_corner")
+
+
+def is_level_run(run: RunRecord) -> bool:
+    return "family" in (run.config.get("world") or {})
+
+
+def is_paper_run(run: RunRecord) -> bool:
+    """A run on one of the paper's mazes of this report's experiment: its policy is tested on
+    the family's held-out levels too (it has no training levels)."""
+    return not is_level_run(run) and run.maze in ZERO_SHOT
+
+
+def arm(run: RunRecord) -> str:
+    """The contender: its method, with what sets it apart (conf/arm/: a speed, a reward)."""
+    cfg = run.config
+    name = run.method + (f" at {run.v0:g}" if run.method == "ddpg" else "")
+    reward = cfg.get("reward", {}).get("name", "shared")
+    return name + ("" if reward == "shared" else f" + {reward} reward")
+
+
+def n_levels(run: RunRecord) -> int | str:
+    """N, the run's training levels (``infinite``), or the paper maze it trained on."""
+    return run.config["world"]["levels"]["count"] if is_level_run(run) else run.maze
+
+
+def _checkpoint_digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()[:16]
+
+
+def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
+    """One seed's greedy figures on ``levels`` test and training levels and zero-shot on the
+    paper's mazes, with every episode's corner speeds; cached in the seed's folder."""
+    from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_world
+    from mdac.training.builders import make_env
+    from mdac.training.checkpoint import CHECKPOINT
+    from mdac.training.greedy import evaluate
+
+    checkpoint, cache = run.job / CHECKPOINT, run.path / LEVELS_EVAL
+    saved = json.loads(cache.read_text()) if cache.exists() else None
+    if not checkpoint.exists():  # a kept copy (--keep-runs): its evaluation was kept with it
+        if saved is None or saved.get("levels") != levels:
+            raise UnreadableRun(f"{run.path}: no {CHECKPOINT} to evaluate and no {LEVELS_EVAL} "
+                                f"of {levels} levels")  # fmt: skip
+        return saved
+    digest = _checkpoint_digest(checkpoint)
+    if saved is not None and saved.get("checkpoint") == digest and saved.get("levels") == levels:
+        return saved
+    settings, policy, env, counters = load_run(run.path)
+    world = env.levels if env.levels is not None else env.layout
+    out = {"checkpoint": digest, "levels": levels, "trained_episodes": counters["episodes"]}
+    for split in ("train", "test") if env.levels is not None else ("test",):
+        result = evaluate_levels(settings, policy, world, split, levels)
+        level_env = result.pop("env")
+        per_level = []
+        for k, episode in enumerate(result["episodes"]):
+            layout = level_env.levels.layout(episode["level"])
+            corners = corner_speeds(layout.turns, _greedy_record(episode, layout.settings.v0))
+            per_level.append({"level": episode["level"], "success": episode["success"],
+                              "steps": episode["steps"], "mean_speed": episode["mean_speed"],
+                              **corners,
+                              **({"route": _route(episode)} if split == "test" and
+                                 k < ROUTES_KEPT else {})})  # fmt: skip
+        out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
+    one = dataclasses.replace(settings, seeds=1)
+    for maze in ZERO_SHOT if env.levels is not None else ():
+        maze_env = make_env(one, batch=1, layout=zero_shot_world(world, maze))
+        result = evaluate(policy, maze_env, 1)
+        out[maze] = {k: result[k] for k in FIGURES}
+    cache.write_text(json.dumps(out))
+    return out
+
+
+def _greedy_record(episode: dict, v0: float) -> dict[str, np.ndarray]:
+    """An evaluated episode as ``greedy_episode.csv`` reads (row t after step t)."""
+    poses = episode["poses"]
+    return {"x": poses[:, 0], "y": poses[:, 1],
+            "speed": np.concatenate([[v0], episode["speeds"]])}  # fmt: skip
+
+
+def _route(episode: dict) -> list[list[float]]:
+    """x, y, speed every step (rounded: the cache stays small), for the route figures."""
+    poses, speeds = episode["poses"], episode["speeds"]
+    return [[round(float(x), 1), round(float(y), 1), round(float(v), 1)]
+            for (x, y, _), v in zip(poses[1:], speeds, strict=True)]  # fmt: skip
+
+
+def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> list[dict]:
+    """One row per seed of every level-trained run: its arm, N and every figure."""
+    rows = []
+    for run in runs:
+        try:
+            e = seed_evaluation(run, levels)
+        except (UnreadableRun, ValueError) as err:  # one run that cannot be evaluated
+            log.warning("generalization: skipping %s: %s", run.path, err)
+            continue
+        test = e["test"]["per_level"]
+        nan = {"success_rate": math.nan}
+
+        def mean(items, key):
+            values = [x[key] for x in items if x[key] is not None and np.isfinite(x[key])]
+            return float(np.mean(values)) if values else math.nan
+
+        row = {"arm": arm(run), "levels": n_levels(run), "seed": run.seed,
+               "trained_episodes": e["trained_episodes"],
+               "train_success": e.get("train", nan)["success_rate"],
+               "test_success": e["test"]["success_rate"]}  # fmt: skip
+        row["gap"] = row["train_success"] - row["test_success"]
+        row["test_steps"] = mean([x for x in test if x["success"]], "steps")
+        row["test_speed"] = e["test"]["mean_speed"]
+        for key in CORNER:
+            row[f"test_{key}"] = mean(test, key)
+        for maze in ZERO_SHOT:  # a paper-maze run's own maze is no zero-shot test
+            row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
+        rows.append(row)
+    return rows
+
+
+COLUMNS = [("train_success", "success, training levels", 2),
+           ("test_success", "success, test levels", 2), ("gap", "train - test", 2),
+           ("test_steps", "steps to target, test", 0), ("test_speed", "mean speed, test", 1),
+           ("test_straight_speed", "speed: straight", 1), ("test_corner_speed", "speed: corner", 1),
+           ("test_slows_at_corner", "slows at corner", 2),
+           ("maze1_success", "zero-shot maze1", 2), ("maze2_success", "zero-shot maze2", 2)]  # fmt: skip
+
+
+def _order(levels) -> float:
+    """N along the axis: infinite last, a paper maze before every N (its own rows)."""
+    if levels == INFINITE:
+        return math.inf
+    return float(levels) if isinstance(levels, (int, float)) else -1.0
+
+
+def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
+    """Mean over seeds [95% CI] per arm and N."""
+    cells: dict[tuple, list[dict]] = {}
+    for row in rows:
+        cells.setdefault((row["arm"], row["levels"]), []).append(row)
+    out, lines = [], []
+    header = "| method | training levels | seeds | " + " | ".join(c[1] for c in COLUMNS) + " |"
+    lines += [header, "|" + "---|" * (3 + len(COLUMNS))]
+    for (name, levels), seeds in sorted(cells.items(), key=lambda kv: (kv[0][0], _order(kv[0][1]))):
+        stats = {key: mean_ci([s[key] for s in seeds]) for key, _, _ in COLUMNS}
+        out.append({"arm": name, "levels": levels, "seeds": len(seeds), **stats})
+
+        def fmt(stat, digits):
+            if stat["n"] == 0 or not np.isfinite(stat["mean"]):
+                return "–"
+            if stat["n"] == 1 or not np.isfinite(stat["low"]):
+                return f"{stat['mean']:.{digits}f} (n = {stat['n']})"
+            return (
+                f"{stat['mean']:.{digits}f} [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
+            )
+
+        lines.append(f"| {name} | {levels} | {len(seeds)} | "
+                     + " | ".join(fmt(stats[k], d) for k, _, d in COLUMNS) + " |")  # fmt: skip
+    return out, "\n".join(lines) + "\n"
+
+
+def generalization(runs: list[RunRecord], out: Path, title: str,
+                   levels: int = TEST_LEVELS) -> dict | None:  # fmt: skip
+    """The level-trained runs' evaluation (and the paper-maze runs' on the test levels),
+    table and figures into ``out``; None where no run trained on levels."""
+    if not any(is_level_run(r) for r in runs):
+        return None
+    runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
+    rows = seed_rows(runs, levels)
+    if not rows:
+        return None
+    with open(out / "generalization.csv", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    table, markdown = summary_table(rows)
+    (out / "generalization.md").write_text(
+        f"# {title}: generalization to held-out levels\n\nEach seed: one greedy episode on "
+        f"each of {levels} test levels (seeds from 1,000,000) and on as many training "
+        "levels (all of them where fewer); zero-shot: one greedy episode on the paper's maze at "
+        "the run's speed; a run trained on a paper maze (training levels: its maze) on the test "
+        "levels only. Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
+    )
+    (out / "generalization.json").write_text(json.dumps(
+        {"rows": rows, "table": table}, indent=2,
+        default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x)))  # fmt: skip
+    plot_levels_curve([r for r in table if _order(r["levels"]) > 0],
+                      out / "test_success_vs_levels.png", title, levels)  # fmt: skip
+    plot_test_routes([r for r in runs if is_level_run(r)], out / "routes_test_levels.png", title,
+                     test_levels=levels)  # fmt: skip
+    return {"rows": rows, "table": table, "markdown": markdown}
+
+
+def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) -> None:
+    """Test success and the train - test gap against N (log axis; infinite at the right)."""
+    from mdac.analysis.plots import _plt
+
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), dpi=120)
+    finite = sorted({_order(r["levels"]) for r in table if r["levels"] != INFINITE})
+    x_inf = (max(finite) * 10) if finite else 1.0
+    for name in sorted({r["arm"] for r in table}):
+        mine = sorted((r for r in table if r["arm"] == name), key=lambda r: _order(r["levels"]))
+        xs = [x_inf if r["levels"] == INFINITE else float(r["levels"]) for r in mine]
+        for ax, key in zip(axes, ("test_success", "gap"), strict=True):
+            means = [r[key]["mean"] for r in mine]
+            lows = [r[key]["low"] for r in mine]
+            highs = [r[key]["high"] for r in mine]
+            line = ax.plot(xs, means, marker="o", label=name)[0]
+            ax.fill_between(xs, lows, highs, color=line.get_color(), alpha=0.15)
+    ticks = [*finite, x_inf]
+    for ax, label in zip(axes, (f"greedy success on {levels} test levels",
+                                "train - test success"), strict=True):  # fmt: skip
+        ax.set_xscale("log")
+        ax.set_xticks(ticks, [f"{t:g}" for t in finite] + ["infinite"])
+        ax.set(xlabel="training levels N", ylabel=label)
+        ax.grid(alpha=0.3)
+    axes[0].set_ylim(-0.02, 1.02)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{title}: generalization to held-out levels (mean over seeds, 95% CI)")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_test_routes(runs: list[RunRecord], path: Path, title: str, levels: int = 4,
+                     test_levels: int = TEST_LEVELS) -> None:  # fmt: skip
+    """The first ``levels`` (at most ROUTES_KEPT) test levels, one row per arm (its largest N, its first seed):
+    each greedy route coloured by speed, a cross where it ended without the target."""
+    from mdac.analysis.plots import _draw_maze, _plt
+
+    plt = _plt()
+    chosen: dict[str, RunRecord] = {}
+    for run in sorted(runs, key=lambda r: (arm(r), -_order(n_levels(r)), r.seed)):
+        chosen.setdefault(arm(run), run)
+    fig, axes = plt.subplots(len(chosen), levels, figsize=(3 * levels, 3 * len(chosen)),
+                             dpi=110, squeeze=False)  # fmt: skip
+    world = LevelSet.from_record(next(iter(chosen.values())).config["world"])
+    v0 = max(r.v0 for r in chosen.values())  # one colour scale for every arm
+    for row, (name, run) in enumerate(chosen.items()):
+        tests = seed_evaluation(run, test_levels)["test"]["per_level"][:levels]
+        for col, episode in enumerate(tests):
+            ax = axes[row][col]
+            _draw_maze(plt, ax, world.layout(episode["level"]))
+            route = np.asarray(episode["route"])
+            points = ax.scatter(route[:, 0], route[:, 1], c=route[:, 2], s=3, cmap="viridis",
+                                vmin=0.4 * v0, vmax=1.4 * v0)  # fmt: skip
+            if not episode["success"]:
+                ax.plot(route[-1, 0], route[-1, 1], "rx", ms=8)
+            ax.set_title(f"{name} (N={n_levels(run)})\nlevel {episode['level']}", fontsize=7)
+            ax.set_axis_off()
+    fig.colorbar(points, ax=axes, shrink=0.6, label="speed")
+    fig.suptitle(f"{title}: greedy routes on unseen levels, coloured by speed")
+    fig.savefig(path)
+    plt.close(fig)
