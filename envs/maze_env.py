@@ -59,6 +59,8 @@ class MazeEnv(EnvBase):
         target_in_obs: append the target's bearing (cos, sin) and distance to the
             observation (3 more values in [0, 1]; the spec follows).
         progress: also report ``progress`` on every step (geodesic, see ``MazePhysics``).
+            Over a level set each robot holds its level's geodesic grid (about 1 MB in a
+            500 world): mind it at thousands of robots.
         level_streams: with a level set, each robot's stream of level draws (int, one per
             robot; default 0 .. B - 1): robots with equal streams play equal sequences.
         **overrides: any ``MazeSettings`` field (step_reward, collision_reward,

@@ -334,3 +334,17 @@ def _seed_dir(row: dict) -> str:
     job = {"4": "corridor_levels4/mdac", "infinite": "corridor_levelsinfinite/ddpg",
            "maze1": "maze1/mdac"}[str(row["levels"])]  # fmt: skip
     return f"{job}/seed{row['seed']}"
+
+
+@pytest.mark.slow  # a compile (~5 s)
+def test_a_compiled_level_env_reads_each_new_level_a_robot_draws():
+    """The compiled step reads the per-robot walls as they are after each redraw (not as they
+    were when it was compiled): it follows the eager env through a dozen levels a robot."""
+    levels = LevelSet.train(FAMILY, 20)
+    kw = dict(speed_control=True, progress=True, target_in_obs=True)
+    eager = _rollout(MazeEnv(levels, batch_size=[6], **kw), 300)
+    env = MazeEnv(levels, batch_size=[6], compile_physics=True, **kw)
+    compiled = _rollout(env, 300)
+    assert int(env.level_episodes.min()) > 5
+    torch.testing.assert_close(compiled, eager, atol=1e-3, rtol=1e-5)
+    assert torch.equal(compiled[..., -5], eager[..., -5])  # the same episode ends

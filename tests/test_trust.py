@@ -19,6 +19,7 @@ from envs import LayoutError, MazeEnv
 from envs.layout import LAYOUT_DIR, load_layout
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
+from mdac.export.exporter import main as export_main
 from mdac.training import train
 from mdac.training.builders import make_layout
 from mdac.training.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
@@ -52,6 +53,9 @@ def test_a_checkpoint_that_would_run_code_is_refused_and_runs_nothing(shared_run
     with pytest.raises(SystemExit):
         evaluate_main([str(shared_run)])
     assert "is refused" in capsys.readouterr().err and not marker.exists()
+    with pytest.raises((SystemExit, CheckpointError)):  # the export reads it as data too
+        export_main([str(shared_run), "--out", str(shared_run / "policy.pt2")])
+    assert not marker.exists()
     with pytest.raises(CheckpointError, match=r"checkpoint.pt is refused.*run code"):
         train(config("method=mdac", "learner.buffer_size=64", "network.hidden=[8]",
                      "train.episodes=5"), shared_run, resume=True)  # fmt: skip
