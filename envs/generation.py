@@ -27,11 +27,15 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from envs.layout import ROBOT_RADIUS, LayoutError, MazeLayout, parse_layout
+from envs.layout import ROBOT_RADIUS, LayoutError, MazeLayout, MazeSettings, parse_layout
+
+# Bump when the way levels are drawn or built changes (a level of the same seed and
+# parameters would differ): runs record it, and refuse to resume or evaluate under another.
+GENERATOR_VERSION = 1
 
 # Rejection sampling: a draw that leaves the world, overlaps itself or is not drivable at
 # the slowest speed is replaced by the next one of the same stream. With the default family
@@ -70,12 +74,32 @@ class CorridorFamily:
         }
     )
 
+    name: ClassVar[str] = "corridor"  # the family's name (FAMILIES, records, conf/maze/)
+
     def __post_init__(self):
         for name in ("turns", "angle_deg", "width", "straight"):
-            lo, hi = getattr(self, name)
-            if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
-                raise LayoutError(f"corridor family: {name} must be [low, high] with "
-                                  f"0 <= low <= high, got {[lo, hi]}")  # fmt: skip
+            value, whole = getattr(self, name), name == "turns"
+            kinds = (int,) if whole else (int, float)
+            if (not isinstance(value, tuple) or len(value) != 2
+                    or any(isinstance(v, bool) or not isinstance(v, kinds) for v in value)
+                    or not (math.isfinite(value[0]) and math.isfinite(value[1])
+                            and 0 <= value[0] <= value[1])):  # fmt: skip
+                what = "whole numbers" if whole else "numbers"
+                raise LayoutError(f"corridor family: {name} must be [low, high], two {what} "
+                                  f"with 0 <= low <= high, got {value!r}")  # fmt: skip
+        for name in ("obstacle_rate", "room_widening", "block", "room_length", "gap", "margin",
+                     "world_size"):  # fmt: skip
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+                    math.isfinite(value) and value >= 0):  # fmt: skip
+                raise LayoutError(f"corridor family: {name} must be a number >= 0, got "
+                                  f"{value!r}")  # fmt: skip
+        known = {f.name for f in dataclasses.fields(MazeSettings)}
+        if set(self.settings) != known:
+            raise LayoutError(f"corridor family: settings: unknown maze setting(s) "
+                              f"{sorted(set(self.settings) - known)}, missing "
+                              f"{sorted(known - set(self.settings))}")  # fmt: skip
+        MazeSettings(**self.settings).replace(what="corridor family: settings")  # its checks
         if not (0 < self.angle_deg[0] and self.angle_deg[1] <= 150):
             raise LayoutError(f"corridor family: angle_deg must lie in (0, 150], got "
                               f"{list(self.angle_deg)}")  # fmt: skip
@@ -103,6 +127,13 @@ class CorridorFamily:
     def generate(self, seed: int) -> MazeLayout:
         """Level ``seed`` of this family (``generate_corridor``)."""
         return generate_corridor(self, seed)
+
+    def max_segments(self) -> int:
+        """Wall segments of the largest level the family can make (``_draw``'s rings: a
+        miter point a turn and 4 points a room per side, the two ends, and a 4-edge block a
+        room)."""
+        turns, straights = self.turns[1], self.turns[1] + 1
+        return 2 * (turns + 2 + 4 * straights) + 4 * straights
 
     def to_dict(self) -> dict[str, Any]:
         return {k: list(v) if isinstance(v, tuple) else v
@@ -190,7 +221,8 @@ def generate_corridor(family: CorridorFamily, seed: int) -> MazeLayout:
             continue  # e.g. a block's corner too near a chamfer: rare, draw again
     raise LayoutError(
         f"corridor family: no drivable level for seed {seed} in {MAX_ATTEMPTS} "
-        "draws; the parameters ask for more corridor than the world holds"
+        "draws: with these parameters no draw fits the world, or none is passable at the "
+        "slowest speed (0.4 v0)"
     )
 
 

@@ -27,7 +27,7 @@ import torch
 from envs.compilation import CompiledOrEager
 from envs.generation import CorridorFamily
 from envs.layout import LayoutError, MazeLayout, resolve_layout
-from envs.levels import INFINITE, TEST_START, LevelSet
+from envs.levels import INFINITE, LevelSet, seeds_text
 from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
 
 
@@ -102,17 +102,12 @@ class MazeGymEnv(gym.Env):
         levels = self.levels
         if options and "level" in options:
             level = options["level"]
-            inside = (levels.count is None and 0 <= level < TEST_START) or (
-                levels.count is not None and level in levels.seeds
-            )
-            if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not inside:
-                where = (f"[0, {TEST_START})" if levels.count is None else
-                         f"[{levels.start}, {levels.start + levels.count})")  # fmt: skip
-                raise ValueError(f"options['level']={level!r}: not a level of this set {where}")
+            if (isinstance(level, bool) or not isinstance(level, (int, np.integer))
+                    or not levels.contains(int(level))):  # fmt: skip
+                raise ValueError(f"options['level']={level!r}: not a level of this set "
+                                 f"{seeds_text(levels)}")  # fmt: skip
             return int(level)
-        if levels.count is None:
-            return int(self.np_random.integers(TEST_START))
-        return levels.start + int(self.np_random.integers(levels.count))
+        return levels.start + int(self.np_random.integers(levels.size()))
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)  # the world is deterministic; seeds the spaces' and levels' RNG
@@ -167,6 +162,8 @@ def corridor_env(levels: int | str = 200, split: str = "train", family: dict | N
     ``family``: parameters of ``envs.generation.CorridorFamily`` to change."""
     if split not in ("train", "test"):
         raise ValueError(f"split={split!r}: expected 'train' or 'test'")
+    if levels != INFINITE and (isinstance(levels, bool) or not isinstance(levels, int)):
+        raise TypeError(f"levels={levels!r}: expected a number of levels or {INFINITE!r}")
     if split == "test" and levels == INFINITE:
         raise LayoutError("split='test' needs a number of levels")
     parameters = CorridorFamily.from_dict(family or {})

@@ -18,10 +18,11 @@ from typing import Any
 
 import torch
 
-from envs.generation import FAMILIES, CorridorFamily
+from envs.generation import FAMILIES, GENERATOR_VERSION, CorridorFamily
 from envs.layout import LayoutError, MazeLayout, MazeSettings, layout_digest
 
 TEST_START = 1_000_000  # test levels are seeds from here; training seeds stay below it
+MEASURED_SEGMENTS = 2000  # sets up to this size are padded to their own largest level
 INFINITE = "infinite"
 DRAWS = ("random", "fixed")  # random: hashed draws from the set; fixed: robot i plays level i
 _PRIME = 2_147_483_647  # 2^31 - 1: the hash's products stay inside int64
@@ -59,6 +60,8 @@ class LevelSet:
     @classmethod
     def train(cls, family: CorridorFamily, levels: int | str, **kw) -> LevelSet:
         count = None if levels == INFINITE else levels
+        if count is not None and (isinstance(count, bool) or not isinstance(count, int)):
+            raise LayoutError(f"levels={levels!r}: expected a number of levels or {INFINITE!r}")
         if count is not None and count > TEST_START:
             raise LayoutError(f"levels={count}: training seeds must stay below {TEST_START}")
         return cls(family, count, 0, **kw)
@@ -69,7 +72,7 @@ class LevelSet:
 
     @property
     def name(self) -> str:
-        return "corridor"
+        return self.family.name
 
     @property
     def world_size(self) -> float:
@@ -101,18 +104,32 @@ class LevelSet:
 
     def layout(self, seed: int) -> MazeLayout:
         """Level ``seed`` with this set's settings (generated once per process)."""
-        layout = _generated(json.dumps(self.family.to_dict(), sort_keys=True), int(seed))
+        family = json.dumps(self.family.to_dict(), sort_keys=True)
+        layout = _generated(self.family.name, family, int(seed))
         return dataclasses.replace(layout, settings=self.settings)
+
+    @functools.cached_property
+    def _max_segments(self) -> int:
+        if self.count is not None and self.count <= MEASURED_SEGMENTS:
+            return max(len(self.layout(seed).segments) for seed in self.seeds)
+        return self.family.max_segments()
 
     def max_segments(self) -> int:
         """Wall segments of the set's largest level: what a per-robot world is padded to
-        (a step's cost grows with it). A finite set's own largest; an infinite one's, the
-        largest the family can make (each turn a miter point per side, each room 4 more
-        points per side and a 4-edge block)."""
-        if self.count is not None:
-            return max(len(self.layout(seed).segments) for seed in self.seeds)
-        turns, straights = self.family.turns[1], self.family.turns[1] + 1
-        return 2 * (turns + 2 + 4 * straights) + 4 * straights
+        (a step's cost grows with it). A set of up to MEASURED_SEGMENTS levels, its own
+        largest (all its levels are generated); a larger or infinite one, the largest the
+        family can make (``CorridorFamily.max_segments``)."""
+        return self._max_segments
+
+    def contains(self, seed: int) -> bool:
+        """Whether level ``seed`` belongs to this set."""
+        if self.count is None:
+            return 0 <= seed < TEST_START
+        return self.start <= seed < self.start + self.count
+
+    def size(self) -> int:
+        """How many seeds the set holds (an infinite one: every training seed)."""
+        return TEST_START if self.count is None else self.count
 
     def draw(self, streams: torch.Tensor, episodes: torch.Tensor) -> torch.Tensor:
         """The level seed of each robot's episode (int64 tensors of equal shape)."""
@@ -123,7 +140,7 @@ class LevelSet:
         for salt in (0x9E3779B1 % _PRIME, 0x85EBCA77 % _PRIME, 0xC2B2AE3D % _PRIME):
             x = (x * x + salt) % _PRIME  # x < 2^31: x * x < 2^62
             x = x ^ (x >> 13)
-        return self.start + x % (TEST_START if self.count is None else self.count)
+        return self.start + x % self.size()
 
     def record(self) -> dict[str, Any]:
         """What a run stores of its world: the family, the seeds, the settings, a digest."""
@@ -134,10 +151,13 @@ class LevelSet:
             "settings": dataclasses.asdict(self.settings),
             "world_size": self.world_size,
         }
-        # The first levels' own digests stand for the generator: a change to how levels are
-        # made changes the digest even where the parameters are the same.
+        # The generator's version and the first levels' own digests stand for how levels are
+        # made: a change to it changes the digest where the parameters are the same (the
+        # version for what the first levels do not show; tests pin levels with and without
+        # blocks, so a change is seen there and the version bumped).
         first_seeds = range(self.start, self.start + min(self.count or 4, 4))
         first = [layout_digest(self.layout(s)) for s in first_seeds]
+        record["generator_version"] = GENERATOR_VERSION
         text = json.dumps({**record, "first_levels": first}, sort_keys=True)
         return {**record, "digest": hashlib.sha256(text.encode()).hexdigest()[:16],
                 "source": f"{self.name} family"}  # fmt: skip
@@ -152,9 +172,15 @@ class LevelSet:
 
 
 @functools.lru_cache(maxsize=4096)
-def _generated(family_json: str, seed: int) -> MazeLayout:
-    return CorridorFamily.from_dict(json.loads(family_json)).generate(seed)
+def _generated(name: str, family_json: str, seed: int) -> MazeLayout:
+    return FAMILIES[name].from_dict(json.loads(family_json)).generate(seed)
 
 
 def is_level_set(world: Any) -> bool:
     return isinstance(world, LevelSet)
+
+
+def seeds_text(levels: LevelSet) -> str:
+    """The seeds of a set, as a range in words (for errors)."""
+    return (f"[0, {TEST_START})" if levels.count is None
+            else f"[{levels.start}, {levels.start + levels.count})")  # fmt: skip

@@ -41,10 +41,13 @@ REPO = Path(__file__).resolve().parents[1]
 FAMILY = CorridorFamily()
 V0 = FAMILY.settings["v0"]
 MAX_TURN = math.radians(FAMILY.settings["max_turn_deg"])
-# Levels 0-3 and the first test level of the default family, as generated when the family
-# was made: the same on every machine (a change to the generator changes them).
+# Levels 0-3, the first two with a block (6, 9) and the first test level of the default
+# family, as generated when the family was made: the same on every machine. A change to how
+# levels are made changes them: then bump envs.generation.GENERATOR_VERSION (runs record it).
 DIGESTS = {0: "39649fdcf6373f3d", 1: "25f0f392e4a9c54a", 2: "d969e37d62eebad4",
-           3: "b7219c786b0a1b75", 1_000_000: "8ebd0b558032a1a8"}  # fmt: skip
+           3: "b7219c786b0a1b75", 6: "d514f8d6c9530cc7", 9: "e968c9a0fc73cc43",
+           1_000_000: "8ebd0b558032a1a8"}  # fmt: skip
+GENERATOR_VERSION_OF_THESE_DIGESTS = 1
 # A fixed-action rollout of each paper maze with every measurement on, on the commit before
 # levels existed (542364c): a single-maze env steps bitwise as it did.
 SINGLE_MAZE_ROLLOUTS = {"maze1": "577a7cb8ed4ee727", "maze2": "1880bd68f7fb6d39",
@@ -55,6 +58,10 @@ SINGLE_MAZE_ROLLOUTS = {"maze1": "577a7cb8ed4ee727", "maze2": "1880bd68f7fb6d39"
 
 
 def test_a_level_is_the_same_layout_whenever_and_wherever_it_is_generated():
+    from envs.generation import GENERATOR_VERSION
+
+    assert GENERATOR_VERSION == GENERATOR_VERSION_OF_THESE_DIGESTS
+    assert any(f["kind"] == "block" for f in FAMILY.generate(6).generated["features"])
     for seed, digest in DIGESTS.items():
         first, again = generate_corridor(FAMILY, seed), generate_corridor(FAMILY, seed)
         assert layout_to_dict(first) == layout_to_dict(again)
@@ -124,12 +131,23 @@ def test_a_robot_reacting_to_its_rays_finishes_block_free_levels_slowly_but_not_
 
 
 def test_bad_family_parameters_are_refused_by_name():
-    with pytest.raises(LayoutError, match="unknown parameter.*'widht'"):
-        CorridorFamily.from_dict({"widht": [40, 50]})
-    with pytest.raises(LayoutError, match="width 15 leaves no room"):
-        CorridorFamily.from_dict({"width": [15, 30]})
-    with pytest.raises(LayoutError, match="no drivable level"):
+    for raw, message in (
+        ({"widht": [40, 50]}, "unknown parameter.*'widht'"),
+        ({"width": [15, 30]}, "width 15 leaves no room"),
+        ({"turns": 3}, r"turns must be \[low, high\], two whole numbers"),
+        ({"turns": [1.5, 3]}, r"turns must be \[low, high\], two whole numbers"),
+        ({"obstacle_rate": "often"}, "obstacle_rate must be a number"),
+        ({"settings": {"v0": 0}}, r"settings.v0 must be > 0"),
+        ({"settings": {"vee0": 40}}, r"unknown maze setting\(s\) \['vee0'\]"),
+    ):
+        with pytest.raises(LayoutError, match=message):
+            CorridorFamily.from_dict(raw)
+    with pytest.raises(LayoutError, match="no drivable level.*none is passable"):
         CorridorFamily.from_dict({"straight": [600, 700]}).generate(0)
+    with pytest.raises(LayoutError, match="levels='200': expected a number of levels"):
+        LevelSet.train(FAMILY, "200")
+    with pytest.raises(TypeError, match="levels='200'"):
+        gymnasium.make("mdac/Corridor-v0", levels="200")
 
 
 # -- level sets ------------------------------------------------------------------------------
@@ -277,6 +295,23 @@ def test_a_resumed_level_run_plays_the_levels_it_would_have_played(tmp_path):
             tmp_path / "stopped" / name
         ).read_text()
     assert straight["final_greedy"] == resumed["final_greedy"]
+
+
+def test_a_run_refuses_to_resume_on_other_levels_or_under_a_changed_generator(
+    tmp_path, monkeypatch, capsys
+):
+    import envs.levels
+
+    args = ("maze=corridor", "method=ddpg", "train.episodes=2")
+    train_job(tmp_path / "run", *args, "maze.levels=5")
+    with pytest.raises(ValueError, match=r"maze.levels: 5 -> 6"):
+        train_job(tmp_path / "run", *args, "maze.levels=6", "resume=true")
+    monkeypatch.setattr(envs.levels, "GENERATOR_VERSION", 2)  # levels made another way
+    with pytest.raises(ValueError, match=r"different world.*generator_version: 1 -> 2"):
+        train_job(tmp_path / "run", *args, "maze.levels=5", "train.episodes=4", "resume=true")
+    with pytest.raises(SystemExit):
+        evaluate_main([str(tmp_path / "run"), "--levels", "test", "--episodes", "2"])
+    assert "a generator that has changed since" in capsys.readouterr().err
 
 
 def test_level_options_are_checked_before_anything_is_written(tmp_path):

@@ -79,6 +79,9 @@ def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelS
     the run's own family and settings, or (a run in one maze) the corridor family's levels
     with the run's speed and turn rate."""
     if isinstance(world, MazeLayout):
+        if split == "train":
+            raise ValueError(f"--levels train: the run trained in {world.name}, on no level "
+                             "set (--levels test evaluates it on held-out levels)")  # fmt: skip
         s = world.settings
         world = LevelSet.train(CorridorFamily(), INFINITE).with_overrides(
             v0=s.v0, max_turn_deg=s.max_turn_deg, pose_in_obs=s.pose_in_obs
@@ -200,7 +203,8 @@ def main(argv: list[str] | None = None) -> dict:
             level_env = result.pop("env")
             first = result["episodes"][0]
             _pictures(first, level_env.robot_layout(0), out, f"{split}_", method.name,
-                      f"{split} level {first['level']}", level_env.layout.settings.v0)  # fmt: skip
+                      f"{split} level {first['level']}", level_env.layout.settings.v0,
+                      args.video)  # fmt: skip
             report[split] = {**_figures(result), "levels": result["levels"],
                              "per_level": [{k: e[k] for k in ("level", "success", "steps",
                                                                "mean_speed")}

@@ -125,15 +125,17 @@ def _route(episode: dict) -> list[list[float]]:
             for (x, y, _), v in zip(poses[1:], speeds, strict=True)]  # fmt: skip
 
 
-def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> list[dict]:
-    """One row per seed of every level-trained run: its arm, N and every figure."""
-    rows = []
+def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[dict], dict]:
+    """One row per seed of every level-trained run (its arm, N and every figure), and the
+    evaluations they come from, by run; a run that cannot be evaluated is skipped, named."""
+    rows, evaluations = [], {}
     for run in runs:
         try:
             e = seed_evaluation(run, levels)
         except (UnreadableRun, ValueError) as err:  # one run that cannot be evaluated
             log.warning("generalization: skipping %s: %s", run.path, err)
             continue
+        evaluations[run.path] = e
         test = e["test"]["per_level"]
         nan = {"success_rate": math.nan}
 
@@ -153,15 +155,21 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> list[dict]:
         for maze in ZERO_SHOT:  # a paper-maze run's own maze is no zero-shot test
             row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
         rows.append(row)
-    return rows
+    return rows, evaluations
 
 
-COLUMNS = [("train_success", "success, training levels", 2),
-           ("test_success", "success, test levels", 2), ("gap", "train - test", 2),
-           ("test_steps", "steps to target, test", 0), ("test_speed", "mean speed, test", 1),
-           ("test_straight_speed", "speed: straight", 1), ("test_corner_speed", "speed: corner", 1),
-           ("test_slows_at_corner", "slows at corner", 2),
-           ("maze1_success", "zero-shot maze1", 2), ("maze2_success", "zero-shot maze2", 2)]  # fmt: skip
+COLUMNS = [  # (the row's key, the table's heading, digits)
+    ("train_success", "success, training levels", 2),
+    ("test_success", "success, test levels", 2),
+    ("gap", "train - test", 2),
+    ("test_steps", "steps to target, test", 0),
+    ("test_speed", "mean speed, test", 1),
+    ("test_straight_speed", "speed: straight", 1),
+    ("test_corner_speed", "speed: corner", 1),
+    ("test_slows_at_corner", "slows at corner", 2),
+    ("maze1_success", "zero-shot maze1", 2),
+    ("maze2_success", "zero-shot maze2", 2),
+]
 
 
 def _order(levels) -> float:
@@ -204,7 +212,7 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
     if not any(is_level_run(r) for r in runs):
         return None
     runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
-    rows = seed_rows(runs, levels)
+    rows, evaluations = seed_rows(runs, levels)
     if not rows:
         return None
     with open(out / "generalization.csv", "w", newline="") as f:
@@ -219,14 +227,22 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
         "the run's speed; a run trained on a paper maze (training levels: its maze) on the test "
         "levels only. Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
     )
-    (out / "generalization.json").write_text(json.dumps(
-        {"rows": rows, "table": table}, indent=2,
-        default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x)))  # fmt: skip
+    strict = {"rows": _finite(rows), "table": _finite(table)}  # NaN -> null: strict JSON
+    (out / "generalization.json").write_text(json.dumps(strict, indent=2, default=str))
     plot_levels_curve([r for r in table if _order(r["levels"]) > 0],
                       out / "test_success_vs_levels.png", title, levels)  # fmt: skip
-    plot_test_routes([r for r in runs if is_level_run(r)], out / "routes_test_levels.png", title,
-                     test_levels=levels)  # fmt: skip
+    evaluated = {r.path: r for r in runs if is_level_run(r) and r.path in evaluations}
+    plot_test_routes(list(evaluated.values()), evaluations, out / "routes_test_levels.png", title)
     return {"rows": rows, "table": table, "markdown": markdown}
+
+
+def _finite(node):
+    """``node`` with every non-finite float as None."""
+    if isinstance(node, dict):
+        return {k: _finite(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_finite(v) for v in node]
+    return None if isinstance(node, float) and not math.isfinite(node) else node
 
 
 def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) -> None:
@@ -261,22 +277,25 @@ def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) ->
     plt.close(fig)
 
 
-def plot_test_routes(runs: list[RunRecord], path: Path, title: str, levels: int = 4,
-                     test_levels: int = TEST_LEVELS) -> None:  # fmt: skip
-    """The first ``levels`` (at most ROUTES_KEPT) test levels, one row per arm (its largest N, its first seed):
-    each greedy route coloured by speed, a cross where it ended without the target."""
+def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title: str) -> None:
+    """The first ROUTES_KEPT test levels, one row per arm (its largest N, its first seed),
+    from their ``evaluations``: each greedy route coloured by speed, a cross where it ended
+    without the target."""
     from mdac.analysis.plots import _draw_maze, _plt
 
     plt = _plt()
     chosen: dict[str, RunRecord] = {}
     for run in sorted(runs, key=lambda r: (arm(r), -_order(n_levels(r)), r.seed)):
         chosen.setdefault(arm(run), run)
+    if not chosen:
+        return
+    levels = ROUTES_KEPT
     fig, axes = plt.subplots(len(chosen), levels, figsize=(3 * levels, 3 * len(chosen)),
                              dpi=110, squeeze=False)  # fmt: skip
-    world = LevelSet.from_record(next(iter(chosen.values())).config["world"])
     v0 = max(r.v0 for r in chosen.values())  # one colour scale for every arm
     for row, (name, run) in enumerate(chosen.items()):
-        tests = seed_evaluation(run, test_levels)["test"]["per_level"][:levels]
+        world = LevelSet.from_record(run.config["world"])  # its own family
+        tests = evaluations[run.path]["test"]["per_level"][:levels]
         for col, episode in enumerate(tests):
             ax = axes[row][col]
             _draw_maze(plt, ax, world.layout(episode["level"]))

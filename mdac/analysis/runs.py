@@ -14,6 +14,7 @@ import numpy as np
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from envs.levels import is_level_set
 from mdac.training.builders import greedy_level
 from mdac.training.records import complete_rows
 
@@ -154,7 +155,7 @@ def _run_world(cfg, job: Path):
         layout = world_from_record(OmegaConf.to_container(cfg.world))
     else:
         layout = compat.world_of_unrecorded_run(cfg, job)
-    if not hasattr(layout, "turns"):  # a level set: each seed's level is its own (find_runs)
+    if is_level_set(layout):  # each seed's level is its own (find_runs)
         return layout
     if layout.turns is None:
         layout = dataclasses.replace(layout, turns=compat.shipped_turns(layout))
@@ -180,8 +181,8 @@ def find_runs(root: str | Path) -> list[RunRecord]:
             recorded, cfg, config, layout = jobs[job]
             summary = _summary(path / "summary.json")
             seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
-            if not hasattr(layout, "turns"):  # a level set: the level of the seed's greedy
-                layout = layout.layout(greedy_level(layout, seed))  # episodes (training's)
+            if is_level_set(layout):  # the level of the seed's greedy episodes (training's)
+                layout = layout.layout(greedy_level(layout, seed))
             identity = (recorded, seed)
             if identity in seen:
                 log.info("%s: a copy of the run in %s, counted once", path, seen[identity])

@@ -132,7 +132,7 @@ def action_contract(method_name: str, v0: float) -> list[dict]:
 
 
 def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
-                       target_in_obs: bool) -> dict:  # fmt: skip
+                       target_in_obs: bool, levels=None) -> dict:  # fmt: skip
     """How to make the Gymnasium env of this world and feed it the outputs.
 
     The Gymnasium env applies a speed command on every step and has no ``speed_on``. Where
@@ -140,9 +140,10 @@ def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
     reads from ``info["speed"]``.
     """
     env_id = {maze: gym_id for gym_id, maze in GYM_IDS.items()}.get(world_name)
-    if world_name == "corridor":
-        env_id = CORRIDOR_ID  # plus levels=..., split=... (the recorded world says which)
     overrides = {k: v for k, v in settings.items() if k != "v0"}
+    if levels is not None:  # the run's training levels of its family (split="test": held out)
+        env_id = CORRIDOR_ID
+        overrides.update(levels=levels.count or "infinite", family=levels.family.to_dict())
     return {
         "id": env_id,  # None: not a shipped maze; pass the recorded world as ``maze``
         "kwargs": {"speed": settings["v0"], "speed_control": speed_control,

@@ -102,7 +102,7 @@ def world_changes(saved: dict, now: dict) -> list[str]:
     if "family" in saved or "family" in now:  # level sets: their records, key by key
         if saved.get("digest") == now.get("digest"):
             return []
-        keys = sorted(set(saved) | set(now) - {"digest", "source"})
+        keys = sorted((set(saved) | set(now)) - {"digest", "source"})
         return [f"{k}: {saved.get(k)!r} -> {now.get(k)!r}" for k in keys
                 if saved.get(k) != now.get(k)] or ["the levels' generator changed"]  # fmt: skip
     if layout_digest(saved) == layout_digest(now):  # from the contents: robust to int/float
