@@ -363,6 +363,11 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
     )
     # from the kept evaluations, with no checkpoint (json: NaN is equal to itself there)
     assert json.dumps(rebuilt["generalization"]["rows"]) == json.dumps(rows)
+    (sweep / "corridor_levels4/mdac/seed1/summary.json").unlink()  # as if still training
+    partial = report_main([str(sweep), "--out", str(tmp_path / "partial"), "--test-levels", "3"])
+    assert ("mdac", 4, 1) not in {(r["arm"], r["levels"], r["seed"])
+                                  for r in partial["generalization"]["rows"]}  # fmt: skip
+    assert len(partial["generalization"]["rows"]) == len(rows) - 1
 
 
 def _seed_dir(row: dict) -> str:

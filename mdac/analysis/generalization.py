@@ -1,6 +1,7 @@
 """Generalization of level-trained runs: what a policy does on levels it has never seen.
 
-For every seed of every run trained on a level set (``maze=corridor``), greedy episodes on
+For every finished seed of every run trained on a level set (``maze=corridor``; a seed
+still training has no summary.json yet and is left out, named), greedy episodes on
 ``TEST_LEVELS`` held-out levels and on as many of its training levels (the same command as
 ``python -m mdac.evaluate RUN --levels train test``), and zero-shot on the paper's maze1 and
 maze2; each seed's figures are kept beside its CSVs (``levels_eval.json``, recomputed when
@@ -212,6 +213,11 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
     if not any(is_level_run(r) for r in runs):
         return None
     runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
+    unfinished = [r for r in runs if not (r.path / "summary.json").exists()]
+    for r in unfinished:  # a policy still training is no result yet
+        log.warning("generalization: leaving out %s (still training: %d episodes so far)",
+                    r.path, len(r.episodes.get("episode", ())))  # fmt: skip
+    runs = [r for r in runs if r not in unfinished]
     rows, evaluations = seed_rows(runs, levels)
     if not rows:
         return None
