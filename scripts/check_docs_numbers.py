@@ -544,6 +544,26 @@ def _s(what: str, get: Callable[[], object]) -> Src:
     return Src(what, lambda: str(get()))
 
 
+G = "generalization.md"
+
+
+@functools.cache
+def _family() -> dict:
+    return json.loads((RESULTS[""] / "corridor_family.json").read_text())
+
+
+def family(*keys: str) -> Src:
+    """A figure of scripts/family_stats.py's docs/results/corridor_family.json."""
+
+    def get():
+        node = _family()
+        for key in keys:
+            node = node[key]
+        return f"{node:g}" if isinstance(node, float) else str(node)
+
+    return Src(f"corridor_family.json {'.'.join(keys)}", get)
+
+
 def _maze3_late_seeds() -> int:
     """Speed-controlling seeds of maze 3 that reach the target after the noise is gone."""
     return sum(
@@ -918,6 +938,24 @@ def _checks() -> list[Check]:
           n(EXT, DD, 50, SUS, TARGET), n(EXT, DD, 50, SUS, PAPER)),
         C(E, "successful episodes; sustained success in {0} of 5 seeds, from {1}).",
           n(EXT, MD, 50, SUS, TARGET), mean(EXT, MD, 50, SUS, TARGET)),
+    ]  # fmt: skip
+    c += [  # docs/generalization.md: the corridor family (scripts/family_stats.py)
+        C(G, "(`python scripts/family_stats.py --levels 200 --out "
+             "docs/results/corridor_family.json`, levels 0-199): {0} have two turns, {1} three "
+             "and {2} four; {3} have a block; {4} to {5} walls (median {6}). **{7} of the 200 have a turn above the sensing limit at "
+             "v0**, and {8} a turn or block whose bound lies below v0 itself (the lowest, {9}; "
+             "every one at least 16 = 0.4 v0).",
+          family("turns_per_level", "2"), family("turns_per_level", "3"),
+          family("turns_per_level", "4"), family("levels_with_a_block"),
+          family("walls_per_level", "min"), family("walls_per_level", "max"),
+          _s("median walls", lambda: f"{_family()['walls_per_level']['median']:.0f}"),
+          family("levels_with_a_turn_over_the_sensing_limit_at_v0"),
+          family("levels_whose_tightest_bound_is_below_v0"), family("lowest_bound")),
+        C(G, "finishes **{0} of the {0} block-free levels among levels 0-49 at 16 (0.4 v0) and "
+             "{1} of them at 40 (v0)**",
+          family("driver", "block_free_levels"), family("driver", "finished_at_speed", "40")),
+        C(G, "{0} of the 200 levels have a turn or block whose stored bound lies below 30",
+          family("levels_whose_tightest_bound_is_below_30")),
     ]  # fmt: skip
     return c
 

@@ -81,6 +81,8 @@ def main(argv: list[str] | None = None) -> dict:
             any(f["sensing_speed"] < v0 for f in ts) for ts in turns
         ),
         "levels_whose_tightest_bound_is_below_v0": sum(t < v0 for t in tightest),
+        # ddpg's fixed speed in the benchmark (conf/arm/ddpg_30.yaml): levels it may not pass
+        "levels_whose_tightest_bound_is_below_30": sum(t < 30 for t in tightest),
         "lowest_bound": min(tightest),
         "every_bound_at_least_the_slowest_speed": all(t >= slowest for t in tightest),
         "tightest_bound_quartiles": [float(q) for q in np.percentile(tightest, [25, 50, 75])],

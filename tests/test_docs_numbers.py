@@ -142,12 +142,13 @@ MUTATIONS = [  # (doc, a figure as the doc gives it, the same figure changed)
     ("reproduction.md", "double_ddpg seed 2: 31.0", "double_ddpg seed 2: 19.0"),
     ("extensions.md", "every one of the 6 maze x variant", "every one of the 8 maze x variant"),
     ("extensions.md", "| -0.29 [-0.54, -0.01] (not robust) |", "| **-0.29 [-0.54, -0.01]** |"),
+    ("generalization.md", "**160 of the 200 have a turn", "**170 of the 200 have a turn"),
 ]
 
 
 @pytest.mark.parametrize(("doc", "before", "after"), MUTATIONS)
 def test_a_doc_with_a_figure_changed_fails_the_check(tmp_path, capsys, doc, before, after):
-    for name in ("reproduction.md", "extensions.md"):
+    for name in ("reproduction.md", "extensions.md", "generalization.md"):
         shutil.copy(ROOT / "docs" / name, tmp_path / name)
     text = (tmp_path / doc).read_text()
     assert text.count(before) == 1
