@@ -943,8 +943,8 @@ def _checks() -> list[Check]:
         C(G, "(`python scripts/family_stats.py --levels 200 --out "
              "docs/results/corridor_family.json`, levels 0-199): {0} have two turns, {1} three "
              "and {2} four; {3} have a block; {4} to {5} walls (median {6}). **{7} of the 200 "
-             "have a turn above the sensing limit at v0**, and {8} a turn or block whose bound lies below v0 itself (the lowest, {9}; "
-             "every one at least 16 = 0.4 v0).",
+             "have a turn above the sensing limit at v0**, and {8} a turn or block whose bound "
+             "lies below v0 itself (the lowest, {9}; every one at least 16 = 0.4 v0).",
           family("turns_per_level", "2"), family("turns_per_level", "3"),
           family("turns_per_level", "4"), family("levels_with_a_block"),
           family("walls_per_level", "min"), family("walls_per_level", "max"),
