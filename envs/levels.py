@@ -154,11 +154,15 @@ class LevelSet:
         # The generator's version and the first levels' own digests stand for how levels are
         # made: a change to it changes the digest where the parameters are the same (the
         # version for what the first levels do not show; tests pin levels with and without
-        # blocks, so a change is seen there and the version bumped).
+        # blocks, so a change is seen there and the version bumped). Version 1 is hashed as
+        # runs recorded it before the version was written down: their digests stay valid.
         first_seeds = range(self.start, self.start + min(self.count or 4, 4))
         first = [layout_digest(self.layout(s)) for s in first_seeds]
+        hashed = {**record, "first_levels": first}
+        if GENERATOR_VERSION != 1:
+            hashed["generator_version"] = GENERATOR_VERSION
         record["generator_version"] = GENERATOR_VERSION
-        text = json.dumps({**record, "first_levels": first}, sort_keys=True)
+        text = json.dumps(hashed, sort_keys=True)
         return {**record, "digest": hashlib.sha256(text.encode()).hexdigest()[:16],
                 "source": f"{self.name} family"}  # fmt: skip
 

@@ -14,6 +14,7 @@ import numpy as np
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from envs.layout import LayoutError
 from envs.levels import is_level_set
 from mdac.training.builders import greedy_level
 from mdac.training.records import complete_rows
@@ -199,7 +200,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
                 greedy=_read_csv(greedy) if greedy.exists() else None, layout=layout,
                 commits=_commits(summary, config), config=config,
             )  # fmt: skip
-        except (UnreadableRun, OmegaConfBaseException, KeyError, TypeError) as err:
+        except (UnreadableRun, LayoutError, OmegaConfBaseException, KeyError, TypeError) as err:
             log.warning("skipping the run in %s: %s", path, err)
             continue
         seen[identity] = path
