@@ -130,6 +130,12 @@ def test_a_robot_reacting_to_its_rays_finishes_block_free_levels_slowly_but_not_
     assert finished[V0] <= len(levels) // 2
 
 
+def test_a_level_sets_digest_is_the_one_its_runs_recorded_before_the_generator_had_a_version():
+    """Runs of eedc91c (the generalization sweep's first jobs) recorded this digest for their
+    world, 100 training levels at v0 30: they still resume and evaluate."""
+    assert LevelSet.train(FAMILY, 100).with_overrides(30.0).record()["digest"] == "ad0e52ecc16324e4"
+
+
 def test_bad_family_parameters_are_refused_by_name():
     for raw, message in (
         ({"widht": [40, 50]}, "unknown parameter.*'widht'"),
