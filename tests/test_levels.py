@@ -289,6 +289,16 @@ def test_training_on_five_levels_then_evaluating_on_held_out_ones(tmp_path, caps
     zero_shot = evaluate_main([str(run), "--maze", "maze1"])
     assert zero_shot["world"]["name"] == "maze1" and zero_shot["world"]["settings"]["v0"] == V0
     assert "on maze1" in capsys.readouterr().out
+    from mdac.export.exporter import main as export_main
+
+    export_main([str(run), "--out", str(tmp_path / "policy.pt2")])  # its contract: the levels
+    contract = json.loads((tmp_path / "policy.json").read_text())
+    assert contract["world"]["digest"] == summary["world"]["digest"]
+    assert contract["world"]["levels"]["levels"] == {"start": 0, "count": 5}
+    gym_kwargs = contract["gymnasium"]["kwargs"]
+    assert contract["gymnasium"]["id"] == "mdac/Corridor-v0" and gym_kwargs["levels"] == 5
+    env = gymnasium.make(contract["gymnasium"]["id"], **gym_kwargs)  # the run's own levels
+    assert env.unwrapped.levels.record()["digest"] == summary["world"]["digest"]
 
 
 def test_a_resumed_level_run_plays_the_levels_it_would_have_played(tmp_path):

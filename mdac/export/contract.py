@@ -213,6 +213,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
             world_settings,
             method.speed_control,
             settings.obs.target,
+            env.levels,
         ),  # fmt: skip
         "run": {
             "run_dir": str(run_dir.resolve()),
