@@ -404,3 +404,23 @@ def test_a_compiled_level_env_reads_each_new_level_a_robot_draws():
     assert int(env.level_episodes.min()) > 5
     torch.testing.assert_close(compiled, eager, atol=1e-3, rtol=1e-5)
     assert torch.equal(compiled[..., -5], eager[..., -5])  # the same episode ends
+
+
+def test_the_differences_of_the_benchmark_are_per_n_with_their_intervals():
+    from mdac.analysis.generalization import differences_table
+
+    def row(arm, levels, test, gap=0.0, speed=30.0):
+        return {"arm": arm, "levels": levels, "test_success": test, "gap": gap,
+                "test_speed": speed}  # fmt: skip
+
+    rows = [row("mdac", 100, t) for t in (0.7, 0.8, 0.9)]
+    rows += [row("double_ddpg", 100, t) for t in (0.3, 0.4, 0.5)]
+    rows += [row("mdac", 10, 0.5), row("double_ddpg", 10, 0.4)]  # one seed each
+    rows += [row("ddpg at 30", 1000, 0.2)]  # no mdac at N = 1000: no difference
+    table, markdown = differences_table(rows)
+    assert [(d["first"], d["second"], d["levels"]) for d in table] == [
+        ("mdac", "double_ddpg", 10), ("mdac", "double_ddpg", 100)]  # fmt: skip
+    assert table[1]["test_success"]["mean"] == pytest.approx(0.4)
+    assert table[1]["test_success"]["low"] > 0  # apart: bold
+    assert "| mdac - double_ddpg | 100 | **+0.40 [" in markdown
+    assert "| mdac - double_ddpg | 10 | +0.10 (n = 1, no CI) |" in markdown

@@ -27,7 +27,7 @@ import numpy as np
 from envs.levels import INFINITE, LevelSet
 from mdac.analysis.metrics import corner_speeds
 from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
-from mdac.analysis.statistics import mean_ci
+from mdac.analysis.statistics import mean_ci, mean_difference
 
 log = logging.getLogger(__name__)
 
@@ -180,6 +180,47 @@ def _order(levels) -> float:
     return float(levels) if isinstance(levels, (int, float)) else -1.0
 
 
+# The contrasts the benchmark asks about, each (first, second): first - second per N.
+CONTRASTS = (("mdac", "double_ddpg"), ("mdac", "ddpg at 30"),
+             ("mdac + per_module reward", "mdac"))  # fmt: skip
+CONTRASTED = (("test_success", "success, test levels", 2), ("gap", "train - test", 2),
+              ("test_speed", "mean speed, test", 1))  # fmt: skip
+
+
+def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
+    """first - second of each of CONTRASTS at each N both ran, [95% bootstrap CI], each
+    arm's seeds resampled on their own (``mean_difference``)."""
+    cells: dict[tuple, list[dict]] = {}
+    for row in rows:
+        cells.setdefault((row["arm"], row["levels"]), []).append(row)
+    out = []
+    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED) + " |",
+             "|" + "---|" * (2 + len(CONTRASTED))]  # fmt: skip
+    levels = sorted({lv for _, lv in cells}, key=_order)
+    for first, second in CONTRASTS:
+        for lv in levels:
+            a, b = cells.get((first, lv)), cells.get((second, lv))
+            if not a or not b:
+                continue
+            stats = {key: mean_difference([x[key] for x in a], [x[key] for x in b])
+                     for key, _, _ in CONTRASTED}  # fmt: skip
+            out.append({"first": first, "second": second, "levels": lv, **stats})
+            figures = " | ".join(_signed(stats[k], d) for k, _, d in CONTRASTED)
+            lines.append(f"| {first} - {second} | {lv} | {figures} |")
+    return out, ("\n".join(lines) + "\n" if out else "")
+
+
+def _signed(stat: dict, digits: int) -> str:
+    """+0.27 [0.05, 0.49], bold where the interval excludes 0; "n = 1, no CI" with one seed."""
+    if not np.isfinite(stat["mean"]):
+        return "–"
+    text = f"{stat['mean']:+.{digits}f}"
+    if not np.isfinite(stat["low"]):
+        return f"{text} (n = {stat['n']}, no CI)"
+    text += f" [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
+    return f"**{text}**" if stat["low"] > 0 or stat["high"] < 0 else text
+
+
 def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
     """Mean over seeds [95% CI] per arm and N."""
     cells: dict[tuple, list[dict]] = {}
@@ -226,6 +267,12 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
         writer.writeheader()
         writer.writerows(rows)
     table, markdown = summary_table(rows)
+    contrasts, contrast_md = differences_table(rows)
+    if contrast_md:
+        markdown += (
+            "\nDifferences, mean over seeds [95% bootstrap CI, each arm's seeds "
+            "resampled on their own]; bold: the interval excludes 0.\n\n" + contrast_md
+        )
     (out / "generalization.md").write_text(
         f"# {title}: generalization to held-out levels\n\nEach seed: one greedy episode on "
         f"each of {levels} test levels (seeds from 1,000,000) and on as many training "
@@ -233,13 +280,17 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
         "the run's speed; a run trained on a paper maze (training levels: its maze) on the test "
         "levels only. Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
     )
-    strict = {"rows": _finite(rows), "table": _finite(table)}  # NaN -> null: strict JSON
+    strict = {
+        "rows": _finite(rows),
+        "table": _finite(table),
+        "differences": _finite(contrasts),
+    }  # NaN -> null: strict JSON
     (out / "generalization.json").write_text(json.dumps(strict, indent=2, default=str))
     plot_levels_curve([r for r in table if _order(r["levels"]) > 0],
                       out / "test_success_vs_levels.png", title, levels)  # fmt: skip
     evaluated = {r.path: r for r in runs if is_level_run(r) and r.path in evaluations}
     plot_test_routes(list(evaluated.values()), evaluations, out / "routes_test_levels.png", title)
-    return {"rows": rows, "table": table, "markdown": markdown}
+    return {"rows": rows, "table": table, "differences": contrasts, "markdown": markdown}
 
 
 def _finite(node):
