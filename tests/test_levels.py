@@ -424,3 +424,4 @@ def test_the_differences_of_the_benchmark_are_per_n_with_their_intervals():
     assert table[1]["test_success"]["low"] > 0  # apart: bold
     assert "| mdac - double_ddpg | 100 | **+0.40 [" in markdown
     assert "| mdac - double_ddpg | 10 | +0.10 (n = 1, no CI) |" in markdown
+    assert table[1]["welch_p_test_success"] == pytest.approx(0.0080, abs=1e-4)  # t = 4.90, df 4

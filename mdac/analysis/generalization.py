@@ -194,8 +194,8 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
     for row in rows:
         cells.setdefault((row["arm"], row["levels"]), []).append(row)
     out = []
-    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED) + " |",
-             "|" + "---|" * (2 + len(CONTRASTED))]  # fmt: skip
+    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED)
+             + " | Welch p, test success |", "|" + "---|" * (3 + len(CONTRASTED))]  # fmt: skip
     levels = sorted({lv for _, lv in cells}, key=_order)
     for first, second in CONTRASTS:
         for lv in levels:
@@ -204,10 +204,22 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
                 continue
             stats = {key: mean_difference([x[key] for x in a], [x[key] for x in b])
                      for key, _, _ in CONTRASTED}  # fmt: skip
-            out.append({"first": first, "second": second, "levels": lv, **stats})
+            welch = _welch([x["test_success"] for x in a], [x["test_success"] for x in b])
+            out.append({"first": first, "second": second, "levels": lv, **stats,
+                        "welch_p_test_success": welch})  # fmt: skip
             figures = " | ".join(_signed(stats[k], d) for k, _, d in CONTRASTED)
-            lines.append(f"| {first} - {second} | {lv} | {figures} |")
+            p_text = f"{welch:.3f}" if np.isfinite(welch) else "–"
+            lines.append(f"| {first} - {second} | {lv} | {figures} | {p_text} |")
     return out, ("\n".join(lines) + "\n" if out else "")
+
+
+def _welch(a: list[float], b: list[float]) -> float:
+    """Welch's t-test p-value (two-sided): with 5 seeds a percentile bootstrap is lenient."""
+    from scipy.stats import ttest_ind
+
+    if min(len(a), len(b)) < 2 or (np.ptp(a) == 0 and np.ptp(b) == 0):
+        return math.nan
+    return float(ttest_ind(a, b, equal_var=False).pvalue)
 
 
 def _signed(stat: dict, digits: int) -> str:
