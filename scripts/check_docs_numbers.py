@@ -564,6 +564,48 @@ def family(*keys: str) -> Src:
     return Src(f"corridor_family.json {'.'.join(keys)}", get)
 
 
+@functools.cache
+def _generalization() -> dict:
+    return json.loads((RESULTS[""] / "generalization" / "generalization.json").read_text())
+
+
+def _gen_stat(stat: dict, digits: int, signed: bool = False) -> str:
+    sign = "+" if signed else ""
+    return (f"{stat['mean']:{sign}.{digits}f} [{stat['low']:.{digits}f}, "
+            f"{stat['high']:.{digits}f}]")  # fmt: skip
+
+
+def gen(arm: str, levels, key: str, digits: int = 2) -> Src:
+    """A contender's mean [CI] at N in docs/results/generalization/generalization.json."""
+
+    def get():
+        row = next(r for r in _generalization()["table"]
+                   if r["arm"] == arm and str(r["levels"]) == str(levels))  # fmt: skip
+        return _gen_stat(row[key], digits)
+
+    return Src(f"generalization.json {arm} N={levels} {key}", get)
+
+
+def gen_diff(first: str, second: str, levels, key: str, digits: int = 2) -> Src:
+    """first - second at N: mean [CI] (``differences`` of generalization.json)."""
+
+    def get():
+        d = next(d for d in _generalization()["differences"] if d["first"] == first
+                 and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
+        return _gen_stat(d[key], digits, signed=True)
+
+    return Src(f"generalization.json {first} - {second} N={levels} {key}", get)
+
+
+def gen_welch(first: str, second: str, levels) -> Src:
+    def get():
+        d = next(d for d in _generalization()["differences"] if d["first"] == first
+                 and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
+        return f"{d['welch_p_test_success']:.3f}"
+
+    return Src(f"generalization.json {first} - {second} N={levels} Welch p", get)
+
+
 def _maze3_late_seeds() -> int:
     """Speed-controlling seeds of maze 3 that reach the target after the noise is gone."""
     return sum(
