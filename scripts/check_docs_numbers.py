@@ -999,6 +999,41 @@ def _checks() -> list[Check]:
         C(G, "{0} of the 200 levels have a turn or block whose stored bound lies below 30",
           family("levels_whose_tightest_bound_is_below_30")),
     ]  # fmt: skip
+    GM, GD, GP, GS = "mdac", "double_ddpg", "ddpg at 30", "mdac + per_module reward"
+    TS = "test_success"
+
+    def gap_range(bound):
+        def get():
+            gaps = [r["gap"]["mean"] for r in _generalization()["table"]
+                    if str(r["levels"]) == "100"]  # fmt: skip
+            return f"{bound(gaps):+.2f}"
+
+        return Src(f"generalization.json: the {bound.__name__} gap at N = 100", get)
+
+    c += [  # docs/generalization.md: the benchmark (docs/results/generalization/)
+        C(G, "mdac reaches the target on {0} of the held-out levels, double_ddpg on {1}, ddpg "
+             "at 30 on {2} and mdac with the speed worker's own reward on {3}.",
+          gen(GM, 100, TS), gen(GD, 100, TS), gen(GP, 100, TS), gen(GS, 100, TS)),
+        C(G, "mdac - double_ddpg is {0} (Welch p = {1}), mdac - ddpg at 30 {2} (p = {3})",
+          gen_diff(GM, GD, 100, TS), gen_welch(GM, GD, 100), gen_diff(GM, GP, 100, TS),
+          gen_welch(GM, GP, 100)),
+        C(G, "(mdac - double_ddpg {0}); the reward switch is highest there ({1}).",
+          gen_diff(GM, GD, 10, TS), gen(GS, 10, TS)),
+        C(G, "at N = 100 from {0} to {1};", gap_range(min), gap_range(max)),
+        C(G, "(mdac {0}), so levels 0-9", gen(GM, 10, "gap")),
+        C(G, "(mdac {0} -> {1})", gen(GM, 10, TS), gen(GM, 100, TS)),
+        C(G, "mdac drives {0} on the test levels' straights and {1} at their tightest corners "
+             "(N = 100), double_ddpg {2} and {3};",
+          gen(GM, 100, "test_straight_speed", 1), gen(GM, 100, "test_corner_speed", 1),
+          gen(GD, 100, "test_straight_speed", 1), gen(GD, 100, "test_corner_speed", 1)),
+        C(G, "share {0}); with the speed worker's own reward it does so in {1} of the episodes "
+             "and is faster on the test levels by {2} at a test success ({3})",
+          gen(GM, 100, "test_slows_at_corner"), gen(GS, 100, "test_slows_at_corner"),
+          gen_diff(GS, GM, 100, "test_speed", 1), gen_diff(GS, GM, 100, TS)),
+        C(G, "(mdac at N = 100: {0}, one greedy episode a seed, at the run's v0 40); on maze2, "
+             "whose road narrows to 35, less often ({1}).",
+          gen(GM, 100, "maze1_success"), gen(GM, 100, "maze2_success")),
+    ]  # fmt: skip
     return c
 
 
