@@ -597,6 +597,17 @@ def gen_diff(first: str, second: str, levels, key: str, digits: int = 2) -> Src:
     return Src(f"generalization.json {first} - {second} N={levels} {key}", get)
 
 
+def test_curve(arm: str) -> Src:
+    """A contender's mean test success at N = 10, 100, 1000 and infinite."""
+
+    def get():
+        rows = {str(r["levels"]): r for r in _generalization()["table"] if r["arm"] == arm}
+        return ", ".join(f"{rows[n]['test_success']['mean']:.2f}"
+                         for n in ("10", "100", "1000", "infinite"))  # fmt: skip
+
+    return Src(f"generalization.json {arm}: test success against N", get)
+
+
 def gen_welch(first: str, second: str, levels) -> Src:
     def get():
         d = next(d for d in _generalization()["differences"] if d["first"] == first
@@ -1030,6 +1041,8 @@ def _checks() -> list[Check]:
              "and is faster on the test levels by {2} at a test success ({3})",
           gen(GM, 100, "test_slows_at_corner"), gen(GS, 100, "test_slows_at_corner"),
           gen_diff(GS, GM, 100, "test_speed", 1), gen_diff(GS, GM, 100, TS)),
+        C(G, "show no steady rise either: ddpg at 30 {0}, double_ddpg {1} at N = 10, 100, 1000 "
+             "and infinite", test_curve(GP), test_curve(GD)),
         C(G, "(mdac at N = 100: {0}, one greedy episode a seed, at the run's v0 40); on maze2, "
              "whose road narrows to 35, less often ({1}).",
           gen(GM, 100, "maze1_success"), gen(GM, 100, "maze2_success")),

@@ -340,7 +340,8 @@ def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) ->
         ax.grid(alpha=0.3)
     axes[0].set_ylim(-0.02, 1.02)
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"{title}: generalization to held-out levels (mean over seeds, 95% CI)")
+    fig.suptitle(f"{title}: success on held-out levels and the train - test gap, against N "
+                 "(mean over seeds, 95% CI)")  # fmt: skip
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
