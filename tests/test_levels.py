@@ -342,6 +342,7 @@ def test_level_options_are_checked_before_anything_is_written(tmp_path):
         assert not (tmp_path / "refused").exists()
 
 
+@pytest.mark.slow  # ~8 s: three jobs trained and reported four times
 def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuilds_from_kept_runs(
     tmp_path,
 ):
