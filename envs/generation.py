@@ -31,7 +31,15 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from envs.layout import ROBOT_RADIUS, LayoutError, MazeLayout, MazeSettings, parse_layout
+from envs.layout import (
+    ROBOT_RADIUS,
+    LayoutError,
+    MazeLayout,
+    MazeSettings,
+    _segments_touch,
+    parse_layout,
+    wall_distance,
+)
 
 # Bump when the way levels are drawn or built changes (a level of the same seed and
 # parameters would differ): runs record it, and refuse to resume or evaluate under another.
@@ -383,19 +391,10 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
 
 
 def _segment_distance(p0, p1, q0, q1) -> float:
-    """Least distance between segments p0-p1 and q0-q1 (0 if they cross)."""
-
-    def point_segment(x, a, b):
-        e = b - a
-        t = np.clip((x - a) @ e / (e @ e), 0.0, 1.0)
-        return float(np.linalg.norm(x - (a + t * e)))
-
-    def cross(u, v):
-        return u[0] * v[1] - u[1] * v[0]
-
-    d1, d2 = cross(p1 - p0, q0 - p0), cross(p1 - p0, q1 - p0)
-    d3, d4 = cross(q1 - q0, p0 - q0), cross(q1 - q0, p1 - q0)
-    if d1 * d2 < 0 and d3 * d4 < 0:
+    """Least distance between segments p0-p1 and q0-q1 (0 where they cross or touch): the
+    layouts' own checks (``_segments_touch``, ``wall_distance``), for two segments."""
+    p, q = np.array([[*p0, *p1]]), np.array([[*q0, *q1]])
+    if _segments_touch(p, q)[0, 0]:
         return 0.0
-    return min(point_segment(p0, q0, q1), point_segment(p1, q0, q1),
-               point_segment(q0, p0, p1), point_segment(q1, p0, p1))  # fmt: skip
+    return float(min(wall_distance(np.array([p0, p1]), q).min(),
+                     wall_distance(np.array([q0, q1]), p).min()))  # fmt: skip
