@@ -92,10 +92,20 @@ def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelS
     return LevelSet.test(world.family, episodes, draw_mode="fixed", settings=world.settings)
 
 
-def zero_shot_world(world: MazeLayout | LevelSet, maze: str) -> MazeLayout:
-    """``maze`` with the run's speed and turn rate (its own rewards and limits)."""
+def zero_shot_env(settings, run_env, maze: str):
+    """One robot in ``maze`` with the speed and turn rate of the run's world (``run_env``'s;
+    the maze's own rewards and limits), refused unless its observation has the width the
+    policy reads."""
+    world = run_env.levels if run_env.levels is not None else run_env.layout
     s = world.settings
-    return resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
+    layout = resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
+    env = make_env(dataclasses.replace(settings, seeds=1), batch=1, layout=layout)
+    width, wanted = (e.observation_spec["observation"].shape[-1] for e in (env, run_env))
+    if width != wanted:
+        raise ValueError(f"--maze {maze}: its observation has width {width} "
+                         f"(pose_in_obs={layout.settings.pose_in_obs}), the policy expects "
+                         f"{wanted}")  # fmt: skip
+    return env
 
 
 def evaluate_levels(settings, policy, world, split: str, episodes: int) -> dict:
@@ -176,16 +186,8 @@ def main(argv: list[str] | None = None) -> dict:
     try:
         settings, policy, env, counters = load_run(args.run_dir, args.device)
         world = env.levels if env.levels is not None else env.layout
-        width = env.observation_spec["observation"].shape[-1]  # what the policy reads
         if args.maze:
-            one = dataclasses.replace(settings, seeds=1)
-            env = make_env(one, batch=1, layout=zero_shot_world(world, args.maze))
-            if env.observation_spec["observation"].shape[-1] != width:
-                raise ValueError(
-                    f"--maze {args.maze}: its observation has width "
-                    f"{env.observation_spec['observation'].shape[-1]} (pose_in_obs="
-                    f"{env.layout.settings.pose_in_obs}), the policy expects {width}"
-                )
+            env = zero_shot_env(settings, env, args.maze)
         sets = {split: evaluate_levels(settings, policy, world, split, episodes)
                 for split in args.levels or ()}  # fmt: skip
     except (FileNotFoundError, ValueError) as err:

@@ -15,7 +15,6 @@ and routes coloured by speed on unseen levels.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import hashlib
 import json
 import logging
@@ -28,6 +27,7 @@ from envs.levels import INFINITE, LevelSet
 from mdac.analysis.metrics import corner_speeds
 from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
 from mdac.analysis.statistics import mean_ci, mean_difference
+from mdac.training.records import greedy_columns
 
 log = logging.getLogger(__name__)
 
@@ -72,8 +72,7 @@ def _checkpoint_digest(path: Path) -> str:
 def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
     """One seed's greedy figures on ``levels`` test and training levels and zero-shot on the
     paper's mazes, with every episode's corner speeds; cached in the seed's folder."""
-    from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_world
-    from mdac.training.builders import make_env
+    from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_env
     from mdac.training.checkpoint import CHECKPOINT
     from mdac.training.greedy import evaluate
 
@@ -96,27 +95,18 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
         per_level = []
         for k, episode in enumerate(result["episodes"]):
             layout = level_env.levels.layout(episode["level"])
-            corners = corner_speeds(layout.turns, _greedy_record(episode, layout.settings.v0))
+            corners = corner_speeds(layout.turns, greedy_columns(episode))
             per_level.append({"level": episode["level"], "success": episode["success"],
                               "steps": episode["steps"], "mean_speed": episode["mean_speed"],
                               **corners,
                               **({"route": _route(episode)} if split == "test" and
                                  k < ROUTES_KEPT else {})})  # fmt: skip
         out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
-    one = dataclasses.replace(settings, seeds=1)
     for maze in ZERO_SHOT if env.levels is not None else ():
-        maze_env = make_env(one, batch=1, layout=zero_shot_world(world, maze))
-        result = evaluate(policy, maze_env, 1)
+        result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
         out[maze] = {k: result[k] for k in FIGURES}
     cache.write_text(json.dumps(out))
     return out
-
-
-def _greedy_record(episode: dict, v0: float) -> dict[str, np.ndarray]:
-    """An evaluated episode as ``greedy_episode.csv`` reads (row t after step t)."""
-    poses = episode["poses"]
-    return {"x": poses[:, 0], "y": poses[:, 1],
-            "speed": np.concatenate([[v0], episode["speeds"]])}  # fmt: skip
 
 
 def _route(episode: dict) -> list[list[float]]:

@@ -121,6 +121,14 @@ def truncate_csv(path: Path, max_episode: int) -> None:
     write_atomic(path, text.getvalue())
 
 
+def greedy_columns(episode: dict) -> dict[str, np.ndarray]:
+    """A greedy episode (``mdac.training.greedy``) as ``greedy_episode.csv`` holds it: x, y,
+    theta and speed per row, row t after step t (row 0 the start: no speed yet, NaN)."""
+    poses = episode["poses"]
+    return {"x": poses[:, 0], "y": poses[:, 1], "theta": poses[:, 2],
+            "speed": np.concatenate([[np.nan], episode["speeds"]])}  # fmt: skip
+
+
 def write_summaries(config, agent, final: list[dict], run_dir, counters, provenance) -> dict:
     """Per seed: summary.json and the ``final`` greedy episode (route and speeds, for the
     report's pictures); for several seeds also the run's summary.json. Written atomically."""
@@ -131,10 +139,10 @@ def write_summaries(config, agent, final: list[dict], run_dir, counters, provena
         episode = final[i]
         text = io.StringIO(newline="")
         writer = csv.writer(text)
-        writer.writerow(["step", "x", "y", "theta", "speed"])
-        speeds = np.concatenate([[np.nan], episode["speeds"]])  # no speed before step 1
-        for t, (pose, v) in enumerate(zip(episode["poses"], speeds, strict=True)):
-            writer.writerow([t, *(f"{x:.4f}" for x in pose), f"{v:.4f}"])
+        columns = greedy_columns(episode)
+        writer.writerow(["step", *columns])
+        for t, row in enumerate(zip(*columns.values(), strict=True)):
+            writer.writerow([t, *(f"{x:.4f}" for x in row)])
         write_atomic(d / GREEDY_CSV, text.getvalue())
         summary = {
             "seed": config.seed_list[i],
