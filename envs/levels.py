@@ -45,26 +45,22 @@ class LevelSet:
         count = self.count
         if count is not None and (isinstance(count, bool) or not isinstance(count, int)
                                   or count < 1):  # fmt: skip
-            raise LayoutError(f"levels must be a positive integer or {INFINITE!r}, got "
-                              f"{self.count!r}")  # fmt: skip
-        if self.count is None and self.start != 0:
+            raise LayoutError(f"levels={count!r}: expected a number of levels (an integer "
+                              f">= 1) or {INFINITE!r}")  # fmt: skip
+        if count is None and self.start != 0:
             raise LayoutError("an infinite level set is the training set (start 0)")
         if self.draw_mode not in DRAWS:
             raise LayoutError(f"draw_mode={self.draw_mode!r}: expected one of {DRAWS}")
-        if self.count is not None and self.start < TEST_START < self.start + self.count:
-            raise LayoutError(f"levels [{self.start}, {self.start + self.count}) straddle the "
-                              f"test range's start {TEST_START}")  # fmt: skip
+        if count is not None and self.start < TEST_START < self.start + count:
+            raise LayoutError(f"levels [{self.start}, {self.start + count}) straddle the "
+                              f"test range's start {TEST_START}: training seeds stay below "
+                              "it")  # fmt: skip
         if self.settings is None:
             object.__setattr__(self, "settings", MazeSettings(**self.family.settings))
 
     @classmethod
     def train(cls, family: CorridorFamily, levels: int | str, **kw) -> LevelSet:
-        count = None if levels == INFINITE else levels
-        if count is not None and (isinstance(count, bool) or not isinstance(count, int)):
-            raise LayoutError(f"levels={levels!r}: expected a number of levels or {INFINITE!r}")
-        if count is not None and count > TEST_START:
-            raise LayoutError(f"levels={count}: training seeds must stay below {TEST_START}")
-        return cls(family, count, 0, **kw)
+        return cls(family, None if levels == INFINITE else levels, 0, **kw)
 
     @classmethod
     def test(cls, family: CorridorFamily, levels: int = 100, **kw) -> LevelSet:
@@ -102,10 +98,13 @@ class LevelSet:
                     f"{overrides_key}.v0")  # fmt: skip
         return dataclasses.replace(self, settings=settings)
 
+    @functools.cached_property
+    def _family_key(self) -> str:  # the family's parameters, as the level cache keys them
+        return json.dumps(self.family.to_dict(), sort_keys=True)
+
     def layout(self, seed: int) -> MazeLayout:
         """Level ``seed`` with this set's settings (generated once per process)."""
-        family = json.dumps(self.family.to_dict(), sort_keys=True)
-        layout = _generated(self.family.name, family, int(seed))
+        layout = _generated(self.family.name, self._family_key, int(seed))
         return dataclasses.replace(layout, settings=self.settings)
 
     @functools.cached_property

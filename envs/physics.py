@@ -155,7 +155,8 @@ class MazePhysics(nn.Module):
                 dist = np.pad(dist, [(0, side - dist.shape[0]), (0, side - dist.shape[1])],
                               mode="edge")  # fmt: skip
             world["geodesic"] = torch.as_tensor(dist, dtype=dtype)
-            world["grid_origin"] = torch.tensor([xs[0], ys[0]], dtype=torch.float64)
+            # in the step's precision: the offset a position is measured from, once, not per step
+            world["grid_origin"] = torch.tensor([xs[0], ys[0]], dtype=dtype)
         world["start_obs"] = self.observe(world["start_state"][None], world)[0]
         return world
 
@@ -254,9 +255,8 @@ class MazePhysics(nn.Module):
     def geodesic_fraction(self, xy: torch.Tensor) -> torch.Tensor:
         """g(p) / g(start) at each position (N, 2), from the nearest grid node."""
         nx, ny = self.grid_size
-        origin = self.grid_origin.to(xy.dtype)
-        i = torch.round(xy[:, 0] - origin[..., 0]).long().clamp(0, nx - 1)
-        j = torch.round(xy[:, 1] - origin[..., 1]).long().clamp(0, ny - 1)
+        i = torch.round(xy[:, 0] - self.grid_origin[..., 0]).long().clamp(0, nx - 1)
+        j = torch.round(xy[:, 1] - self.grid_origin[..., 1]).long().clamp(0, ny - 1)
         if self.per_robot:
             return self.geodesic[torch.arange(len(xy), device=xy.device), i, j]
         return self.geodesic[i, j]
