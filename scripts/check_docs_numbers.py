@@ -1016,33 +1016,49 @@ def _checks() -> list[Check]:
     def gap_range(bound):
         def get():
             gaps = [r["gap"]["mean"] for r in _generalization()["table"]
-                    if str(r["levels"]) == "100"]  # fmt: skip
+                    if str(r["levels"]) in ("100", "1000", "infinite")]  # fmt: skip
             return f"{bound(gaps):+.2f}"
 
-        return Src(f"generalization.json: the {bound.__name__} gap at N = 100", get)
+        return Src(f"generalization.json: the {bound.__name__} gap from N = 100 on", get)
 
+    ALL = "pooled: 10, 100, 1000, infinite"
     c += [  # docs/generalization.md: the benchmark (docs/results/generalization/)
-        C(G, "mdac reaches the target on {0} of the held-out levels, double_ddpg on {1}, ddpg "
-             "at 30 on {2} and mdac with the speed worker's own reward on {3}.",
-          gen(GM, 100, TS), gen(GD, 100, TS), gen(GP, 100, TS), gen(GS, 100, TS)),
-        C(G, "mdac - double_ddpg is {0} (Welch p = {1}), mdac - ddpg at 30 {2} (p = {3})",
-          gen_diff(GM, GD, 100, TS), gen_welch(GM, GD, 100), gen_diff(GM, GP, 100, TS),
-          gen_welch(GM, GP, 100)),
-        C(G, "(mdac - double_ddpg {0}); the reward switch is highest there ({1}).",
-          gen_diff(GM, GD, 10, TS), gen(GS, 10, TS)),
-        C(G, "at N = 100 from {0} to {1};", gap_range(min), gap_range(max)),
-        C(G, "(mdac {0}), so levels 0-9", gen(GM, 10, "gap")),
-        C(G, "(mdac {0} -> {1})", gen(GM, 10, TS), gen(GM, 100, TS)),
-        C(G, "mdac drives {0} on the test levels' straights and {1} at their tightest corners "
-             "(N = 100), double_ddpg {2} and {3};",
-          gen(GM, 100, "test_straight_speed", 1), gen(GM, 100, "test_corner_speed", 1),
-          gen(GD, 100, "test_straight_speed", 1), gen(GD, 100, "test_corner_speed", 1)),
-        C(G, "share {0}); with the speed worker's own reward it does so in {1} of the episodes "
-             "and is faster on the test levels by {2} at a test success ({3})",
-          gen(GM, 100, "test_slows_at_corner"), gen(GS, 100, "test_slows_at_corner"),
-          gen_diff(GS, GM, 100, "test_speed", 1), gen_diff(GS, GM, 100, TS)),
-        C(G, "show no steady rise either: ddpg at 30 {0}, double_ddpg {1} at N = 10, 100, 1000 "
-             "and infinite", test_curve(GP), test_curve(GD)),
+        C(G, "pooled over the four N (20 seeds a contender, the same runs), it finishes more "
+             "held-out levels than ddpg at 30 by {0} (Welch p = {1}), and than double_ddpg by "
+             "{2} (p = {3}), the latter not established.",
+          gen_diff(GS, GP, ALL, TS), gen_welch(GS, GP, ALL), gen_diff(GS, GD, ALL, TS),
+          gen_welch(GS, GD, ALL)),
+        C(G, "Plain mdac, pooled, is {0} ahead of ddpg at 30 (p = {1}) and {2} of double_ddpg "
+             "(p = {3}): not told apart from either.",
+          gen_diff(GM, GP, ALL, TS), gen_welch(GM, GP, ALL), gen_diff(GM, GD, ALL, TS),
+          gen_welch(GM, GD, ALL)),
+        C(G, "Its one clear lead, at N = 100 ({0} of the held-out levels against "
+             "double_ddpg's {1} and ddpg's {2}; mdac - double_ddpg {3}, p = {4}), is not "
+             "repeated at N = 1000 ({5}) or infinite ({6}).",
+          gen(GM, 100, TS), gen(GD, 100, TS), gen(GP, 100, TS), gen_diff(GM, GD, 100, TS),
+          gen_welch(GM, GD, 100), gen_diff(GM, GD, 1000, TS),
+          gen_diff(GM, GD, "infinite", TS)),
+        C(G, "ddpg at 30 {0}, double_ddpg {1}, mdac {2} and mdac with its own reward {3} at "
+             "N = 10, 100, 1000 and infinite",
+          test_curve(GP), test_curve(GD), test_curve(GM), test_curve(GS)),
+        C(G, "levels (mdac {0}), so levels 0-9", gen(GM, 10, "gap")),
+        C(G, "from N = 100 on it lies between {0} and {1}.", gap_range(min), gap_range(max)),
+        C(G, "At N = infinite, mdac with its own reward drives {0} on the test levels' "
+             "straights and {1} at their tightest corners, mdac {2} and {3}, double_ddpg {4} "
+             "and {5};",
+          gen(GS, "infinite", "test_straight_speed", 1),
+          gen(GS, "infinite", "test_corner_speed", 1),
+          gen(GM, "infinite", "test_straight_speed", 1),
+          gen(GM, "infinite", "test_corner_speed", 1),
+          gen(GD, "infinite", "test_straight_speed", 1),
+          gen(GD, "infinite", "test_corner_speed", 1)),
+        C(G, "share {0} at N = 100, {1} at infinite); with the speed worker's own reward it "
+             "does so in {2} and {3} of the episodes, and is faster on the test levels by {4} "
+             "pooled over the N, at a test success not told apart from plain mdac's ({5}).",
+          gen(GM, 100, "test_slows_at_corner"), gen(GM, "infinite", "test_slows_at_corner"),
+          gen(GS, 100, "test_slows_at_corner"), gen(GS, "infinite", "test_slows_at_corner"),
+          gen_diff(GS, GM, ALL, "test_speed", 1), gen_diff(GS, GM, ALL, TS)),
+        C(G, "at about the same mean speed or faster ({0} pooled);", gen_diff(GS, GP, ALL, "test_speed", 1)),
         C(G, "(mdac at N = 100: {0}, one greedy episode a seed, at the run's v0 40); on maze2, "
              "whose road narrows to 35, less often ({1}).",
           gen(GM, 100, "maze1_success"), gen(GM, 100, "maze2_success")),

@@ -407,7 +407,7 @@ def test_a_compiled_level_env_reads_each_new_level_a_robot_draws():
     assert torch.equal(compiled[..., -5], eager[..., -5])  # the same episode ends
 
 
-def test_the_differences_of_the_benchmark_are_per_n_with_their_intervals():
+def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_ran():
     from mdac.analysis.generalization import differences_table
 
     def row(arm, levels, test, gap=0.0, speed=30.0):
@@ -418,9 +418,18 @@ def test_the_differences_of_the_benchmark_are_per_n_with_their_intervals():
     rows += [row("double_ddpg", 100, t) for t in (0.3, 0.4, 0.5)]
     rows += [row("mdac", 10, 0.5), row("double_ddpg", 10, 0.4)]  # one seed each
     rows += [row("ddpg at 30", 1000, 0.2)]  # no mdac at N = 1000: no difference
+    rows += [row("mdac", "maze1", 1.0), row("double_ddpg", "maze1", 0.0)]  # a paper maze
     table, markdown = differences_table(rows)
     assert [(d["first"], d["second"], d["levels"]) for d in table] == [
-        ("mdac", "double_ddpg", 10), ("mdac", "double_ddpg", 100)]  # fmt: skip
+        ("mdac", "double_ddpg", "maze1"), ("mdac", "double_ddpg", 10),
+        ("mdac", "double_ddpg", 100), ("mdac", "double_ddpg", "pooled: 10, 100")]  # fmt: skip
+    table = table[1:]
+    pooled = table[2]["test_success"]  # every seed at N = 10 and 100; not the paper maze's
+    assert pooled["mean"] == pytest.approx(
+        (0.5 + 0.7 + 0.8 + 0.9) / 4 - (0.4 + 0.3 + 0.4 + 0.5) / 4
+    )
+    assert pooled["n"] == 4
+    assert "| mdac - double_ddpg | pooled: 10, 100 | **+0.32 [" in markdown
     assert table[1]["test_success"]["mean"] == pytest.approx(0.4)
     assert table[1]["test_success"]["low"] > 0  # apart: bold
     assert "| mdac - double_ddpg | 100 | **+0.40 [" in markdown

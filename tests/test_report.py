@@ -163,12 +163,14 @@ def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
     from mdac.analysis.runs import _variants
 
     def config(seed, gamma, method, commit):
+        history = [{"commit": commit, "started": {"episodes": [0]}, "ended": {"episodes": [9]}}]
         return {"seed": seed, "speed": 40, "learner": {"gamma": gamma, "tau": 0.1},
                 "method": {"name": method, "modules": [method]}, "code": {"commit": commit},
+                "history": history,
                 "maze": {"name": "maze1", "settings": {"step_reward": None}}}  # fmt: skip
 
     same = _variants({"a": config(0, 0.9, "mdac", "x"), "b": config(1, 0.9, "ddpg", "y")})
-    assert same == {"a": "", "b": ""}  # seed, method, code version: not a condition
+    assert same == {"a": "", "b": ""}  # seed, method, code version and history: no condition
     apart = _variants({"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.99, "mdac", "x")})
     assert apart == {"a": "learner.gamma=0.9", "b": "learner.gamma=0.99"}
     both = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "x")}

@@ -66,12 +66,19 @@ def load_run(run_dir: str | Path, device: str | None = None):
     agent.load_state_dict(state["agent"])
     # The world the run trained in, as it stored it (not what the layout file says today).
     layout = world_from_record(state["world"]) if "world" in state else None
-    one = dataclasses.replace(settings, seeds=1)
     if isinstance(layout, LevelSet):  # one robot on the first training level
-        env = make_env(one, batch=1, layout=layout.replace(draw_mode="fixed"), streams=[0])
+        env = one_seed_env(settings, layout.replace(draw_mode="fixed"), streams=[0])
     else:
-        env = make_env(one, batch=1, layout=layout)
+        env = one_seed_env(settings, layout)
     return settings, agent.single_policy(i), env, state["counters"]["seeds"][i]
+
+
+def one_seed_env(settings, layout, batch: int = 1, streams: list[int] | None = None):
+    """An env for one seed's policy: a run may train several seeds in one process, but an
+    evaluation drives one seed's robots (``batch`` of them, robot i on level stream
+    ``streams[i]`` of a level set)."""
+    return make_env(dataclasses.replace(settings, seeds=1), batch=batch, layout=layout,
+                    streams=streams)  # fmt: skip
 
 
 def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelSet:
@@ -99,7 +106,7 @@ def zero_shot_env(settings, run_env, maze: str):
     world = run_env.levels if run_env.levels is not None else run_env.layout
     s = world.settings
     layout = resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
-    env = make_env(dataclasses.replace(settings, seeds=1), batch=1, layout=layout)
+    env = one_seed_env(settings, layout)
     width, wanted = (e.observation_spec["observation"].shape[-1] for e in (env, run_env))
     if width != wanted:
         raise ValueError(f"--maze {maze}: its observation has width {width} "
@@ -111,8 +118,7 @@ def zero_shot_env(settings, run_env, maze: str):
 def evaluate_levels(settings, policy, world, split: str, episodes: int) -> dict:
     """One greedy episode on each level of ``level_set(world, split, episodes)``."""
     levels = level_set(world, split, episodes)
-    env = make_env(dataclasses.replace(settings, seeds=1), batch=levels.count, layout=levels,
-                   streams=list(range(levels.count)))  # fmt: skip
+    env = one_seed_env(settings, levels, batch=levels.count, streams=list(range(levels.count)))
     seeds = env.level.tolist()
     result = summarize(greedy_episodes(policy, env))
     for seed, episode in zip(seeds, result["episodes"], strict=True):

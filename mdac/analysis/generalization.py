@@ -171,35 +171,52 @@ def _order(levels) -> float:
 
 
 # The contrasts the benchmark asks about, each (first, second): first - second per N.
+# The reward switch is a contender of its own too: against the two baselines.
 CONTRASTS = (("mdac", "double_ddpg"), ("mdac", "ddpg at 30"),
-             ("mdac + per_module reward", "mdac"))  # fmt: skip
+             ("mdac + per_module reward", "mdac"),
+             ("mdac + per_module reward", "double_ddpg"),
+             ("mdac + per_module reward", "ddpg at 30"))  # fmt: skip
 CONTRASTED = (("test_success", "success, test levels", 2), ("gap", "train - test", 2),
               ("test_speed", "mean speed, test", 1))  # fmt: skip
 
 
+def pooled_levels(levels: list) -> str:
+    """The ``levels`` of a contrast pooled over several N: ``pooled: 10, 100, ...``."""
+    return "pooled: " + ", ".join(str(lv) for lv in levels)
+
+
 def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
     """first - second of each of CONTRASTS at each N both ran, [95% bootstrap CI], each
-    arm's seeds resampled on their own (``mean_difference``)."""
+    arm's seeds resampled on their own (``mean_difference``); then, where both ran two or
+    more N, pooled over those N (every seed of either arm at those N, one sample each):
+    a per-N difference of 5 seeds against 5 is the noisiest figure of the report, and the
+    pooled one asks "better across the N" of the same runs."""
     cells: dict[tuple, list[dict]] = {}
     for row in rows:
         cells.setdefault((row["arm"], row["levels"]), []).append(row)
     out = []
     lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED)
              + " | Welch p, test success |", "|" + "---|" * (3 + len(CONTRASTED))]  # fmt: skip
+
+    def contrast(first, second, a, b, lv):
+        stats = {key: mean_difference([x[key] for x in a], [x[key] for x in b])
+                 for key, _, _ in CONTRASTED}  # fmt: skip
+        welch = _welch([x["test_success"] for x in a], [x["test_success"] for x in b])
+        out.append({"first": first, "second": second, "levels": lv, **stats,
+                    "welch_p_test_success": welch})  # fmt: skip
+        figures = " | ".join(_signed(stats[k], d) for k, _, d in CONTRASTED)
+        p_text = f"{welch:.3f}" if np.isfinite(welch) else "–"
+        lines.append(f"| {first} - {second} | {lv} | {figures} | {p_text} |")
+
     levels = sorted({lv for _, lv in cells}, key=_order)
     for first, second in CONTRASTS:
-        for lv in levels:
-            a, b = cells.get((first, lv)), cells.get((second, lv))
-            if not a or not b:
-                continue
-            stats = {key: mean_difference([x[key] for x in a], [x[key] for x in b])
-                     for key, _, _ in CONTRASTED}  # fmt: skip
-            welch = _welch([x["test_success"] for x in a], [x["test_success"] for x in b])
-            out.append({"first": first, "second": second, "levels": lv, **stats,
-                        "welch_p_test_success": welch})  # fmt: skip
-            figures = " | ".join(_signed(stats[k], d) for k, _, d in CONTRASTED)
-            p_text = f"{welch:.3f}" if np.isfinite(welch) else "–"
-            lines.append(f"| {first} - {second} | {lv} | {figures} | {p_text} |")
+        both = [lv for lv in levels if (first, lv) in cells and (second, lv) in cells]
+        for lv in both:
+            contrast(first, second, cells[first, lv], cells[second, lv], lv)
+        trained = [lv for lv in both if _order(lv) > 0]  # level sets, not a paper maze
+        if len(trained) > 1:
+            pooled = [[x for lv in trained for x in cells[name, lv]] for name in (first, second)]
+            contrast(first, second, *pooled, pooled_levels(trained))
     return out, ("\n".join(lines) + "\n" if out else "")
 
 

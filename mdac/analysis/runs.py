@@ -48,12 +48,13 @@ class RunRecord:
         return (self.maze, self.method, self.v0, self.variant)
 
 
-# Config keys that do not make a different condition: the seed, where and how a job ran,
-# and what the condition already names (maze, method and its definition, v0). Everything
+# Config keys that do not make a different condition: the seed, where and how a job ran
+# (and the record of it: its code and its history of processes), and what the condition
+# already names (maze, method and its definition, v0). Everything
 # else that differs between the jobs of a report (learner.gamma, maze.settings.step_reward,
 # ...) does, so runs of different settings are never pooled.
 NOT_A_CONDITION = ("seed", "seeds", "resume", "threads", "device", "experiment", "code",
-                   "world", "logger", "hydra", "speed", "maze.name", "maze.layout",
+                   "history", "world", "logger", "hydra", "speed", "maze.name", "maze.layout",
                    "method", "train.progress", "train.compile_physics",
                    "train.compile_update")  # fmt: skip
 
