@@ -1058,7 +1058,8 @@ def _checks() -> list[Check]:
           gen(GM, 100, "test_slows_at_corner"), gen(GM, "infinite", "test_slows_at_corner"),
           gen(GS, 100, "test_slows_at_corner"), gen(GS, "infinite", "test_slows_at_corner"),
           gen_diff(GS, GM, ALL, "test_speed", 1), gen_diff(GS, GM, ALL, TS)),
-        C(G, "at about the same mean speed or faster ({0} pooled);", gen_diff(GS, GP, ALL, "test_speed", 1)),
+        C(G, "at about the same mean speed or faster ({0} pooled);",
+          gen_diff(GS, GP, ALL, "test_speed", 1)),
         C(G, "(mdac at N = 100: {0}, one greedy episode a seed, at the run's v0 40); on maze2, "
              "whose road narrows to 35, less often ({1}).",
           gen(GM, 100, "maze1_success"), gen(GM, 100, "maze2_success")),
