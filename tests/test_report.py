@@ -4,7 +4,9 @@ the turns it measures speeds at, read from the layouts without changing their wo
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import json
 import subprocess
 import sys
@@ -36,11 +38,14 @@ def sweep(tmp_path_factory):
     return out
 
 
-def run_report(*args):
-    done = subprocess.run([sys.executable, "-m", "mdac.report", *map(str, args)], cwd=ROOT,
-                          capture_output=True, text=True, timeout=300)  # fmt: skip
-    assert done.returncode == 0, done.stderr[-3000:]
-    return done.stdout
+def run_report(*args) -> str:
+    """``python -m mdac.report ARGS``, in this process (its entry point); what it printed."""
+    from mdac.report import main
+
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        main([str(a) for a in args])
+    return printed.getvalue()
 
 
 @pytest.fixture(scope="module")
