@@ -367,14 +367,18 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
             TEST_START + k for k in range(3)
         ]
         assert row["test_success"] == saved["test"]["success_rate"]
-        if row["levels"] == "maze1":
-            assert "train" not in saved and math.isnan(row["train_success"])
+        if row["levels"] == "maze1":  # its own maze is its training success; maze2 zero-shot
+            assert "per_level" not in saved["train"] and "maze1" not in saved
+            assert row["train_success"] == saved["train"]["success_rate"]
+            assert row["maze2_success"] == saved["maze2"]["success_rate"]
+            assert math.isnan(row["maze1_success"])
         else:
             assert row["gap"] == row["train_success"] - row["test_success"]
             assert len(saved["train"]["per_level"]) == 3
     for name in ("generalization.csv", "generalization.md", "test_success_vs_levels.png",
                  "routes_test_levels.png"):  # fmt: skip
         assert (out / name).exists(), name
+    saved_maze2 = json.loads((sweep / "maze1/mdac/seed0/levels_eval.json").read_text())["maze2"]
     rebuilt = report_main(
         [str(out / "runs"), "--out", str(tmp_path / "again"), "--test-levels", "3"]
     )
@@ -385,6 +389,13 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
     assert ("mdac", 4, 1) not in {(r["arm"], r["levels"], r["seed"])
                                   for r in partial["generalization"]["rows"]}  # fmt: skip
     assert len(partial["generalization"]["rows"]) == len(rows) - 1
+    # An evaluation cached by code that evaluated less (no zero-shot maze2) is done again.
+    cached = sweep / "maze1/mdac/seed0" / "levels_eval.json"
+    older = json.loads(cached.read_text())
+    del older["maze2"]
+    cached.write_text(json.dumps(older))
+    report_main([str(sweep), "--out", str(tmp_path / "again2"), "--test-levels", "3"])
+    assert json.loads(cached.read_text())["maze2"] == saved_maze2
 
 
 def _seed_dir(row: dict) -> str:

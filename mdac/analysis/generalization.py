@@ -70,8 +70,10 @@ def _checkpoint_digest(path: Path) -> str:
 
 
 def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
-    """One seed's greedy figures on ``levels`` test and training levels and zero-shot on the
-    paper's mazes, with every episode's corner speeds; cached in the seed's folder."""
+    """One seed's greedy figures on ``levels`` test and training levels (a paper-maze run:
+    one episode on its maze) and zero-shot on the paper's other mazes, with every level
+    episode's corner speeds; cached in the seed's folder, and evaluated again where the
+    checkpoint, the number of levels or what the evaluation holds (``_evaluated``) changed."""
     from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_env
     from mdac.training.checkpoint import CHECKPOINT
     from mdac.training.greedy import evaluate
@@ -84,11 +86,19 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
                                 f"of {levels} levels")  # fmt: skip
         return saved
     digest = _checkpoint_digest(checkpoint)
-    if saved is not None and saved.get("checkpoint") == digest and saved.get("levels") == levels:
+    if (
+        saved is not None
+        and saved.get("checkpoint") == digest
+        and saved.get("levels") == levels
+        and set(_evaluated(run)) <= set(saved)
+    ):
         return saved
     settings, policy, env, counters = load_run(run.path)
     world = env.levels if env.levels is not None else env.layout
     out = {"checkpoint": digest, "levels": levels, "trained_episodes": counters["episodes"]}
+    if env.levels is None:  # a paper-maze run: its own maze is what it trained on
+        result = evaluate(policy, env, 1)
+        out["train"] = {k: result[k] for k in FIGURES}
     for split in ("train", "test") if env.levels is not None else ("test",):
         result = evaluate_levels(settings, policy, world, split, levels)
         level_env = result.pop("env")
@@ -102,11 +112,17 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
                               **({"route": _route(episode)} if split == "test" and
                                  k < ROUTES_KEPT else {})})  # fmt: skip
         out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
-    for maze in ZERO_SHOT if env.levels is not None else ():
+    for maze in _evaluated(run)[2:]:
         result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
         out[maze] = {k: result[k] for k in FIGURES}
     cache.write_text(json.dumps(out))
     return out
+
+
+def _evaluated(run: RunRecord) -> tuple[str, ...]:
+    """What a seed's evaluation holds: its training levels (a paper-maze run: its maze) and
+    the test levels, then each paper maze it did not train on, zero-shot."""
+    return ("train", "test", *(m for m in ZERO_SHOT if is_level_run(run) or m != run.maze))
 
 
 def _route(episode: dict) -> list[list[float]]:
@@ -143,7 +159,7 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[di
         row["test_speed"] = e["test"]["mean_speed"]
         for key in CORNER:
             row[f"test_{key}"] = mean(test, key)
-        for maze in ZERO_SHOT:  # a paper-maze run's own maze is no zero-shot test
+        for maze in ZERO_SHOT:  # a paper-maze run's own maze is its training success
             row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
         rows.append(row)
     return rows, evaluations
@@ -296,8 +312,9 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
         f"# {title}: generalization to held-out levels\n\nEach seed: one greedy episode on "
         f"each of {levels} test levels (seeds from 1,000,000) and on as many training "
         "levels (all of them where fewer); zero-shot: one greedy episode on the paper's maze at "
-        "the run's speed; a run trained on a paper maze (training levels: its maze) on the test "
-        "levels only. Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
+        "the run's speed; a run trained on a paper maze (training levels: its maze): one "
+        "greedy episode on its maze, the test levels, and zero-shot on the other paper maze. "
+        "Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
     )
     strict = {
         "rows": _finite(rows),
