@@ -1022,12 +1022,34 @@ def _checks() -> list[Check]:
         return Src(f"generalization.json: the {bound.__name__} gap from N = 100 on", get)
 
     ALL = "pooled: 10, 100, 1000, infinite"
+    WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight")
+
+    def below(threshold: float):
+        """How many pooled contrasts have Welch p below ``threshold``, in words."""
+
+        def get():
+            ps = [d["welch_p_test_success"] for d in _generalization()["differences"]
+                  if d["levels"] == ALL]  # fmt: skip
+            return WORDS[sum(p < threshold for p in ps)]
+
+        return Src(f"generalization.json: pooled contrasts with p < {threshold}", get)
+
+    def pooled_count():
+        def get():
+            n = sum(d["levels"] == ALL for d in _generalization()["differences"])
+            return WORDS[n]
+
+        return Src("generalization.json: the pooled contrasts", get)
+
     c += [  # docs/generalization.md: the benchmark (docs/results/generalization/)
         C(G, "pooled over the four N (20 seeds a contender, the same runs), it finishes more "
              "held-out levels than ddpg at 30 by {0} (Welch p = {1}), and than double_ddpg by "
              "{2} (p = {3}), the latter not established.",
           gen_diff(GS, GP, ALL, TS), gen_welch(GS, GP, ALL), gen_diff(GS, GD, ALL, TS),
           gen_welch(GS, GD, ALL)),
+        C(G, "Of the {0} pooled contrasts in the table, the first is the only {1} with p below "
+             "0.05, and it stays below 0.01 = 0.05 / 5 (Bonferroni over the {0}).",
+          pooled_count(), below(0.05)),
         C(G, "Plain mdac, pooled, is {0} ahead of ddpg at 30 (p = {1}) and {2} of double_ddpg "
              "(p = {3}): not told apart from either.",
           gen_diff(GM, GP, ALL, TS), gen_welch(GM, GP, ALL), gen_diff(GM, GD, ALL, TS),
