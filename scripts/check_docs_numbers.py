@@ -1054,8 +1054,9 @@ def _checks() -> list[Check]:
              "(p = {3}): not told apart from either.",
           gen_diff(GM, GP, ALL, TS), gen_welch(GM, GP, ALL), gen_diff(GM, GD, ALL, TS),
           gen_welch(GM, GD, ALL)),
-        C(G, "Its one clear lead, at N = 100 ({0} of the held-out levels against "
-             "double_ddpg's {1} and ddpg's {2}; mdac - double_ddpg {3}, p = {4}), is not "
+        C(G, "Its lead at N = 100 ({0} of the held-out levels against double_ddpg's {1} and "
+             "ddpg's {2}; mdac - double_ddpg {3}, the bootstrap interval above 0 but Welch "
+             "p = {4}), is not "
              "repeated at N = 1000 ({5}) or infinite ({6}).",
           gen(GM, 100, TS), gen(GD, 100, TS), gen(GP, 100, TS), gen_diff(GM, GD, 100, TS),
           gen_welch(GM, GD, 100), gen_diff(GM, GD, 1000, TS),
