@@ -1021,43 +1021,54 @@ def _checks() -> list[Check]:
 
         return Src(f"generalization.json: the {bound.__name__} gap from N = 100 on", get)
 
-    ALL = "pooled: 10, 100, 1000, infinite"
-    WORDS = ("no", "one", "two", "three", "four", "five", "six", "seven", "eight")
+    from mdac.analysis.generalization import pooled_levels
 
-    def below(threshold: float):
-        """How many pooled contrasts have Welch p below ``threshold``, in words."""
+    ALL = pooled_levels([10, 100, 1000, "infinite"])
+
+    def holm_p(first, second, levels):
+        def get():
+            d = next(d for d in _generalization()["differences"] if d["first"] == first
+                     and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
+            return f"{d['holm_p_test_success']:.3f}"
+
+        return Src(f"generalization.json {first} - {second} N={levels} Holm p", get)
+
+    def comparisons():
+        return Src("generalization.json: the comparisons of test success", lambda: str(
+            sum(d["welch_p_test_success"] is not None for d in _generalization()["differences"])
+        ))  # fmt: skip
+
+    def only_below(first, second, levels, threshold=0.05):
+        """The word one, if first - second at N is the only comparison whose Holm p is
+        below ``threshold``; else a mismatch naming those that are."""
 
         def get():
-            ps = [d["welch_p_test_success"] for d in _generalization()["differences"]
-                  if d["levels"] == ALL]  # fmt: skip
-            return WORDS[sum(p < threshold for p in ps)]
+            found = [(d["first"], d["second"], str(d["levels"]))
+                     for d in _generalization()["differences"]
+                     if (d["holm_p_test_success"] or 1.0) < threshold]  # fmt: skip
+            if found != [(first, second, str(levels))]:
+                raise Mismatch(f"Holm p < {threshold}: {found}")
+            return "one"
 
-        return Src(f"generalization.json: pooled contrasts with p < {threshold}", get)
-
-    def pooled_count():
-        def get():
-            n = sum(d["levels"] == ALL for d in _generalization()["differences"])
-            return WORDS[n]
-
-        return Src("generalization.json: the pooled contrasts", get)
+        return Src(f"generalization.json: the comparisons with Holm p < {threshold}", get)
 
     c += [  # docs/generalization.md: the benchmark (docs/results/generalization/)
-        C(G, "pooled over the four N (20 seeds a contender, the same runs), it finishes more "
-             "held-out levels than ddpg at 30 by {0} (Welch p = {1}), and than double_ddpg by "
-             "{2} (p = {3}), the latter not established.",
-          gen_diff(GS, GP, ALL, TS), gen_welch(GS, GP, ALL), gen_diff(GS, GD, ALL, TS),
-          gen_welch(GS, GD, ALL)),
-        C(G, "Of the {0} pooled contrasts in the table, the first is the only {1} with p below "
-             "0.05, and it stays below 0.01 = 0.05 / 5 (Bonferroni over the {0}).",
-          pooled_count(), below(0.05)),
-        C(G, "Plain mdac, pooled, is {0} ahead of ddpg at 30 (p = {1}) and {2} of double_ddpg "
-             "(p = {3}): not told apart from either.",
-          gen_diff(GM, GP, ALL, TS), gen_welch(GM, GP, ALL), gen_diff(GM, GD, ALL, TS),
-          gen_welch(GM, GD, ALL)),
-        C(G, "Its lead at N = 100 ({0} of the held-out levels against double_ddpg's {1} and "
-             "ddpg's {2}; mdac - double_ddpg {3}, the bootstrap interval above 0 but Welch "
-             "p = {4}), is not "
-             "repeated at N = 1000 ({5}) or infinite ({6}).",
+        C(G, "each N has 5 seeds a contender, and the table makes {0} comparisons of test "
+             "success.", comparisons()),
+        C(G, "plain mdac by {0} (Welch p = {1}) and mdac with the speed worker's own reward by "
+             "{2} (p = {3}); the reward switch is also ahead of double_ddpg by {4} (p = {5}), "
+             "while plain mdac and double_ddpg are level ({6}, p = {7}).",
+          gen_diff(GM, GP, ALL, TS), gen_welch(GM, GP, ALL), gen_diff(GS, GP, ALL, TS),
+          gen_welch(GS, GP, ALL), gen_diff(GS, GD, ALL, TS), gen_welch(GS, GD, ALL),
+          gen_diff(GM, GD, ALL, TS), gen_welch(GM, GD, ALL)),
+        C(G, "Corrected for the whole table (Holm), only {3} comparison stays below 0.05: the "
+             "reward switch against ddpg at N = 10 ({0}, Holm p = {1}); the pooled switch - "
+             "ddpg becomes {2}.",
+          gen_diff(GS, GP, 10, TS), holm_p(GS, GP, 10), holm_p(GS, GP, ALL),
+          only_below(GS, GP, 10)),
+        C(G, "Plain mdac's lead at N = 100 ({0} of the held-out levels against double_ddpg's "
+             "{1} and ddpg's {2}; mdac - double_ddpg {3}, the bootstrap interval above 0 but "
+             "Welch p = {4}) is not repeated at N = 1000 ({5}) or infinite ({6}).",
           gen(GM, 100, TS), gen(GD, 100, TS), gen(GP, 100, TS), gen_diff(GM, GD, 100, TS),
           gen_welch(GM, GD, 100), gen_diff(GM, GD, 1000, TS),
           gen_diff(GM, GD, "infinite", TS)),

@@ -143,7 +143,7 @@ MUTATIONS = [  # (doc, a figure as the doc gives it, the same figure changed)
     ("extensions.md", "every one of the 6 maze x variant", "every one of the 8 maze x variant"),
     ("extensions.md", "| -0.29 [-0.54, -0.01] (not robust) |", "| **-0.29 [-0.54, -0.01]** |"),
     ("generalization.md", "**160 of the 200 have a turn", "**170 of the 200 have a turn"),
-    ("generalization.md", "(Welch p = 0.009)", "(Welch p = 0.09)"),
+    ("generalization.md", "+0.28 [0.20, 0.36]", "+0.38 [0.20, 0.36]"),
 ]
 
 

@@ -435,12 +435,11 @@ def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_r
         ("mdac", "double_ddpg", "maze1"), ("mdac", "double_ddpg", 10),
         ("mdac", "double_ddpg", 100), ("mdac", "double_ddpg", "pooled: 10, 100")]  # fmt: skip
     table = table[1:]
-    pooled = table[2]["test_success"]  # every seed at N = 10 and 100; not the paper maze's
-    assert pooled["mean"] == pytest.approx(
-        (0.5 + 0.7 + 0.8 + 0.9) / 4 - (0.4 + 0.3 + 0.4 + 0.5) / 4
-    )
-    assert pooled["n"] == 4
-    assert "| mdac - double_ddpg | pooled: 10, 100 | **+0.32 [" in markdown
+    pooled = table[2]["test_success"]  # the mean of the N = 10 and 100 differences only
+    assert pooled["mean"] == pytest.approx(((0.5 - 0.4) + (0.8 - 0.4)) / 2) and pooled["n"] == 4
+    assert "| mdac - double_ddpg | pooled: 10, 100 | +0.25 (n = 4, no CI) |" in markdown
+    # Holm over the table's finite p: N = 100's (0.008) is the only one, so unchanged.
+    assert [d["holm_p_test_success"] for d in table][1] == pytest.approx(0.0080, abs=1e-4)
     assert table[1]["test_success"]["mean"] == pytest.approx(0.4)
     assert table[1]["test_success"]["low"] > 0  # apart: bold
     assert "| mdac - double_ddpg | 100 | **+0.40 [" in markdown

@@ -8,6 +8,7 @@ import contextlib
 import dataclasses
 import io
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -110,6 +111,40 @@ def test_a_mean_difference_has_the_bootstrap_interval_of_both_seed_sets():
     assert 1.5 <= stat["low"] < 3.0 < stat["high"] <= 4.5  # within the extreme resamples
     no_spread = mean_difference([2.0, 2.0], [1.0, 1.0])
     assert no_spread == {"n": 2, "of": 2, "mean": 1.0, "low": 1.0, "high": 1.0}
+
+
+def test_a_difference_over_strata_weighs_each_stratum_alike_whatever_its_seeds():
+    """Each arm finishes everything in one stratum and nothing in the other, but holds
+    most of its seeds where it finishes: pooled seed by seed it would look 0.6 ahead."""
+    from scipy.stats import t as student
+    from scipy.stats import ttest_ind
+
+    from mdac.analysis.statistics import stratified_difference, welch_p
+
+    a, b = [[1.0] * 8, [0.0, 0.0]], [[1.0, 1.0], [0.0] * 8]
+    assert stratified_difference(a, b) == {"n": 10, "of": 10, "mean": 0.0, "low": 0.0,
+                                           "high": 0.0}  # fmt: skip
+    a, b = [[0.6, 0.9, 0.7], [0.2, 0.4]], [[0.5, 0.6], [0.1, 0.3, 0.2, 0.2]]
+    stat = stratified_difference(a, b)
+    assert stat["mean"] == pytest.approx(((0.6 + 0.9 + 0.7) / 3 - 0.55 + 0.3 - 0.2) / 2)
+    assert stat["low"] < stat["mean"] < stat["high"]
+    assert stratified_difference(a[:1], b[:1]) == mean_difference(a[0], b[0])
+    # Welch's test: one stratum is scipy's; two strata use the variance of their mean.
+    assert welch_p(a[:1], b[:1]) == pytest.approx(ttest_ind(a[0], b[0], equal_var=False).pvalue)
+    parts = [np.var(x, ddof=1) / len(x) / 4 for x in (*a, *b)]
+    t = stat["mean"] / np.sqrt(sum(parts))
+    dof = sum(parts) ** 2 / sum(v**2 / (len(x) - 1) for v, x in zip(parts, (*a, *b), strict=True))
+    assert welch_p(a, b) == pytest.approx(2 * student.sf(t, dof))
+    assert math.isnan(welch_p([[1.0]], [[0.0, 1.0]]))  # one seed: no test
+
+
+def test_holm_adjusts_every_finite_p_step_down_and_never_below_a_smaller_ones():
+    from mdac.analysis.statistics import holm
+
+    adjusted = holm([0.01, 0.04, 0.03, math.nan, 0.005])  # m = 4: x4, x3, x2, x1
+    assert adjusted[:3] + adjusted[4:] == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert math.isnan(adjusted[3])
+    assert holm([0.5, 0.9]) == [1.0, 1.0] and holm([]) == []
 
 
 def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method():

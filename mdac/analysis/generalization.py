@@ -26,7 +26,7 @@ import numpy as np
 from envs.levels import INFINITE, LevelSet
 from mdac.analysis.metrics import corner_speeds
 from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
-from mdac.analysis.statistics import mean_ci, mean_difference
+from mdac.analysis.statistics import holm, mean_ci, stratified_difference, welch_p
 from mdac.training.records import greedy_columns
 
 log = logging.getLogger(__name__)
@@ -69,6 +69,11 @@ def _checkpoint_digest(path: Path) -> str:
     return h.hexdigest()[:16]
 
 
+# What a seed's cached evaluation means; raise it when the same keys come to hold other
+# figures (a cache of another version, or lacking a key this code writes, is done again).
+EVALUATION_VERSION = 1
+
+
 def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
     """One seed's greedy figures on ``levels`` test and training levels (a paper-maze run:
     one episode on its maze) and zero-shot on the paper's other mazes, with every level
@@ -80,26 +85,30 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
 
     checkpoint, cache = run.job / CHECKPOINT, run.path / LEVELS_EVAL
     saved = json.loads(cache.read_text()) if cache.exists() else None
+    current = saved is not None and saved.get("levels") == levels and (
+        saved.get("version", 1) == EVALUATION_VERSION)  # fmt: skip
     if not checkpoint.exists():  # a kept copy (--keep-runs): its evaluation was kept with it
-        if saved is None or saved.get("levels") != levels:
+        if not current:
             raise UnreadableRun(f"{run.path}: no {CHECKPOINT} to evaluate and no {LEVELS_EVAL} "
-                                f"of {levels} levels")  # fmt: skip
+                                f"of {levels} levels (version {EVALUATION_VERSION})")  # fmt: skip
+        if missing := [k for k in _evaluated(run) if k not in saved]:
+            log.warning("generalization: %s/%s holds no %s (kept by older code; no "
+                        "checkpoint to evaluate again)", run.path, LEVELS_EVAL,
+                        ", ".join(missing))  # fmt: skip
         return saved
     digest = _checkpoint_digest(checkpoint)
-    if (
-        saved is not None
-        and saved.get("checkpoint") == digest
-        and saved.get("levels") == levels
-        and set(_evaluated(run)) <= set(saved)
-    ):
+    if current and saved.get("checkpoint") == digest and set(_evaluated(run)) <= set(saved):
         return saved
     settings, policy, env, counters = load_run(run.path)
-    world = env.levels if env.levels is not None else env.layout
-    out = {"checkpoint": digest, "levels": levels, "trained_episodes": counters["episodes"]}
-    if env.levels is None:  # a paper-maze run: its own maze is what it trained on
+    out = {"version": EVALUATION_VERSION, "checkpoint": digest, "levels": levels,
+           "trained_episodes": counters["episodes"]}  # fmt: skip
+    if is_level_run(run):
+        world, splits = env.levels, ("train", "test")
+    else:  # a paper-maze run: its own maze is what it trained on
+        world, splits = env.layout, ("test",)
         result = evaluate(policy, env, 1)
         out["train"] = {k: result[k] for k in FIGURES}
-    for split in ("train", "test") if env.levels is not None else ("test",):
+    for split in splits:
         result = evaluate_levels(settings, policy, world, split, levels)
         level_env = result.pop("env")
         per_level = []
@@ -203,46 +212,49 @@ def pooled_levels(levels: list) -> str:
 
 def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
     """first - second of each of CONTRASTS at each N both ran, [95% bootstrap CI], each
-    arm's seeds resampled on their own (``mean_difference``); then, where both ran two or
-    more N, pooled over those N (every seed of either arm at those N, one sample each):
-    a per-N difference of 5 seeds against 5 is the noisiest figure of the report, and the
-    pooled one asks "better across the N" of the same runs."""
+    arm's seeds resampled on their own, with Welch's p; then, where both ran two or more N,
+    over those N: the mean of the per-N differences (``stratified_difference``, ``welch_p``),
+    each N weighed alike whatever its seeds. A per-N difference of 5 seeds against 5 is the
+    noisiest figure of the report; the pooled one asks "better across the N" of the same
+    runs. Each row also has Holm's adjusted p over every row of the table (``holm``): the
+    table makes many comparisons, and one p below 0.05 among them is no finding."""
     cells: dict[tuple, list[dict]] = {}
     for row in rows:
         cells.setdefault((row["arm"], row["levels"]), []).append(row)
     out = []
-    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED)
-             + " | Welch p, test success |", "|" + "---|" * (3 + len(CONTRASTED))]  # fmt: skip
 
-    def contrast(first, second, a, b, lv):
-        stats = {key: mean_difference([x[key] for x in a], [x[key] for x in b])
+    def contrast(first, second, strata, label):
+        """first - second over ``strata`` (their N), one row of the table."""
+
+        def sets(name, key):
+            return [[x[key] for x in cells[name, lv]] for lv in strata]
+
+        stats = {key: stratified_difference(sets(first, key), sets(second, key))
                  for key, _, _ in CONTRASTED}  # fmt: skip
-        welch = _welch([x["test_success"] for x in a], [x["test_success"] for x in b])
-        out.append({"first": first, "second": second, "levels": lv, **stats,
+        welch = welch_p(sets(first, "test_success"), sets(second, "test_success"))
+        out.append({"first": first, "second": second, "levels": label, **stats,
                     "welch_p_test_success": welch})  # fmt: skip
-        figures = " | ".join(_signed(stats[k], d) for k, _, d in CONTRASTED)
-        p_text = f"{welch:.3f}" if np.isfinite(welch) else "–"
-        lines.append(f"| {first} - {second} | {lv} | {figures} | {p_text} |")
 
     levels = sorted({lv for _, lv in cells}, key=_order)
     for first, second in CONTRASTS:
         both = [lv for lv in levels if (first, lv) in cells and (second, lv) in cells]
         for lv in both:
-            contrast(first, second, cells[first, lv], cells[second, lv], lv)
+            contrast(first, second, [lv], lv)
         trained = [lv for lv in both if _order(lv) > 0]  # level sets, not a paper maze
         if len(trained) > 1:
-            pooled = [[x for lv in trained for x in cells[name, lv]] for name in (first, second)]
-            contrast(first, second, *pooled, pooled_levels(trained))
+            contrast(first, second, trained, pooled_levels(trained))
+    for d, adjusted in zip(out, holm([d["welch_p_test_success"] for d in out]), strict=True):
+        d["holm_p_test_success"] = adjusted
+    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED)
+             + " | Welch p, test success | Holm p (over the table) |",
+             "|" + "---|" * (4 + len(CONTRASTED))]  # fmt: skip
+    for d in out:
+        figures = " | ".join(_signed(d[k], digits) for k, _, digits in CONTRASTED)
+        p_text = [f"{d[k]:.3f}" if np.isfinite(d[k]) else "–"
+                  for k in ("welch_p_test_success", "holm_p_test_success")]  # fmt: skip
+        lines.append(f"| {d['first']} - {d['second']} | {d['levels']} | {figures} | "
+                     f"{p_text[0]} | {p_text[1]} |")  # fmt: skip
     return out, ("\n".join(lines) + "\n" if out else "")
-
-
-def _welch(a: list[float], b: list[float]) -> float:
-    """Welch's t-test p-value (two-sided): with 5 seeds a percentile bootstrap is lenient."""
-    from scipy.stats import ttest_ind
-
-    if min(len(a), len(b)) < 2 or (np.ptp(a) == 0 and np.ptp(b) == 0):
-        return math.nan
-    return float(ttest_ind(a, b, equal_var=False).pvalue)
 
 
 def _signed(stat: dict, digits: int) -> str:
@@ -306,7 +318,10 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
     if contrast_md:
         markdown += (
             "\nDifferences, mean over seeds [95% bootstrap CI, each arm's seeds "
-            "resampled on their own]; bold: the interval excludes 0.\n\n" + contrast_md
+            "resampled on their own]; pooled: the mean of the per-N differences, each N's "
+            "seeds resampled on their own; bold: the interval excludes 0 (a percentile "
+            "bootstrap over 5 seeds is lenient: read it with Welch's p). Holm p: Welch's p "
+            "adjusted for every comparison in this table.\n\n" + contrast_md
         )
     (out / "generalization.md").write_text(
         f"# {title}: generalization to held-out levels\n\nEach seed: one greedy episode on "
