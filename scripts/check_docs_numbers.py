@@ -1033,10 +1033,62 @@ def _checks() -> list[Check]:
 
         return Src(f"generalization.json {first} - {second} N={levels} Holm p", get)
 
-    def comparisons():
-        return Src("generalization.json: the comparisons of test success", lambda: str(
-            sum(d["welch_p_test_success"] is not None for d in _generalization()["differences"])
-        ))  # fmt: skip
+    def comparisons(where=lambda levels: True):
+        """How many comparisons of test success (with a p) the table makes, of those N."""
+
+        def get():
+            return str(sum(d["welch_p_test_success"] is not None and where(str(d["levels"]))
+                           for d in _generalization()["differences"]))  # fmt: skip
+
+        return Src("generalization.json: the comparisons of test success", get)
+
+    def paper(levels):
+        return levels in ("maze1", "maze2")
+
+    def level_range():
+        """The lowest and highest mean test success of a contender trained on levels."""
+
+        def get():
+            means = [r[TS]["mean"] for r in _generalization()["table"]
+                     if not paper(str(r["levels"]))]  # fmt: skip
+            return f"{min(means):.2f} to {max(means):.2f}"
+
+        return Src("generalization.json: test success of the level-trained rows", get)
+
+    def means(levels, key, arms=(GP, GD, GM, GS)):
+        """The four contenders' means at N (or a paper maze), ", " and "and" between."""
+
+        def get():
+            rows = {r["arm"]: r for r in _generalization()["table"]
+                    if str(r["levels"]) == levels}  # fmt: skip
+            values = [f"{rows[a][key]['mean']:.2f}" for a in arms]
+            return ", ".join(values[:-1]) + " and " + values[-1]
+
+        return Src(f"generalization.json: the means of {key} at {levels}", get)
+
+    def every(levels, key, value):
+        """``value`` (2 digits), if it is every contender's mean of ``key`` at N."""
+
+        def get():
+            values = [r[key]["mean"] for r in _generalization()["table"]
+                      if str(r["levels"]) == levels]  # fmt: skip
+            if len(values) != 4 or any(v != value for v in values):
+                raise Mismatch(f"{key} at {levels}: {values}")
+            return f"{value:.2f}"
+
+        return Src(f"generalization.json: {key} at {levels} for every contender", get)
+
+    def only_arrives(levels, key, arm):
+        """arm's mean [CI] of ``key``, if it is the only contender above 0 at N."""
+
+        def get():
+            above = [r["arm"] for r in _generalization()["table"]
+                     if str(r["levels"]) == levels and r[key]["mean"] > 0]  # fmt: skip
+            if above != [arm]:
+                raise Mismatch(f"{key} above 0 at {levels}: {above}")
+            return gen(arm, levels, key).get()
+
+        return Src(f"generalization.json: the only {key} above 0 at {levels}", get)
 
     def only_below(first, second, levels, threshold=0.05):
         """The word one, if first - second at N is the only comparison whose Holm p is
@@ -1054,7 +1106,20 @@ def _checks() -> list[Check]:
 
     c += [  # docs/generalization.md: the benchmark (docs/results/generalization/)
         C(G, "each N has 5 seeds a contender, and the table makes {0} comparisons of test "
-             "success.", comparisons()),
+             "success ({1} on the levels, {2} for the paper mazes).",
+          comparisons(), comparisons(lambda lv: not paper(lv)), comparisons(paper)),
+        C(G, "every contender reaches maze1's target in every seed ({0} for each), but "
+             "finishes few of the held-out levels: ddpg at 30 {1}, double_ddpg {2}, mdac {3} and "
+             "mdac with its own reward {4}, against {5} for the same four trained on levels "
+             "(their means at each N).",
+          every("maze1", "train_success", 1.0), gen(GP, "maze1", TS), gen(GD, "maze1", TS),
+          gen(GM, "maze1", TS), gen(GS, "maze1", TS), level_range()),
+        C(G, "(own-maze success {0} in the same order), they finish {1} of the held-out "
+             "levels.", means("maze2", "train_success"), means("maze2", TS)),
+        C(G, "zero-shot, every maze1 policy fails on maze2 ({0} for each contender), and of the "
+             "maze2 policies only double_ddpg's arrive on maze1, in {1} of the seeds.",
+          every("maze1", "maze2_success", 0.0), only_arrives("maze2", "maze1_success", GD)),
+
         C(G, "plain mdac by {0} (Welch p = {1}) and mdac with the speed worker's own reward by "
              "{2} (p = {3}); the reward switch is also ahead of double_ddpg by {4} (p = {5}), "
              "while plain mdac and double_ddpg are level ({6}, p = {7}).",

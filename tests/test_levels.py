@@ -438,6 +438,10 @@ def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_r
     pooled = table[2]["test_success"]  # the mean of the N = 10 and 100 differences only
     assert pooled["mean"] == pytest.approx(((0.5 - 0.4) + (0.8 - 0.4)) / 2) and pooled["n"] == 4
     assert "| mdac - double_ddpg | pooled: 10, 100 | +0.25 (n = 4, no CI) |" in markdown
+    # Paper mazes by name, whatever order their rows (or a set of them) come in.
+    mazes = [row(arm, maze, t) for maze in ("maze2", "maze1") for arm in ("mdac", "double_ddpg")
+             for t in (0.1, 0.2)]  # fmt: skip
+    assert [d["levels"] for d in differences_table(mazes)[0]] == ["maze1", "maze2"]
     # Holm over the table's finite p: N = 100's (0.008) is the only one, so unchanged.
     assert [d["holm_p_test_success"] for d in table][1] == pytest.approx(0.0080, abs=1e-4)
     assert table[1]["test_success"]["mean"] == pytest.approx(0.4)

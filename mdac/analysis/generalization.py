@@ -195,6 +195,12 @@ def _order(levels) -> float:
     return float(levels) if isinstance(levels, (int, float)) else -1.0
 
 
+def _row_order(levels) -> tuple[float, str]:
+    """The tables' order of N: ``_order``, the paper mazes by name (never by set order,
+    which changes from process to process)."""
+    return _order(levels), str(levels)
+
+
 # The contrasts the benchmark asks about, each (first, second): first - second per N.
 # The reward switch is a contender of its own too: against the two baselines.
 CONTRASTS = (("mdac", "double_ddpg"), ("mdac", "ddpg at 30"),
@@ -235,7 +241,7 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
         out.append({"first": first, "second": second, "levels": label, **stats,
                     "welch_p_test_success": welch})  # fmt: skip
 
-    levels = sorted({lv for _, lv in cells}, key=_order)
+    levels = sorted({lv for _, lv in cells}, key=_row_order)
     for first, second in CONTRASTS:
         both = [lv for lv in levels if (first, lv) in cells and (second, lv) in cells]
         for lv in both:
@@ -276,7 +282,9 @@ def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
     out, lines = [], []
     header = "| method | training levels | seeds | " + " | ".join(c[1] for c in COLUMNS) + " |"
     lines += [header, "|" + "---|" * (3 + len(COLUMNS))]
-    for (name, levels), seeds in sorted(cells.items(), key=lambda kv: (kv[0][0], _order(kv[0][1]))):
+    for (name, levels), seeds in sorted(
+        cells.items(), key=lambda kv: (kv[0][0], *_row_order(kv[0][1]))
+    ):
         stats = {key: mean_ci([s[key] for s in seeds]) for key, _, _ in COLUMNS}
         out.append({"arm": name, "levels": levels, "seeds": len(seeds), **stats})
 
