@@ -575,13 +575,13 @@ def _gen_stat(stat: dict, digits: int, signed: bool = False) -> str:
             f"{stat['high']:.{digits}f}]")  # fmt: skip
 
 
-def gen(arm: str, levels, key: str, digits: int = 2) -> Src:
+def gen(arm: str, levels, key: str, digits: int = 2, signed: bool = False) -> Src:
     """A contender's mean [CI] at N in docs/results/generalization/generalization.json."""
 
     def get():
         row = next(r for r in _generalization()["table"]
                    if r["arm"] == arm and str(r["levels"]) == str(levels))  # fmt: skip
-        return _gen_stat(row[key], digits)
+        return _gen_stat(row[key], digits, signed)
 
     return Src(f"generalization.json {arm} N={levels} {key}", get)
 
@@ -1066,6 +1066,28 @@ def _checks() -> list[Check]:
 
         return Src(f"generalization.json: the means of {key} at {levels}", get)
 
+    def late_range():
+        """The lowest and highest late change of a level-trained row, signed."""
+
+        def get():
+            values = [r["late_change"]["mean"] for r in _generalization()["table"]
+                      if not paper(str(r["levels"]))]  # fmt: skip
+            return f"{min(values):+.2f} to {max(values):+.2f}"
+
+        return Src("generalization.json: late_change of the level-trained rows", get)
+
+    def only_climbing(arm, levels):
+        """arm's late change at N, signed, if only its interval lies above 0 on levels."""
+
+        def get():
+            up = [(r["arm"], str(r["levels"])) for r in _generalization()["table"]
+                  if not paper(str(r["levels"])) and r["late_change"]["low"] > 0]  # fmt: skip
+            if up != [(arm, str(levels))]:
+                raise Mismatch(f"late_change above 0: {up}")
+            return gen(arm, levels, "late_change", signed=True).get()
+
+        return Src("generalization.json: the rows still climbing", get)
+
     def every(levels, key, value):
         """``value`` (2 digits), if it is every contender's mean of ``key`` at N."""
 
@@ -1140,6 +1162,9 @@ def _checks() -> list[Check]:
         C(G, "ddpg at 30 {0}, double_ddpg {1}, mdac {2} and mdac with its own reward {3} at "
              "N = 10, 100, 1000 and infinite",
           test_curve(GP), test_curve(GD), test_curve(GM), test_curve(GS)),
+        C(G, "from the fourth fifth of training to the last, greedy success changes by {0} "
+             "(the report's last column, on levels), its interval above 0 only for double_ddpg "
+             "at N = infinite ({1});", late_range(), only_climbing(GD, "infinite")),
         C(G, "levels (mdac {0}), so levels 0-9", gen(GM, 10, "gap")),
         C(G, "from N = 100 on it lies between {0} and {1}.", gap_range(min), gap_range(max)),
         C(G, "At N = infinite, mdac with its own reward drives {0} on the test levels' "

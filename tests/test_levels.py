@@ -418,6 +418,18 @@ def test_a_compiled_level_env_reads_each_new_level_a_robot_draws():
     assert torch.equal(compiled[..., -5], eager[..., -5])  # the same episode ends
 
 
+def test_late_change_is_the_last_fifth_of_training_against_the_fifth_before():
+    from mdac.analysis.generalization import late_change
+
+    episode = np.arange(10, 1010, 10, dtype=float)  # an evaluation every 10 of 1000 episodes
+    climbing = np.where(episode > 800, 1.0, np.where(episode > 600, 0.5, 0.0))
+    assert late_change({"episode": episode, "success_rate": climbing}) == pytest.approx(0.5)
+    flat = np.where(episode > 300, 0.6, 0.0)  # levelled off long before the end
+    assert late_change({"episode": episode, "success_rate": flat}) == pytest.approx(0.0)
+    few = {"episode": episode[:3] * 300, "success_rate": climbing[:3]}  # 3000, 6000, 9000
+    assert math.isnan(late_change(few)) and math.isnan(late_change({}))
+
+
 def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_ran():
     from mdac.analysis.generalization import differences_table
 

@@ -170,6 +170,7 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[di
             row[f"test_{key}"] = mean(test, key)
         for maze in ZERO_SHOT:  # a paper-maze run's own maze is its training success
             row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
+        row["late_change"] = late_change(run.evals)
         rows.append(row)
     return rows, evaluations
 
@@ -185,7 +186,24 @@ COLUMNS = [  # (the row's key, the table's heading, digits)
     ("test_slows_at_corner", "slows at corner", 2),
     ("maze1_success", "zero-shot maze1", 2),
     ("maze2_success", "zero-shot maze2", 2),
+    ("late_change", "training: last fifth - fifth before", 2),
 ]
+
+
+def late_change(evals: dict[str, np.ndarray]) -> float:
+    """Whether training had levelled off: the greedy success of the run's own evaluations
+    (eval.csv: seed s on training level s, or its paper maze) over the last fifth of its
+    episodes minus over the fifth before; near 0 once learning has stopped improving, above
+    0 while it still climbs. NaN with fewer than two evaluations in either fifth."""
+    episode, success = evals.get("episode"), evals.get("success_rate")
+    if episode is None or len(episode) == 0:
+        return math.nan
+    end = float(episode.max())
+    last = success[episode > 0.8 * end]
+    before = success[(episode > 0.6 * end) & (episode <= 0.8 * end)]
+    if min(len(last), len(before)) < 2:
+        return math.nan
+    return float(last.mean() - before.mean())
 
 
 def _order(levels) -> float:
