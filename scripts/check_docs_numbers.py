@@ -586,13 +586,17 @@ def gen(arm: str, levels, key: str, digits: int = 2, signed: bool = False) -> Sr
     return Src(f"generalization.json {arm} N={levels} {key}", get)
 
 
+def _gen_difference(first: str, second: str, levels) -> dict:
+    """The row first - second at N of ``differences`` in generalization.json."""
+    return next(d for d in _generalization()["differences"] if d["first"] == first
+                and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
+
+
 def gen_diff(first: str, second: str, levels, key: str, digits: int = 2) -> Src:
     """first - second at N: mean [CI] (``differences`` of generalization.json)."""
 
     def get():
-        d = next(d for d in _generalization()["differences"] if d["first"] == first
-                 and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
-        return _gen_stat(d[key], digits, signed=True)
+        return _gen_stat(_gen_difference(first, second, levels)[key], digits, signed=True)
 
     return Src(f"generalization.json {first} - {second} N={levels} {key}", get)
 
@@ -608,13 +612,14 @@ def test_curve(arm: str) -> Src:
     return Src(f"generalization.json {arm}: test success against N", get)
 
 
-def gen_welch(first: str, second: str, levels) -> Src:
-    def get():
-        d = next(d for d in _generalization()["differences"] if d["first"] == first
-                 and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
-        return f"{d['welch_p_test_success']:.3f}"
+def gen_welch(first: str, second: str, levels, test: str = "welch") -> Src:
+    """first - second at N: the p of its test success, Welch's (or ``test="holm"``, Holm's
+    adjusted one)."""
 
-    return Src(f"generalization.json {first} - {second} N={levels} Welch p", get)
+    def get():
+        return f"{_gen_difference(first, second, levels)[f'{test}_p_test_success']:.3f}"
+
+    return Src(f"generalization.json {first} - {second} N={levels} {test} p", get)
 
 
 def _maze3_late_seeds() -> int:
@@ -1021,17 +1026,9 @@ def _checks() -> list[Check]:
 
         return Src(f"generalization.json: the {bound.__name__} gap from N = 100 on", get)
 
-    from mdac.analysis.generalization import pooled_levels
+    from mdac.analysis.generalization import ZERO_SHOT, pooled_levels
 
     ALL = pooled_levels([10, 100, 1000, "infinite"])
-
-    def holm_p(first, second, levels):
-        def get():
-            d = next(d for d in _generalization()["differences"] if d["first"] == first
-                     and d["second"] == second and str(d["levels"]) == str(levels))  # fmt: skip
-            return f"{d['holm_p_test_success']:.3f}"
-
-        return Src(f"generalization.json {first} - {second} N={levels} Holm p", get)
 
     def comparisons(where=lambda levels: True):
         """How many comparisons of test success (with a p) the table makes, of those N."""
@@ -1043,17 +1040,18 @@ def _checks() -> list[Check]:
         return Src("generalization.json: the comparisons of test success", get)
 
     def paper(levels):
-        return levels in ("maze1", "maze2")
+        return levels in ZERO_SHOT  # the paper mazes' rows of the table
 
-    def level_range():
-        """The lowest and highest mean test success of a contender trained on levels."""
+    def level_span(key, signed=False):
+        """The lowest and highest mean of ``key`` over the level-trained rows."""
 
         def get():
-            means = [r[TS]["mean"] for r in _generalization()["table"]
+            means = [r[key]["mean"] for r in _generalization()["table"]
                      if not paper(str(r["levels"]))]  # fmt: skip
-            return f"{min(means):.2f} to {max(means):.2f}"
+            sign = "+" if signed else ""
+            return f"{min(means):{sign}.2f} to {max(means):{sign}.2f}"
 
-        return Src("generalization.json: test success of the level-trained rows", get)
+        return Src(f"generalization.json: {key} of the level-trained rows", get)
 
     def means(levels, key, arms=(GP, GD, GM, GS)):
         """The four contenders' means at N (or a paper maze), ", " and "and" between."""
@@ -1065,16 +1063,6 @@ def _checks() -> list[Check]:
             return ", ".join(values[:-1]) + " and " + values[-1]
 
         return Src(f"generalization.json: the means of {key} at {levels}", get)
-
-    def late_range():
-        """The lowest and highest late change of a level-trained row, signed."""
-
-        def get():
-            values = [r["late_change"]["mean"] for r in _generalization()["table"]
-                      if not paper(str(r["levels"]))]  # fmt: skip
-            return f"{min(values):+.2f} to {max(values):+.2f}"
-
-        return Src("generalization.json: late_change of the level-trained rows", get)
 
     def only_climbing(arm, levels):
         """arm's late change at N, signed, if only its interval lies above 0 on levels."""
@@ -1135,7 +1123,7 @@ def _checks() -> list[Check]:
              "mdac with its own reward {4}, against {5} for the same four trained on levels "
              "(their means at each N).",
           every("maze1", "train_success", 1.0), gen(GP, "maze1", TS), gen(GD, "maze1", TS),
-          gen(GM, "maze1", TS), gen(GS, "maze1", TS), level_range()),
+          gen(GM, "maze1", TS), gen(GS, "maze1", TS), level_span(TS)),
         C(G, "(own-maze success {0} in the same order), they finish {1} of the held-out "
              "levels.", means("maze2", "train_success"), means("maze2", TS)),
         C(G, "zero-shot, every maze1 policy fails on maze2 ({0} for each contender), and of the "
@@ -1151,7 +1139,7 @@ def _checks() -> list[Check]:
         C(G, "Corrected for the whole table (Holm), only {3} comparison stays below 0.05: the "
              "reward switch against ddpg at N = 10 ({0}, Holm p = {1}); the pooled switch - "
              "ddpg becomes {2}.",
-          gen_diff(GS, GP, 10, TS), holm_p(GS, GP, 10), holm_p(GS, GP, ALL),
+          gen_diff(GS, GP, 10, TS), gen_welch(GS, GP, 10, "holm"), gen_welch(GS, GP, ALL, "holm"),
           only_below(GS, GP, 10)),
         C(G, "Plain mdac's lead at N = 100 ({0} of the held-out levels against double_ddpg's "
              "{1} and ddpg's {2}; mdac - double_ddpg {3}, the bootstrap interval above 0 but "
@@ -1164,7 +1152,8 @@ def _checks() -> list[Check]:
           test_curve(GP), test_curve(GD), test_curve(GM), test_curve(GS)),
         C(G, "from the fourth fifth of training to the last, greedy success changes by {0} "
              "(the report's last column, on levels), its interval above 0 only for double_ddpg "
-             "at N = infinite ({1});", late_range(), only_climbing(GD, "infinite")),
+             "at N = infinite ({1});",
+          level_span("late_change", signed=True), only_climbing(GD, "infinite")),
         C(G, "levels (mdac {0}), so levels 0-9", gen(GM, 10, "gap")),
         C(G, "from N = 100 on it lies between {0} and {1}.", gap_range(min), gap_range(max)),
         C(G, "At N = infinite, mdac with its own reward drives {0} on the test levels' "

@@ -62,11 +62,8 @@ def n_levels(run: RunRecord) -> int | str:
 
 
 def _checkpoint_digest(path: Path) -> str:
-    h = hashlib.sha256()
     with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()[:16]
+        return hashlib.file_digest(f, "sha256").hexdigest()[:16]
 
 
 # What a seed's cached evaluation means; raise it when the same keys come to hold other
@@ -135,10 +132,25 @@ def _evaluated(run: RunRecord) -> tuple[str, ...]:
 
 
 def _route(episode: dict) -> list[list[float]]:
-    """x, y, speed every step (rounded: the cache stays small), for the route figures."""
-    poses, speeds = episode["poses"], episode["speeds"]
-    return [[round(float(x), 1), round(float(y), 1), round(float(v), 1)]
-            for (x, y, _), v in zip(poses[1:], speeds, strict=True)]  # fmt: skip
+    """x, y, speed after every step (``greedy_columns``' rows 1..; rounded: the cache stays
+    small), for the route figures."""
+    columns = greedy_columns(episode)
+    rows = zip(*(columns[k][1:] for k in ("x", "y", "speed")), strict=True)
+    return [[round(float(v), 1) for v in row] for row in rows]
+
+
+def _finite_mean(items: list[dict], key: str) -> float:
+    """The mean of ``key`` over ``items`` where it has a value (NaN where none has)."""
+    values = [x[key] for x in items if x[key] is not None and np.isfinite(x[key])]
+    return float(np.mean(values)) if values else math.nan
+
+
+def _cells(rows: list[dict]) -> dict[tuple, list[dict]]:
+    """The seeds' rows by (arm, N): a cell of the tables."""
+    cells: dict[tuple, list[dict]] = {}
+    for row in rows:
+        cells.setdefault((row["arm"], row["levels"]), []).append(row)
+    return cells
 
 
 def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[dict], dict]:
@@ -154,20 +166,15 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[di
         evaluations[run.path] = e
         test = e["test"]["per_level"]
         nan = {"success_rate": math.nan}
-
-        def mean(items, key):
-            values = [x[key] for x in items if x[key] is not None and np.isfinite(x[key])]
-            return float(np.mean(values)) if values else math.nan
-
         row = {"arm": arm(run), "levels": n_levels(run), "seed": run.seed,
                "trained_episodes": e["trained_episodes"],
                "train_success": e.get("train", nan)["success_rate"],
                "test_success": e["test"]["success_rate"]}  # fmt: skip
         row["gap"] = row["train_success"] - row["test_success"]
-        row["test_steps"] = mean([x for x in test if x["success"]], "steps")
+        row["test_steps"] = _finite_mean([x for x in test if x["success"]], "steps")
         row["test_speed"] = e["test"]["mean_speed"]
         for key in CORNER:
-            row[f"test_{key}"] = mean(test, key)
+            row[f"test_{key}"] = _finite_mean(test, key)
         for maze in ZERO_SHOT:  # a paper-maze run's own maze is its training success
             row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
         row["late_change"] = late_change(run.evals)
@@ -242,9 +249,7 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
     noisiest figure of the report; the pooled one asks "better across the N" of the same
     runs. Each row also has Holm's adjusted p over every row of the table (``holm``): the
     table makes many comparisons, and one p below 0.05 among them is no finding."""
-    cells: dict[tuple, list[dict]] = {}
-    for row in rows:
-        cells.setdefault((row["arm"], row["levels"]), []).append(row)
+    cells = _cells(rows)
     out = []
 
     def contrast(first, second, strata, label):
@@ -294,9 +299,7 @@ def _signed(stat: dict, digits: int) -> str:
 
 def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
     """Mean over seeds [95% CI] per arm and N."""
-    cells: dict[tuple, list[dict]] = {}
-    for row in rows:
-        cells.setdefault((row["arm"], row["levels"]), []).append(row)
+    cells = _cells(rows)
     out, lines = [], []
     header = "| method | training levels | seeds | " + " | ".join(c[1] for c in COLUMNS) + " |"
     lines += [header, "|" + "---|" * (3 + len(COLUMNS))]
