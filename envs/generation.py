@@ -88,35 +88,58 @@ class CorridorFamily:
         for name in ("turns", "angle_deg", "width", "straight"):
             value, whole = getattr(self, name), name == "turns"
             kinds = (int,) if whole else (int, float)
-            if (not isinstance(value, tuple) or len(value) != 2
-                    or any(isinstance(v, bool) or not isinstance(v, kinds) for v in value)
-                    or not (math.isfinite(value[0]) and math.isfinite(value[1])
-                            and 0 <= value[0] <= value[1])):  # fmt: skip
+            if (
+                not isinstance(value, tuple)
+                or len(value) != 2
+                or any(isinstance(v, bool) or not isinstance(v, kinds) for v in value)
+                or not (
+                    math.isfinite(value[0])
+                    and math.isfinite(value[1])
+                    and 0 <= value[0] <= value[1]
+                )
+            ):
                 what = "whole numbers" if whole else "numbers"
-                raise LayoutError(f"corridor family: {name} must be [low, high], two {what} "
-                                  f"with 0 <= low <= high, got {value!r}")  # fmt: skip
-        for name in ("obstacle_rate", "room_widening", "block", "room_length", "gap", "margin",
-                     "world_size"):  # fmt: skip
+                raise LayoutError(
+                    f"corridor family: {name} must be [low, high], two {what} "
+                    f"with 0 <= low <= high, got {value!r}"
+                )
+        for name in (
+            "obstacle_rate",
+            "room_widening",
+            "block",
+            "room_length",
+            "gap",
+            "margin",
+            "world_size",
+        ):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-                    math.isfinite(value) and value >= 0):  # fmt: skip
-                raise LayoutError(f"corridor family: {name} must be a number >= 0, got "
-                                  f"{value!r}")  # fmt: skip
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not (math.isfinite(value) and value >= 0)
+            ):
+                raise LayoutError(f"corridor family: {name} must be a number >= 0, got {value!r}")
         known = {f.name for f in dataclasses.fields(MazeSettings)}
         if set(self.settings) != known:
-            raise LayoutError(f"corridor family: settings: unknown maze setting(s) "
-                              f"{sorted(set(self.settings) - known)}, missing "
-                              f"{sorted(known - set(self.settings))}")  # fmt: skip
+            raise LayoutError(
+                f"corridor family: settings: unknown maze setting(s) "
+                f"{sorted(set(self.settings) - known)}, missing "
+                f"{sorted(known - set(self.settings))}"
+            )
         MazeSettings(**self.settings).replace(what="corridor family: settings")  # its checks
         if not (0 < self.angle_deg[0] and self.angle_deg[1] <= 150):
-            raise LayoutError(f"corridor family: angle_deg must lie in (0, 150], got "
-                              f"{list(self.angle_deg)}")  # fmt: skip
+            raise LayoutError(
+                f"corridor family: angle_deg must lie in (0, 150], got {list(self.angle_deg)}"
+            )
         if self.width[0] <= 2 * ROBOT_RADIUS:
-            raise LayoutError(f"corridor family: width {self.width[0]:g} leaves no room for "
-                              f"the robot's disk (diameter {2 * ROBOT_RADIUS:g})")  # fmt: skip
+            raise LayoutError(
+                f"corridor family: width {self.width[0]:g} leaves no room for "
+                f"the robot's disk (diameter {2 * ROBOT_RADIUS:g})"
+            )
         if not 0 <= self.obstacle_rate <= 1:
-            raise LayoutError(f"corridor family: obstacle_rate must be in [0, 1], got "
-                              f"{self.obstacle_rate}")  # fmt: skip
+            raise LayoutError(
+                f"corridor family: obstacle_rate must be in [0, 1], got {self.obstacle_rate}"
+            )
 
     @classmethod
     def from_dict(cls, raw: dict[str, Any]) -> CorridorFamily:
@@ -125,8 +148,9 @@ class CorridorFamily:
         fields = {f.name for f in dataclasses.fields(cls)}
         unknown = set(raw) - fields
         if unknown:
-            raise LayoutError(f"corridor family: unknown parameter(s) {sorted(unknown)}; "
-                              f"known: {sorted(fields)}")  # fmt: skip
+            raise LayoutError(
+                f"corridor family: unknown parameter(s) {sorted(unknown)}; known: {sorted(fields)}"
+            )
         values = {k: tuple(v) if isinstance(v, (list, tuple)) else v for k, v in raw.items()}
         if "settings" in values:
             values["settings"] = {**cls().settings, **dict(values["settings"])}
@@ -144,8 +168,9 @@ class CorridorFamily:
         return 2 * (turns + 2 + 4 * straights) + 4 * straights
 
     def to_dict(self) -> dict[str, Any]:
-        return {k: list(v) if isinstance(v, tuple) else v
-                for k, v in dataclasses.asdict(self).items()}  # fmt: skip
+        return {
+            k: list(v) if isinstance(v, tuple) else v for k, v in dataclasses.asdict(self).items()
+        }
 
 
 @dataclasses.dataclass(frozen=True)
@@ -221,8 +246,11 @@ def generate_corridor(family: CorridorFamily, seed: int) -> MazeLayout:
         raw["name"] = f"corridor-{int(seed)}"
         raw["settings"] = dict(s)
         raw["turns"] = _turns_annotation(features)
-        raw["generated"] = {"family": "corridor", "seed": int(seed),
-                            "features": [_feature_dict(f) for f in features]}  # fmt: skip
+        raw["generated"] = {
+            "family": "corridor",
+            "seed": int(seed),
+            "features": [_feature_dict(f) for f in features],
+        }
         try:
             return parse_layout(raw, source=f"corridor level {int(seed)}")
         except LayoutError:
@@ -259,8 +287,10 @@ def _turns_annotation(features: list[Feature]) -> dict[str, list[list[float]]] |
     if not turns:
         return None
     tightest = min(f.speed_bound for f in turns)
-    return {"corners": [list(f.at) for f in turns],
-            "tightest": [list(f.at) for f in turns if f.speed_bound == tightest]}  # fmt: skip
+    return {
+        "corners": [list(f.at) for f in turns],
+        "tightest": [list(f.at) for f in turns if f.speed_bound == tightest],
+    }
 
 
 def _unit(theta: float) -> np.ndarray:
@@ -277,8 +307,9 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
     # level are those of the numbers it lists.
     width = round(float(rng.uniform(*f.width)), DECIMALS)
     lengths = rng.uniform(*f.straight, size=n_turns + 1)
-    angles = np.round(rng.uniform(*f.angle_deg, size=n_turns) *
-                      rng.choice([-1.0, 1.0], size=n_turns), DECIMALS)  # fmt: skip
+    angles = np.round(
+        rng.uniform(*f.angle_deg, size=n_turns) * rng.choice([-1.0, 1.0], size=n_turns), DECIMALS
+    )
     rooms = rng.random(n_turns + 1) < f.obstacle_rate
     heading = float(rng.uniform(0, 2 * math.pi))
     lo, hi = f.margin + width, f.world_size - f.margin - width
@@ -303,9 +334,13 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
             math.radians(abs(angles[k])) / 2
         )
     )
-    room = [bool(rooms[i]) and lengths[i] >= f.room_length + 2 * max(
-            arc_room(i - 1), arc_room(i), START_BACK + ROBOT_RADIUS if i == 0 else 0.0)
-            for i in range(n_turns + 1)]  # fmt: skip
+    room = [
+        bool(rooms[i])
+        and lengths[i]
+        >= f.room_length
+        + 2 * max(arc_room(i - 1), arc_room(i), START_BACK + ROBOT_RADIUS if i == 0 else 0.0)
+        for i in range(n_turns + 1)
+    ]
     widening = [f.room_widening if r else 0.0 for r in room]
 
     # No part of the corridor near a part it is not joined to.
@@ -325,8 +360,7 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
                 mid = (points[i] + points[i + 1]) / 2
                 n = side * normal(h)
                 a, w = f.room_length / 2, f.room_widening
-                for along, across in ((-a, half), (-a + w, half + w), (a - w, half + w),
-                                      (a, half)):  # fmt: skip
+                for along, across in ((-a, half), (-a + w, half + w), (a - w, half + w), (a, half)):
                     out.append(mid + along * d + across * n)
             if i < n_turns:  # the miter point of turn i + 1
                 n1, n2 = normal(headings[i]), normal(headings[i + 1])
@@ -358,14 +392,17 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
         h, d, n = headings[i], _unit(headings[i]), normal(headings[i])
         mid = (points[i] + points[i + 1]) / 2
         b = f.block / 2
-        square = [mid + sa * b * d + sb * b * n for sa, sb in ((-1, -1), (1, -1), (1, 1),
-                                                               (-1, 1), (-1, -1))]  # fmt: skip
+        square = [
+            mid + sa * b * d + sb * b * n
+            for sa, sb in ((-1, -1), (1, -1), (1, 1), (-1, 1), (-1, -1))
+        ]
         blocks.append(square)
         # Round the block: from the centreline sideways past it within the room's first half.
         shift = b + ROBOT_RADIUS + 1.0
         radius = bypass_radius(shift, f.room_length / 2 - b)
-        features.append(Feature("block", tuple(mid), 0.0, width + 2 * f.room_widening,
-                                radius, 0, None))  # fmt: skip
+        features.append(
+            Feature("block", tuple(mid), 0.0, width + 2 * f.room_widening, radius, 0, None)
+        )
 
     rings = [ring, *blocks]
     start_xy = points[0] + START_BACK * _unit(headings[0])
@@ -379,8 +416,12 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
         rg[-1] = list(rg[0])
     if any(not (f.margin <= c <= f.world_size - f.margin) for rg in walls for v in rg for c in v):
         return None  # outside the world, or nearer its edge than the margin
-    features = [dataclasses.replace(ft, at=(r(ft.at[0]), r(ft.at[1])), width=r(ft.width),
-                                    angle_deg=r(ft.angle_deg)) for ft in features]  # fmt: skip
+    features = [
+        dataclasses.replace(
+            ft, at=(r(ft.at[0]), r(ft.at[1])), width=r(ft.width), angle_deg=r(ft.angle_deg)
+        )
+        for ft in features
+    ]
     raw = {
         "walls": walls,
         "start": [r(start_xy[0]), r(start_xy[1]), r(math.degrees(headings[0]) % 360)],
@@ -396,5 +437,6 @@ def _segment_distance(p0, p1, q0, q1) -> float:
     p, q = np.array([[*p0, *p1]]), np.array([[*q0, *q1]])
     if _segments_touch(p, q)[0, 0]:
         return 0.0
-    return float(min(wall_distance(np.array([p0, p1]), q).min(),
-                     wall_distance(np.array([q0, q1]), p).min()))  # fmt: skip
+    return float(
+        min(wall_distance(np.array([p0, p1]), q).min(), wall_distance(np.array([q0, q1]), p).min())
+    )

@@ -47,10 +47,12 @@ class MazeGymEnv(gym.Env):
     ):
         # gymnasium.make passes keyword arguments through untouched: a string where a flag
         # belongs ("no") would otherwise be taken as true.
-        for name, value, kinds in (("speed_control", speed_control, bool),
-                                   ("compile_physics", compile_physics, bool),
-                                   ("target_in_obs", target_in_obs, bool),
-                                   ("render_size", render_size, int)):  # fmt: skip
+        for name, value, kinds in (
+            ("speed_control", speed_control, bool),
+            ("compile_physics", compile_physics, bool),
+            ("target_in_obs", target_in_obs, bool),
+            ("render_size", render_size, int),
+        ):
             if isinstance(value, bool) != (kinds is bool) or not isinstance(value, kinds):
                 raise TypeError(f"{name}={value!r}: expected {kinds.__name__}")
         if speed is not None and (isinstance(speed, bool) or not isinstance(speed, (int, float))):
@@ -102,10 +104,14 @@ class MazeGymEnv(gym.Env):
         levels = self.levels
         if options and "level" in options:
             level = options["level"]
-            if (isinstance(level, bool) or not isinstance(level, (int, np.integer))
-                    or not levels.contains(int(level))):  # fmt: skip
-                raise ValueError(f"options['level']={level!r}: not a level of this set "
-                                 f"{seeds_text(levels)}")  # fmt: skip
+            if (
+                isinstance(level, bool)
+                or not isinstance(level, (int, np.integer))
+                or not levels.contains(int(level))
+            ):
+                raise ValueError(
+                    f"options['level']={level!r}: not a level of this set {seeds_text(levels)}"
+                )
             return int(level)
         return levels.start + int(self.np_random.integers(levels.size()))
 
@@ -155,8 +161,9 @@ class MazeGymEnv(gym.Env):
         return render_frame(self.layout, self._state[0].numpy(), readings, size=self.render_size)
 
 
-def corridor_env(levels: int | str = 200, split: str = "train", family: dict | None = None,
-                 **kwargs) -> MazeGymEnv:  # fmt: skip
+def corridor_env(
+    levels: int | str = 200, split: str = "train", family: dict | None = None, **kwargs
+) -> MazeGymEnv:
     """``mdac/Corridor-v0``: the ``corridor`` family's training levels [0, ``levels``)
     (``"infinite"``: every training seed) or, ``split="test"``, ``levels`` held-out ones;
     ``family``: parameters of ``envs.generation.CorridorFamily`` to change."""

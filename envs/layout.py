@@ -169,8 +169,9 @@ def _load_cached(path: str, _mtime_ns: int) -> MazeLayout:
     try:
         raw = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
     except UnicodeDecodeError as err:
-        raise LayoutError(f"{path}: not a text file in UTF-8 ({err.reason} at byte "
-                          f"{err.start})") from None  # fmt: skip
+        raise LayoutError(
+            f"{path}: not a text file in UTF-8 ({err.reason} at byte {err.start})"
+        ) from None
     except OSError as err:
         raise LayoutError(f"{path}: cannot be read ({err.strerror})") from None
     except yaml.YAMLError as err:
@@ -229,8 +230,9 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     _check_step(settings, world_size, "settings.v0")
     turns = _turns(raw["turns"], world_size) if raw.get("turns") is not None else None
     generated = raw.get("generated")
-    if generated is not None and not (isinstance(generated, dict) and
-                                      {"family", "seed"} <= set(generated)):  # fmt: skip
+    if generated is not None and not (
+        isinstance(generated, dict) and {"family", "seed"} <= set(generated)
+    ):
         raise LayoutError(f"'generated' must be a mapping with family and seed, got {generated!r}")
     layout = MazeLayout(
         name=str(raw.get("name", Path(source).stem)),

@@ -43,18 +43,22 @@ class LevelSet:
 
     def __post_init__(self):
         count = self.count
-        if count is not None and (isinstance(count, bool) or not isinstance(count, int)
-                                  or count < 1):  # fmt: skip
-            raise LayoutError(f"levels={count!r}: expected a number of levels (an integer "
-                              f">= 1) or {INFINITE!r}")  # fmt: skip
+        if count is not None and (
+            isinstance(count, bool) or not isinstance(count, int) or count < 1
+        ):
+            raise LayoutError(
+                f"levels={count!r}: expected a number of levels (an integer >= 1) or {INFINITE!r}"
+            )
         if count is None and self.start != 0:
             raise LayoutError("an infinite level set is the training set (start 0)")
         if self.draw_mode not in DRAWS:
             raise LayoutError(f"draw_mode={self.draw_mode!r}: expected one of {DRAWS}")
         if count is not None and self.start < TEST_START < self.start + count:
-            raise LayoutError(f"levels [{self.start}, {self.start + count}) straddle the "
-                              f"test range's start {TEST_START}: training seeds stay below "
-                              "it")  # fmt: skip
+            raise LayoutError(
+                f"levels [{self.start}, {self.start + count}) straddle the "
+                f"test range's start {TEST_START}: training seeds stay below "
+                "it"
+            )
         if self.settings is None:
             object.__setattr__(self, "settings", MazeSettings(**self.family.settings))
 
@@ -83,8 +87,9 @@ class LevelSet:
     def replace(self, **changes) -> LevelSet:
         return dataclasses.replace(self, **changes)
 
-    def with_overrides(self, speed: float | None = None, overrides_key: str = "overrides",
-                       **overrides) -> LevelSet:  # fmt: skip
+    def with_overrides(
+        self, speed: float | None = None, overrides_key: str = "overrides", **overrides
+    ) -> LevelSet:
         """This set with its world settings overridden as ``resolve_layout`` overrides a
         layout's (``speed`` is v0); the levels' geometry stays the family's."""
         from envs.layout import _check_step
@@ -94,8 +99,9 @@ class LevelSet:
         if not overrides:
             return self
         settings = self.settings.replace(what=overrides_key, **overrides)
-        _check_step(settings, self.world_size, "speed" if speed is not None else
-                    f"{overrides_key}.v0")  # fmt: skip
+        _check_step(
+            settings, self.world_size, "speed" if speed is not None else f"{overrides_key}.v0"
+        )
         return dataclasses.replace(self, settings=settings)
 
     @functools.cached_property
@@ -162,16 +168,23 @@ class LevelSet:
             hashed["generator_version"] = GENERATOR_VERSION
         record["generator_version"] = GENERATOR_VERSION
         text = json.dumps(hashed, sort_keys=True)
-        return {**record, "digest": hashlib.sha256(text.encode()).hexdigest()[:16],
-                "source": f"{self.name} family"}  # fmt: skip
+        return {
+            **record,
+            "digest": hashlib.sha256(text.encode()).hexdigest()[:16],
+            "source": f"{self.name} family",
+        }
 
     @classmethod
     def from_record(cls, record: dict) -> LevelSet:
         family = FAMILIES[record["name"]]
         levels = record["levels"]
         count = None if levels["count"] == INFINITE else int(levels["count"])
-        return cls(family.from_dict(record["family"]), count, int(levels["start"]),
-                   settings=MazeSettings(**record["settings"]))  # fmt: skip
+        return cls(
+            family.from_dict(record["family"]),
+            count,
+            int(levels["start"]),
+            settings=MazeSettings(**record["settings"]),
+        )
 
 
 @functools.lru_cache(maxsize=4096)
@@ -185,5 +198,8 @@ def is_level_set(world: Any) -> bool:
 
 def seeds_text(levels: LevelSet) -> str:
     """The seeds of a set, as a range in words (for errors)."""
-    return (f"[0, {TEST_START})" if levels.count is None
-            else f"[{levels.start}, {levels.start + levels.count})")  # fmt: skip
+    return (
+        f"[0, {TEST_START})"
+        if levels.count is None
+        else f"[{levels.start}, {levels.start + levels.count})"
+    )

@@ -93,8 +93,9 @@ class MazeEnv(EnvBase):
             streams = torch.arange(self.n_robots) if level_streams is None else level_streams
             self._streams = torch.as_tensor(streams, dtype=torch.int64).reshape(-1)
             if len(self._streams) != self.n_robots:
-                raise ValueError(f"level_streams has {len(self._streams)} entries for "
-                                 f"{self.n_robots} robots")  # fmt: skip
+                raise ValueError(
+                    f"level_streams has {len(self._streams)} entries for {self.n_robots} robots"
+                )
             # Each robot's level now and the episodes it has begun (its next draw's input).
             self._level = self.levels.draw(self._streams, torch.zeros_like(self._streams))
             self._episodes = torch.zeros_like(self._streams)
@@ -106,8 +107,9 @@ class MazeEnv(EnvBase):
         self.speed_control = bool(speed_control)
         self.validate_actions = bool(validate_actions)
         self._flat_batch = len(self.batch_size) == 1
-        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs, progress=progress,
-                                   **per_robot).to(self.device)  # fmt: skip
+        self.physics = MazePhysics(
+            self.layout, target_in_obs=target_in_obs, progress=progress, **per_robot
+        ).to(self.device)
         # A plain callable, not a submodule attribute (nn.Module would register it). The bound
         # forward is what gets compiled: compiling the module ran ~15x slower at B=4096 here.
         forward = self.physics.forward
@@ -150,8 +152,10 @@ class MazeEnv(EnvBase):
 
     # -- levels -------------------------------------------------------------------------
     def _place(self, robots: list[int], seeds: list[int]) -> None:
-        worlds = [self._worlds.get(seed, lambda s=seed: self.physics.world_tensors(
-            self.levels.layout(s))) for seed in seeds]  # fmt: skip
+        worlds = [
+            self._worlds.get(seed, lambda s=seed: self.physics.world_tensors(self.levels.layout(s)))
+            for seed in seeds
+        ]
         self.physics.place(robots, worlds)
 
     def _draw_levels(self, robots: list[int]) -> None:
@@ -243,8 +247,10 @@ class MazeEnv(EnvBase):
                 {"steer": steer, "speed_cmd": speed_cmd} if self.speed_control else {"steer": steer}
             )
             bad = (~torch.isfinite(out.state).all(-1)).nonzero().flatten().tolist()
-            raise ValueError(f"the pose of robot(s) {bad[:10]} would not be finite after this "
-                             "step: the world refuses it rather than drive on")  # fmt: skip
+            raise ValueError(
+                f"the pose of robot(s) {bad[:10]} would not be finite after this "
+                "step: the world refuses it rather than drive on"
+            )
         self._state.copy_(out.state)
         self._obs.copy_(out.observation)
         values = out._asdict()
@@ -261,8 +267,11 @@ class MazeEnv(EnvBase):
                 f"{mask.dtype} of shape {tuple(mask.shape)}"
             )
         if self.levels is not None:  # every robot that restarts draws its next level
-            robots = (range(self.n_robots) if mask is None
-                      else mask.reshape(-1).nonzero().flatten().tolist())  # fmt: skip
+            robots = (
+                range(self.n_robots)
+                if mask is None
+                else mask.reshape(-1).nonzero().flatten().tolist()
+            )
             self._draw_levels(list(robots))
         if mask is None:
             self._state.copy_(self.physics.start_state.expand_as(self._state))

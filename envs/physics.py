@@ -75,9 +75,15 @@ class MazePhysics(nn.Module):
     that reaches the target sums to about 1, a collision step (the robot stays) to 0.
     """
 
-    def __init__(self, layout: MazeLayout, dtype: torch.dtype = torch.float32,
-                 target_in_obs: bool = False, progress: bool = False,
-                 robots: int | None = None, max_segments: int | None = None):  # fmt: skip
+    def __init__(
+        self,
+        layout: MazeLayout,
+        dtype: torch.dtype = torch.float32,
+        target_in_obs: bool = False,
+        progress: bool = False,
+        robots: int | None = None,
+        max_segments: int | None = None,
+    ):
         super().__init__()
         s = layout.settings
         self.v0 = float(s.v0)
@@ -116,18 +122,26 @@ class MazePhysics(nn.Module):
         outside the world (a ray is parallel to them, a move never comes near them: they
         change no reading and no collision) and the field to the world's grid."""
         dtype, s = self.dtype, layout.settings
-        if (float(s.v0), int(s.max_steps), math.radians(s.max_turn_deg), float(layout.world_size),
-                bool(s.pose_in_obs)) != (self.v0, self.max_steps, self.max_turn,
-                                         self.world_size, self.pose_in_obs):  # fmt: skip
-            raise LayoutError(f"{layout.source}: its settings differ from the other worlds' "
-                              "(one physics steps worlds of one set of settings)")  # fmt: skip
+        if (
+            float(s.v0),
+            int(s.max_steps),
+            math.radians(s.max_turn_deg),
+            float(layout.world_size),
+            bool(s.pose_in_obs),
+        ) != (self.v0, self.max_steps, self.max_turn, self.world_size, self.pose_in_obs):
+            raise LayoutError(
+                f"{layout.source}: its settings differ from the other worlds' "
+                "(one physics steps worlds of one set of settings)"
+            )
         segs = torch.as_tensor(layout.segments, dtype=dtype)
         wall_a, wall_e = segs[:, :2].contiguous(), (segs[:, 2:] - segs[:, :2]).contiguous()
         if self.per_robot:
             pad = self.max_segments - len(segs)
             if pad < 0:
-                raise LayoutError(f"{layout.source}: {len(segs)} wall segments, more than the "
-                                  f"{self.max_segments} this physics holds per robot")  # fmt: skip
+                raise LayoutError(
+                    f"{layout.source}: {len(segs)} wall segments, more than the "
+                    f"{self.max_segments} this physics holds per robot"
+                )
             far = torch.full((pad, 2), PAD_AT, dtype=dtype)
             wall_a = torch.cat([wall_a, far])
             wall_e = torch.cat([wall_e, torch.zeros(pad, 2, dtype=dtype)])
@@ -139,7 +153,7 @@ class MazePhysics(nn.Module):
             "target": torch.as_tensor(layout.target, dtype=dtype),
             "start_state": torch.tensor(
                 [x, y, math.radians(heading) % TWO_PI, s.v0, 0.0], dtype=dtype
-            ),  # fmt: skip
+            ),
             "target_centre": torch.tensor([(tx0 + tx1) / 2, (ty0 + ty1) / 2], dtype=dtype),
         }
         if self.progress:
@@ -147,13 +161,16 @@ class MazePhysics(nn.Module):
             dist = _fill_walled(dist)
             g_start = dist[grid_node(xs, ys, x, y)]
             if not (math.isfinite(g_start) and g_start > 0):  # the layout's checks exclude it
-                raise LayoutError(f"{layout.source}: the geodesic distance from the start to "
-                                  f"the target is {g_start}: progress is undefined")  # fmt: skip
+                raise LayoutError(
+                    f"{layout.source}: the geodesic distance from the start to "
+                    f"the target is {g_start}: progress is undefined"
+                )
             dist = dist / g_start
             if self.per_robot:  # edge values repeated: clamping to the grid reads the same
                 side = int(math.ceil(self.world_size)) + 4  # nodes of a 1-unit grid, +-1
-                dist = np.pad(dist, [(0, side - dist.shape[0]), (0, side - dist.shape[1])],
-                              mode="edge")  # fmt: skip
+                dist = np.pad(
+                    dist, [(0, side - dist.shape[0]), (0, side - dist.shape[1])], mode="edge"
+                )
             world["geodesic"] = torch.as_tensor(dist, dtype=dtype)
             # in the step's precision: the offset a position is measured from, once, not per step
             world["grid_origin"] = torch.tensor([xs[0], ys[0]], dtype=dtype)
@@ -176,8 +193,9 @@ class MazePhysics(nn.Module):
         """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0)."""
         return self.v0 * (SPEED_RATE_MIN + 0.5 * SPEED_RATE_SPAN * (u.clamp(-1, 1) + 1))
 
-    def readings(self, xy: torch.Tensor, theta: torch.Tensor,
-                 walls: tuple[torch.Tensor, ...] | None = None) -> torch.Tensor:  # fmt: skip
+    def readings(
+        self, xy: torch.Tensor, theta: torch.Tensor, walls: tuple[torch.Tensor, ...] | None = None
+    ) -> torch.Tensor:
         """Normalized ray distances (N, 25): first wall crossing, clipped to the range.
         ``walls``: (starts, edges) of another world than this physics' own."""
         wall_a, wall_e = walls if walls is not None else (self.wall_a, self.wall_e)
@@ -247,8 +265,10 @@ class MazePhysics(nn.Module):
             to_target = target_centre - state[:, X:THETA]  # (N, 2)
             bearing = torch.atan2(to_target[:, 1], to_target[:, 0]) - state[:, THETA]
             distance = torch.linalg.vector_norm(to_target, dim=-1) / self.world_size
-            target = torch.stack([(torch.cos(bearing) + 1) / 2, (torch.sin(bearing) + 1) / 2,
-                                  distance.clamp(0, 1)], dim=-1)  # fmt: skip
+            target = torch.stack(
+                [(torch.cos(bearing) + 1) / 2, (torch.sin(bearing) + 1) / 2, distance.clamp(0, 1)],
+                dim=-1,
+            )
             obs = torch.cat([obs, target], dim=-1)
         return obs
 

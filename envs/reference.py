@@ -25,10 +25,15 @@ def _spec_layout(name: str) -> dict:
     MAZES.md by their digests). Read with yaml alone, not with ``envs.layout``'s loader: the
     oracle shares no code with the simulator it checks. Rings lose their closing vertex."""
     raw = yaml.safe_load((LAYOUT_DIR / f"{name}.yaml").read_text())
-    walls = [[tuple(v) for v in (ring[:-1] if ring[0] == ring[-1] else ring)]
-             for ring in raw["walls"]]  # fmt: skip
-    return {"walls": walls, "start": tuple(float(c) for c in raw["start"]),
-            "target": tuple(float(c) for c in raw["target"]), **raw["settings"]}  # fmt: skip
+    walls = [
+        [tuple(v) for v in (ring[:-1] if ring[0] == ring[-1] else ring)] for ring in raw["walls"]
+    ]
+    return {
+        "walls": walls,
+        "start": tuple(float(c) for c in raw["start"]),
+        "target": tuple(float(c) for c in raw["target"]),
+        **raw["settings"],
+    }
 
 
 LAYOUTS: dict[str, dict] = {name: _spec_layout(name) for name in ("maze1", "maze2", "maze3")}

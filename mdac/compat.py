@@ -14,17 +14,31 @@ from mdac.config import ConfigError, RunConfig, config_from_dict
 
 # Where the settings of checkpoints written before this schema (one flat record) live now.
 _FLAT_KEYS = {
-    "maze": "maze.layout", "method": "method", "speed": "speed", "seed": "seed",
-    "seeds": "seeds", "device": "device", "episodes": "train.episodes",
-    "frames": "train.frames", "num_envs": "train.num_envs", "env_overrides": "maze.settings",
-    "compile_physics": "train.compile_physics", "network": "network", "learner": "learner",
-    "updates_per_step": "train.updates_per_step", "fused_update": "train.fused_update",
-    "compile_update": "train.compile_update", "noise_sigma_init": "noise.sigma_init",
-    "noise_sigma_end": "noise.sigma_end", "noise_anneal_episodes": "noise.anneal_episodes",
-    "eval_interval": "eval.interval", "eval_episodes": "eval.episodes",
-    "checkpoint_interval": "checkpoint.interval", "progress": "train.progress",
+    "maze": "maze.layout",
+    "method": "method",
+    "speed": "speed",
+    "seed": "seed",
+    "seeds": "seeds",
+    "device": "device",
+    "episodes": "train.episodes",
+    "frames": "train.frames",
+    "num_envs": "train.num_envs",
+    "env_overrides": "maze.settings",
+    "compile_physics": "train.compile_physics",
+    "network": "network",
+    "learner": "learner",
+    "updates_per_step": "train.updates_per_step",
+    "fused_update": "train.fused_update",
+    "compile_update": "train.compile_update",
+    "noise_sigma_init": "noise.sigma_init",
+    "noise_sigma_end": "noise.sigma_end",
+    "noise_anneal_episodes": "noise.anneal_episodes",
+    "eval_interval": "eval.interval",
+    "eval_episodes": "eval.episodes",
+    "checkpoint_interval": "checkpoint.interval",
+    "progress": "train.progress",
     "hidden": "network.hidden",  # before network.activation existed (ReLU)
-}  # fmt: skip
+}
 
 
 def stored_config(raw: dict) -> RunConfig:
@@ -54,8 +68,10 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
         return state
 
     def named(actor: list, critic: list) -> dict:
-        return {"actor": dict(zip(names["actor"], actor, strict=True)),
-                "critic": dict(zip(names["critic"], critic, strict=True))}  # fmt: skip
+        return {
+            "actor": dict(zip(names["actor"], actor, strict=True)),
+            "critic": dict(zip(names["critic"], critic, strict=True)),
+        }
 
     n = len(names["actor"])
     streams = state["streams"]
@@ -64,10 +80,14 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
         "params": named(state["actor"], state["critic"]),
         "target": named(state["target_actor"], state["target_critic"]),
         "adam": {k: named(v[:n], v[n:]) for k, v in state["adam"].items()},
-        "exploration": {"episodes": state["episodes"], "streams": {
-            k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")}},
+        "exploration": {
+            "episodes": state["episodes"],
+            "streams": {
+                k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")
+            },
+        },
         "streams": {"sample": streams["sample"]},
-    }  # fmt: skip
+    }
 
 
 def world_of_unrecorded_run(cfg, job: Path):

@@ -113,9 +113,13 @@ def main() -> None:
     )
     parser.add_argument("--seconds", type=float, default=3.0, help="timing window per figure")
     parser.add_argument("--device", default="cpu")
-    parser.add_argument("--levels", type=int, default=None,
-                        help="instead: the corridor family's first N training levels, one maze "
-                             "per robot, against single-maze envs of its levels")  # fmt: skip
+    parser.add_argument(
+        "--levels",
+        type=int,
+        default=None,
+        help="instead: the corridor family's first N training levels, one maze "
+        "per robot, against single-maze envs of its levels",
+    )
     args = parser.parse_args()
     if args.levels:
         return bench_levels(args)
@@ -160,8 +164,10 @@ def bench_levels(args) -> None:
         f"single: level {largest} ({padded} walls)": levels.layout(largest),
         f"{args.levels} levels, per robot ({padded})": levels,
     }
-    print(f"# {platform.processor() or platform.machine()}, {torch.get_num_threads()} threads, "
-          f"torch {torch.__version__}, device {args.device}")  # fmt: skip
+    print(
+        f"# {platform.processor() or platform.machine()}, {torch.get_num_threads()} threads, "
+        f"torch {torch.__version__}, device {args.device}"
+    )
     print(f"{'world':34} {'mode':8} {'B':>5} {'robot-steps/s':>14} {'cost vs median':>15}")
     with torch.no_grad():
         for mode in args.modes:

@@ -67,8 +67,9 @@ def main(argv: list[str] | None = None) -> list[dict]:
         module = torch.export.load(str(pt2)).module()
         options = onnxruntime.SessionOptions()
         options.intra_op_num_threads = options.inter_op_num_threads = args.threads
-        session = onnxruntime.InferenceSession(str(onnx), options,
-                                               providers=["CPUExecutionProvider"])  # fmt: skip
+        session = onnxruntime.InferenceSession(
+            str(onnx), options, providers=["CPUExecutionProvider"]
+        )
         for batch in args.batch:
             obs = torch.rand(batch, width, generator=torch.Generator().manual_seed(0))
             obs_np = obs.numpy()
@@ -85,8 +86,10 @@ def main(argv: list[str] | None = None) -> list[dict]:
     if args.json:
         print(json.dumps({"threads": args.threads, "calls": args.calls, "rows": rows}, indent=2))
     else:
-        print(f"median latency per call ({args.calls} calls after {args.warmup} warm-up, "
-              f"{args.threads} thread(s))")  # fmt: skip
+        print(
+            f"median latency per call ({args.calls} calls after {args.warmup} warm-up, "
+            f"{args.threads} thread(s))"
+        )
         for r in rows:
             print(f"  {r['form']:>10}  B={r['batch']:<5} {r['median_us']:8.1f} us")
     return rows

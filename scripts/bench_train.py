@@ -34,8 +34,12 @@ PATHS = {
     "fused": ("train.fused_update=true", *EAGER),
     "fused+compiled": ("train.fused_update=true",),  # the default: both compiled
 }
-TIMED = ("train.progress=false", "eval.interval=0", "checkpoint.interval=0",
-         "train.episodes=1000000000")  # fmt: skip
+TIMED = (
+    "train.progress=false",
+    "eval.interval=0",
+    "checkpoint.interval=0",
+    "train.episodes=1000000000",
+)
 FAST = "fused+compiled"
 
 
@@ -58,11 +62,21 @@ def sb3_ddpg_fps(maze: str, frames: int, warmup: int) -> float:
 
     env = gym.make(f"mdac/Maze{maze[-1]}-v0")
     model = DDPG(
-        "MlpPolicy", env, learning_rate=1e-4, buffer_size=1000, learning_starts=16,
-        batch_size=16, tau=0.1, gamma=0.9, train_freq=1, gradient_steps=1,
+        "MlpPolicy",
+        env,
+        learning_rate=1e-4,
+        buffer_size=1000,
+        learning_starts=16,
+        batch_size=16,
+        tau=0.1,
+        gamma=0.9,
+        train_freq=1,
+        gradient_steps=1,
         action_noise=NormalActionNoise(np.zeros(1), 0.5 * np.ones(1)),
-        policy_kwargs={"net_arch": {"pi": [100, 20], "qf": [100, 20]}}, device="cpu", seed=0,
-    )  # fmt: skip
+        policy_kwargs={"net_arch": {"pi": [100, 20], "qf": [100, 20]}},
+        device="cpu",
+        seed=0,
+    )
     model.learn(total_timesteps=warmup)
     start = time.perf_counter()
     model.learn(total_timesteps=frames, reset_num_timesteps=False)
@@ -83,8 +97,12 @@ def main() -> None:
         default=[4, 16, 64],
         help="seed-batched runs at these S (maze1, fast path)",
     )
-    parser.add_argument("--batched-methods", nargs="+", default=["mdac"],
-                        help="the methods of the seed-batched runs")  # fmt: skip
+    parser.add_argument(
+        "--batched-methods",
+        nargs="+",
+        default=["mdac"],
+        help="the methods of the seed-batched runs",
+    )
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
     parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
@@ -103,8 +121,13 @@ def main() -> None:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
             for path in args.paths:
-                base = (f"maze.layout={maze}", f"maze.name={maze}", f"method={method}", *TIMED,
-                        *PATHS[path])  # fmt: skip
+                base = (
+                    f"maze.layout={maze}",
+                    f"maze.name={maze}",
+                    f"method={method}",
+                    *TIMED,
+                    *PATHS[path],
+                )
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)

@@ -44,8 +44,10 @@ class ObservationWidthError(ValueError):
 def load_contract(path: str | Path) -> dict:
     json_path = Path(path).with_suffix(".json")
     if not json_path.exists():
-        raise FileNotFoundError(f"no {json_path.name} beside {path}: export with "
-                                "python -m mdac.export, which writes both")  # fmt: skip
+        raise FileNotFoundError(
+            f"no {json_path.name} beside {path}: export with "
+            "python -m mdac.export, which writes both"
+        )
     return json.loads(json_path.read_text())
 
 
@@ -90,8 +92,10 @@ def load_policy(path: str | Path, contract: dict):
 def make_env(contract: dict, maze: str = "recorded", render: bool = False, tmp: Path | None = None):
     """The Gymnasium env the policy drives (see the module's note on ``--maze``)."""
     gym, world = contract["gymnasium"], contract["world"]
-    speed_io = {"speed_control": gym["kwargs"]["speed_control"],
-                "target_in_obs": gym["kwargs"]["target_in_obs"]}  # fmt: skip
+    speed_io = {
+        "speed_control": gym["kwargs"]["speed_control"],
+        "target_in_obs": gym["kwargs"]["target_in_obs"],
+    }
     extra = {"render_mode": "rgb_array"} if render else {}
     if maze == "recorded":
         # JSON is YAML: the recorded world is a layout file as it is, settings included.
@@ -104,8 +108,14 @@ def make_env(contract: dict, maze: str = "recorded", render: bool = False, tmp: 
         meaning = {k: world["settings"][k] for k in MEANING}
         where = {"maze": maze} if maze not in SHIPPED else {}
         speed = world["settings"]["v0"]
-        env = gymnasium.make(SHIPPED.get(maze, SHIPPED["maze1"]), **where, speed=speed,
-                             **speed_io, **meaning, **extra)  # fmt: skip
+        env = gymnasium.make(
+            SHIPPED.get(maze, SHIPPED["maze1"]),
+            **where,
+            speed=speed,
+            **speed_io,
+            **meaning,
+            **extra,
+        )
     width = env.observation_space.shape[0]
     if width != contract["observation"]["width"]:
         raise ObservationWidthError(
@@ -153,11 +163,18 @@ def drive(policy, env, contract: dict, episodes: int = 1, render: bool = False) 
             if render:
                 frames.append(env.render())
             done = terminated or truncated
-        results.append({
-            "success": bool(info["success"]), "steps": len(speeds), "return": total,
-            "mean_speed": float(np.mean(speeds)), "poses": np.array(poses),
-            "speeds": np.array(speeds), "speed_on": gate, "frames": frames,
-        })  # fmt: skip
+        results.append(
+            {
+                "success": bool(info["success"]),
+                "steps": len(speeds),
+                "return": total,
+                "mean_speed": float(np.mean(speeds)),
+                "poses": np.array(poses),
+                "speeds": np.array(speeds),
+                "speed_on": gate,
+                "frames": frames,
+            }
+        )
     return results
 
 

@@ -66,17 +66,17 @@ def main(argv: list[str] | None = None) -> dict:
         "turns_per_level": {
             str(k): sum(len(t) == k for t in turns)
             for k in range(family.turns[0], family.turns[1] + 1)
-        },  # fmt: skip
+        },
         "levels_with_a_block": sum(b > 0 for b in blocks),
         "walls_per_level": {
             "min": int(min(len(lv.segments) for lv in levels)),
             "median": float(np.median([len(lv.segments) for lv in levels])),
             "max": int(max(len(lv.segments) for lv in levels)),
-        },  # fmt: skip
+        },
         "turn_angle_deg": {
             "min": min(abs(f["angle_deg"]) for f in every_turn),
             "max": max(abs(f["angle_deg"]) for f in every_turn),
-        },  # fmt: skip
+        },
         "levels_with_a_turn_over_the_sensing_limit_at_v0": sum(
             any(f["sensing_speed"] < v0 for f in ts) for ts in turns
         ),

@@ -23,9 +23,16 @@ import tempfile
 import time
 from pathlib import Path
 
-SHORT = ("train.episodes=12", "eval.interval=3", "checkpoint.interval=5", "threads=1",
-         "train.compile_physics=false", "train.compile_update=false", "train.progress=false",
-         "logger.backend=none")  # fmt: skip
+SHORT = (
+    "train.episodes=12",
+    "eval.interval=3",
+    "checkpoint.interval=5",
+    "threads=1",
+    "train.compile_physics=false",
+    "train.compile_update=false",
+    "train.progress=false",
+    "logger.backend=none",
+)
 PATHS = {"stacked": "train.fused_update=true", "reference": "train.fused_update=false"}
 SWITCHES = {
     "td3": ("worker=td3",),
@@ -34,7 +41,7 @@ SWITCHES = {
     "noise_per_module": (
         "noise.per_module.manager.sigma_init=0.2",
         "noise.per_module.speed.sigma_end=0.1",
-    ),  # fmt: skip
+    ),
 }
 
 
@@ -46,8 +53,12 @@ def cases() -> dict[str, tuple[str, ...]]:
         for name, switch in SWITCHES.items():
             out[f"mdac+{name}/{path}"] = ("method=mdac", flag, *switch)
     out["mdac/stacked/seeds=3"] = ("method=mdac", PATHS["stacked"], "seeds=3")
-    out["double_ddpg/stacked/maze3"] = ("method=double_ddpg", "maze=maze3", PATHS["stacked"],
-                                        "train.episodes=6")  # fmt: skip
+    out["double_ddpg/stacked/maze3"] = (
+        "method=double_ddpg",
+        "maze=maze3",
+        PATHS["stacked"],
+        "train.episodes=6",
+    )
     return out
 
 
@@ -61,8 +72,11 @@ def digests(run_dir: Path) -> dict[str, str]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--tree", default=str(Path(__file__).resolve().parent.parent),
-                        help="the checkout whose train.py runs")  # fmt: skip
+    parser.add_argument(
+        "--tree",
+        default=str(Path(__file__).resolve().parent.parent),
+        help="the checkout whose train.py runs",
+    )
     parser.add_argument("--out", required=True, help="JSON file of the digests")
     parser.add_argument("--compare", help="a digests JSON to compare with (exit 1 on a change)")
     parser.add_argument("--only", nargs="*", help="run only these cases")
@@ -75,8 +89,13 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             run_dir = Path(tmp) / name.replace("/", "_").replace("=", "-")
             start = time.perf_counter()
-            cmd = [sys.executable, str(tree / "train.py"), *SHORT, *overrides,
-                   f"hydra.run.dir={run_dir}"]  # fmt: skip
+            cmd = [
+                sys.executable,
+                str(tree / "train.py"),
+                *SHORT,
+                *overrides,
+                f"hydra.run.dir={run_dir}",
+            ]
             # PYTHONPATH first: the tree's own packages, also for what starts with the interpreter
             env = {**os.environ, "PYTHONPATH": str(tree)}
             done = subprocess.run(cmd, cwd=tree, capture_output=True, text=True, env=env)
@@ -84,8 +103,10 @@ def main(argv: list[str] | None = None) -> int:
                 print(done.stderr[-3000:], file=sys.stderr)
                 raise SystemExit(f"{name}: train.py failed ({done.returncode})")
             result[name] = digests(run_dir)
-            print(f"{name}: {len(result[name])} files, {time.perf_counter() - start:.1f} s",
-                  flush=True)  # fmt: skip
+            print(
+                f"{name}: {len(result[name])} files, {time.perf_counter() - start:.1f} s",
+                flush=True,
+            )
     Path(args.out).write_text(json.dumps(result, indent=2, sort_keys=True) + "\n")
     if not args.compare:
         return 0

@@ -59,8 +59,13 @@ def main(argv: list[str] | None = None) -> list[Path]:
     parser.add_argument("--family", default="corridor", choices=sorted(FAMILIES))
     parser.add_argument("--seeds", nargs="+", default=["0-3"], help="level seeds, or ranges a-b")
     parser.add_argument("--out", required=True, help="folder for the layout files and sheet.png")
-    parser.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
-                        help="family parameters, as YAML values (width=[40,50])")  # fmt: skip
+    parser.add_argument(
+        "--set",
+        nargs="*",
+        default=[],
+        metavar="KEY=VALUE",
+        help="family parameters, as YAML values (width=[40,50])",
+    )
     args = parser.parse_args(argv)
     overrides = {}
     for item in args.set:

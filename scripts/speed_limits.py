@@ -182,7 +182,7 @@ def main(argv: list[str] | None = None) -> list[dict]:
         default=None,
         help="folder for each found steering sequence (<maze>_v<speed>.npy)",
     )
-    args = parser.parse_args(argv)  # fmt: skip
+    args = parser.parse_args(argv)
     bad = [s for s in args.speeds if not (math.isfinite(s) and s > 0)]
     if bad:
         parser.error(f"--speeds must be positive numbers, got {bad}")
@@ -193,13 +193,19 @@ def main(argv: list[str] | None = None) -> list[dict]:
     max_turn = layout.settings.max_turn_deg
     turn = args.turn or PAPER_TURNS.get(layout.name)
     say = (lambda *a: None) if args.json else print
-    say(f"{layout.name}: max_turn {max_turn:g} deg per step, dt {DT:g}, robot radius "
-        f"{ROBOT_RADIUS:g}, ray range {RAY_RANGE:g}")  # fmt: skip
-    say(f"  sensing limit: (ray range - radius) * max_turn / dt = {RAY_RANGE - ROBOT_RADIUS:g}"
-        f" * {math.radians(max_turn):.5f} / {DT:g} = {sensing_limit(max_turn):.1f}")  # fmt: skip
+    say(
+        f"{layout.name}: max_turn {max_turn:g} deg per step, dt {DT:g}, robot radius "
+        f"{ROBOT_RADIUS:g}, ray range {RAY_RANGE:g}"
+    )
+    say(
+        f"  sensing limit: (ray range - radius) * max_turn / dt = {RAY_RANGE - ROBOT_RADIUS:g}"
+        f" * {math.radians(max_turn):.5f} / {DT:g} = {sensing_limit(max_turn):.1f}"
+    )
     if turn:
-        say(f"  turning-radius bound ({turn}): largest arc {turn_radius(turn):.1f}, "
-            f"speed {radius_bound(turn, max_turn):.1f}")  # fmt: skip
+        say(
+            f"  turning-radius bound ({turn}): largest arc {turn_radius(turn):.1f}, "
+            f"speed {radius_bound(turn, max_turn):.1f}"
+        )
     field = geodesic_field(layout)  # the same for every speed and beam setting
     results = []
     for speed in args.speeds:
@@ -216,8 +222,14 @@ def main(argv: list[str] | None = None) -> list[dict]:
         seconds = time.perf_counter() - started
         passed = steers is not None
         complete = passed or tried == len(LADDER)  # every beam setting searched to its end
-        results.append({"speed": speed, "passed": passed, "steps": len(steers) if passed else None,
-                        "complete": complete})  # fmt: skip
+        results.append(
+            {
+                "speed": speed,
+                "passed": passed,
+                "steps": len(steers) if passed else None,
+                "complete": complete,
+            }
+        )
         verdict = f"passed in {len(steers)} steps" if passed else "no pass"
         if not complete:
             verdict += f" within the {args.budget:g} s budget (searched {tried}/{len(LADDER)})"

@@ -36,47 +36,90 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 TESTS = ["tests/test_trust.py", "tests/test_docs_numbers.py"]
-COPIED = [*TESTS, "tests/conftest.py", "tests/configs.py", "tests/jobs.py",
-          "tests/data/run_7407ec7_stacked", "scripts/check_docs_numbers.py"]  # fmt: skip
+COPIED = [
+    *TESTS,
+    "tests/conftest.py",
+    "tests/configs.py",
+    "tests/jobs.py",
+    "tests/data/run_7407ec7_stacked",
+    "scripts/check_docs_numbers.py",
+]
 THREADS = os.environ.get("OMP_NUM_THREADS", "1")  # one torch thread, here and in the tests
 SHIMS = "trust_base_shims"  # written to the base's tests/: names the base did not have
 MOVED = [  # (file, a line today (an import but one), the base's line(s), why)
-    ("tests/test_trust.py", "from mdac.analysis.evaluate import main as evaluate_main",
-     "from mdac.evaluate import main as evaluate_main", "moved"),
-    ("tests/test_trust.py", "from mdac.training.builders import make_layout",
-     "from mdac.training import make_layout", "moved"),
-    ("tests/test_trust.py",
-     "from mdac.training.checkpoint import CheckpointError, read_checkpoint, save_checkpoint",
-     f"from mdac.training import save_checkpoint\nfrom {SHIMS} import CheckpointError, "
-     "read_checkpoint",
-     "save_checkpoint moved; read_checkpoint: the base's own read, torch.load(weights_only="
-     "False); CheckpointError: not in base, a class nothing raises (the refusal is the defect)"),
-    ("tests/test_trust.py", "from mdac.training.provenance import code_version",
-     "from mdac.provenance import code_version", "moved"),
-    ("tests/test_trust.py", "from mdac.analysis.report import report",
-     "from mdac.report import report", "moved"),
-    ("tests/jobs.py", "from mdac.composition import compose, hydra_files, typed",
-     f"from {SHIMS} import compose, hydra_files, typed",
-     "not in base: train_job runs the base's train.py command line instead"),
-    ("tests/jobs.py", "from mdac.training.job import run_job", f"from {SHIMS} import run_job",
-     "not in base: the job was train.py's Hydra main; run as a process"),
-    ("tests/test_docs_numbers.py", "from mdac.analysis import metrics",
-     f"from {SHIMS} import metrics",
-     "the base's registry: mdac.report.METRICS (a dict of definitions)"),
-    ("tests/test_docs_numbers.py", "from mdac.analysis.metrics import METRICS, sustained_episode",
-     f"from {SHIMS} import METRICS, sustained_episode",
-     "METRICS from mdac.report; sustained_episode: not in base, a stub raising AssertionError "
-     "(the missing metric is the defect)"),
-    ("scripts/check_docs_numbers.py", "from mdac.analysis.statistics import mean_difference",
-     "from mdac.report import mean_difference", "moved"),
-    ("scripts/check_docs_numbers.py",
-     'return json.loads((_folder(report) / "results.json").read_text())',
-     'raw = json.loads((_folder(report) / "results.json").read_text())\n'
-     'for c in raw["conditions"] + raw.setdefault("differences", []):\n'
-     '    c.setdefault("variant", "")\nreturn raw',
-     "not an import: the base's older results.json leave out an empty variant (the paper's) "
-     "and, before there were variants, the differences; read as today's empty ones"),
-]  # fmt: skip
+    (
+        "tests/test_trust.py",
+        "from mdac.analysis.evaluate import main as evaluate_main",
+        "from mdac.evaluate import main as evaluate_main",
+        "moved",
+    ),
+    (
+        "tests/test_trust.py",
+        "from mdac.training.builders import make_layout",
+        "from mdac.training import make_layout",
+        "moved",
+    ),
+    (
+        "tests/test_trust.py",
+        "from mdac.training.checkpoint import CheckpointError, read_checkpoint, save_checkpoint",
+        f"from mdac.training import save_checkpoint\nfrom {SHIMS} import CheckpointError, "
+        "read_checkpoint",
+        "save_checkpoint moved; read_checkpoint: the base's own read, torch.load(weights_only="
+        "False); CheckpointError: not in base, a class nothing raises (the refusal is the defect)",
+    ),
+    (
+        "tests/test_trust.py",
+        "from mdac.training.provenance import code_version",
+        "from mdac.provenance import code_version",
+        "moved",
+    ),
+    (
+        "tests/test_trust.py",
+        "from mdac.analysis.report import report",
+        "from mdac.report import report",
+        "moved",
+    ),
+    (
+        "tests/jobs.py",
+        "from mdac.composition import compose, hydra_files, typed",
+        f"from {SHIMS} import compose, hydra_files, typed",
+        "not in base: train_job runs the base's train.py command line instead",
+    ),
+    (
+        "tests/jobs.py",
+        "from mdac.training.job import run_job",
+        f"from {SHIMS} import run_job",
+        "not in base: the job was train.py's Hydra main; run as a process",
+    ),
+    (
+        "tests/test_docs_numbers.py",
+        "from mdac.analysis import metrics",
+        f"from {SHIMS} import metrics",
+        "the base's registry: mdac.report.METRICS (a dict of definitions)",
+    ),
+    (
+        "tests/test_docs_numbers.py",
+        "from mdac.analysis.metrics import METRICS, sustained_episode",
+        f"from {SHIMS} import METRICS, sustained_episode",
+        "METRICS from mdac.report; sustained_episode: not in base, a stub raising AssertionError "
+        "(the missing metric is the defect)",
+    ),
+    (
+        "scripts/check_docs_numbers.py",
+        "from mdac.analysis.statistics import mean_difference",
+        "from mdac.report import mean_difference",
+        "moved",
+    ),
+    (
+        "scripts/check_docs_numbers.py",
+        'return json.loads((_folder(report) / "results.json").read_text())',
+        'raw = json.loads((_folder(report) / "results.json").read_text())\n'
+        'for c in raw["conditions"] + raw.setdefault("differences", []):\n'
+        '    c.setdefault("variant", "")\nreturn raw',
+        "not an import: the base's older results.json leave out an empty variant (the paper's) "
+        "and, before there were variants, the differences; read as today's empty ones",
+    ),
+]
 SHIMS_TEXT = '''"""The base commit's counterparts of names the trust tests import and it lacked
 (written by scripts/trust_against_base.py; see its MOVED table)."""
 
@@ -175,8 +218,9 @@ ITEMS = {  # a word of the test's name -> the issue's item
 
 
 def git(cwd: Path, *args: str) -> str:
-    return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=True,
-                          check=True).stdout.strip()  # fmt: skip
+    return subprocess.run(
+        ["git", *args], cwd=cwd, capture_output=True, text=True, check=True
+    ).stdout.strip()
 
 
 def worktree(rev: str, where: Path) -> tuple[Path, str]:
@@ -226,14 +270,32 @@ def run_tests(tree: Path, extra: list[str], xml: Path) -> dict[str, dict]:
     """Pytest on ``tree``'s TESTS, that tree's code first on the path; outcomes by test."""
     path = os.pathsep.join([str(tree), *extra, os.environ.get("PYTHONPATH", "")])
     env = dict(os.environ, OMP_NUM_THREADS=THREADS, PYTHONPATH=path)
-    where = subprocess.run([sys.executable, "-c", "import envs, mdac; print(envs.__file__); "
-                            "print(mdac.__file__)"], cwd=tree, env=env, capture_output=True,
-                           text=True, check=True).stdout.split()  # fmt: skip
+    where = subprocess.run(
+        [sys.executable, "-c", "import envs, mdac; print(envs.__file__); print(mdac.__file__)"],
+        cwd=tree,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
     if not all(Path(f).resolve().is_relative_to(tree.resolve()) for f in where):
         raise SystemExit(f"{tree}: envs and mdac imported from {where}")
     print(f"-- {tree}: envs, mdac from {', '.join(where)}", flush=True)
-    subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q",
-                    f"--junitxml={xml}", *TESTS], cwd=tree, env=env, timeout=1500)  # fmt: skip
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pytest",
+            "-p",
+            "no:cacheprovider",
+            "-q",
+            f"--junitxml={xml}",
+            *TESTS,
+        ],
+        cwd=tree,
+        env=env,
+        timeout=1500,
+    )
     out = {}
     for case in ET.parse(xml).iter("testcase"):
         module = case.get("classname", "").rsplit(".", 1)[-1]
@@ -244,8 +306,11 @@ def run_tests(tree: Path, extra: list[str], xml: Path) -> dict[str, dict]:
             if el is not None:
                 lines = (el.get("message") or "").strip().splitlines() or [""]
                 at = re.findall(r"^tests/(test_\w+\.py:\d+)", el.text or "", re.M)
-                result = {"outcome": outcome, "message": lines[0][:200],
-                          "where": at[-1] if at else ""}  # fmt: skip
+                result = {
+                    "outcome": outcome,
+                    "message": lines[0][:200],
+                    "where": at[-1] if at else "",
+                }
                 break
         out[name] = result
     return out
@@ -261,16 +326,26 @@ def cell(result: dict | None) -> str:
 
 
 def markdown(rows: list[dict], meta: dict) -> str:
-    lines = [f"# Issue 21's trust tests at {meta['base'][:7]} and now\n",
-             f"Command (run {meta['date']}, {meta['seconds']:.0f} s): `{meta['command']}`\n",
-             f"Base {meta['base']}; now {meta['now']}. Each base failure gives the line of the "
-             "test where it stopped and the first line of its message.\n",
-             f"| item | test | at {meta['base'][:7]} | now |", "|---|---|---|---|"]  # fmt: skip
+    lines = [
+        f"# Issue 21's trust tests at {meta['base'][:7]} and now\n",
+        f"Command (run {meta['date']}, {meta['seconds']:.0f} s): `{meta['command']}`\n",
+        f"Base {meta['base']}; now {meta['now']}. Each base failure gives the line of the "
+        "test where it stopped and the first line of its message.\n",
+        f"| item | test | at {meta['base'][:7]} | now |",
+        "|---|---|---|---|",
+    ]
     pipe = lambda text: text.replace("|", "\\|")  # inside a table cell
-    lines += [f"| {r['item']} | `{pipe(r['test'])}` | {cell(r['base'])} | {cell(r['now'])} |"
-              for r in rows]  # fmt: skip
-    lines += ["", "Lines rewritten in the base's copies (`MOVED` of this script):", "",
-              "| file | today | at the base | why |", "|---|---|---|---|"]  # fmt: skip
+    lines += [
+        f"| {r['item']} | `{pipe(r['test'])}` | {cell(r['base'])} | {cell(r['now'])} |"
+        for r in rows
+    ]
+    lines += [
+        "",
+        "Lines rewritten in the base's copies (`MOVED` of this script):",
+        "",
+        "| file | today | at the base | why |",
+        "|---|---|---|---|",
+    ]
     code = lambda text: "<br>".join(f"`{line}`" for line in text.split("\n"))
     lines += [f"| {f} | {code(n)} | {code(o)} | {w} |" for f, n, o, w in MOVED]
     return "\n".join(lines) + "\n"
@@ -280,9 +355,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--base", default="7407ec7", help="the commit the tests must fail on")
     parser.add_argument("--now", help="a commit for the second column (default: this tree)")
-    parser.add_argument("--workdir", type=Path, help="where the worktrees go (default: "
-                        "<temp dir>/trust_against_base)",
-                        default=Path(tempfile.gettempdir()) / "trust_against_base")  # fmt: skip
+    parser.add_argument(
+        "--workdir",
+        type=Path,
+        help="where the worktrees go (default: <temp dir>/trust_against_base)",
+        default=Path(tempfile.gettempdir()) / "trust_against_base",
+    )
     parser.add_argument("--json", type=Path, help="write the table (and the run's facts) here")
     parser.add_argument("--markdown", type=Path, help="write the table as markdown here")
     args = parser.parse_args(argv)
@@ -297,20 +375,28 @@ def main(argv: list[str] | None = None) -> int:
         now, now_sha = ROOT, git(ROOT, "rev-parse", "HEAD") + (" + edits" if dirty else "")
     at_now = run_tests(now, [], args.workdir / "junit-now.xml")
     item = lambda test: next((v for k, v in ITEMS.items() if k in test), "")
-    rows = [{"item": item(t), "test": t, "base": at_base.get(t), "now": at_now[t]}
-            for t in at_now]  # fmt: skip
-    rows += [{"item": "(base only)", "test": t, "base": r, "now": None}
-             for t, r in at_base.items() if t not in at_now]  # fmt: skip
-    meta = {"base": base_sha, "now": now_sha, "date": start.strftime("%Y-%m-%d %H:%M UTC"),
-            "seconds": (datetime.datetime.now(datetime.UTC) - start).total_seconds(),
-            "command": f"OMP_NUM_THREADS={THREADS} " + shlex.join(
-                ["python", "scripts/trust_against_base.py", *(argv or sys.argv[1:])])}  # fmt: skip
+    rows = [{"item": item(t), "test": t, "base": at_base.get(t), "now": at_now[t]} for t in at_now]
+    rows += [
+        {"item": "(base only)", "test": t, "base": r, "now": None}
+        for t, r in at_base.items()
+        if t not in at_now
+    ]
+    meta = {
+        "base": base_sha,
+        "now": now_sha,
+        "date": start.strftime("%Y-%m-%d %H:%M UTC"),
+        "seconds": (datetime.datetime.now(datetime.UTC) - start).total_seconds(),
+        "command": f"OMP_NUM_THREADS={THREADS} "
+        + shlex.join(["python", "scripts/trust_against_base.py", *(argv or sys.argv[1:])]),
+    }
     text = markdown(rows, meta)
     print(text)
     failing_at_base = sum((r["base"] or {}).get("outcome") in ("failed", "error") for r in rows)
     passing_now = sum(r["now"] is not None and r["now"]["outcome"] == "passed" for r in rows)
-    print(f"{failing_at_base} of {len(at_now)} tests fail at {base_sha[:7]}; "
-          f"{passing_now} pass now ({meta['seconds']:.0f} s)")  # fmt: skip
+    print(
+        f"{failing_at_base} of {len(at_now)} tests fail at {base_sha[:7]}; "
+        f"{passing_now} pass now ({meta['seconds']:.0f} s)"
+    )
     if args.json:
         args.json.write_text(json.dumps({**meta, "rows": rows, "moved": MOVED}, indent=1) + "\n")
     if args.markdown:

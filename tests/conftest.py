@@ -33,10 +33,11 @@ def write_layout(tmp_path):
 
     def write(name: str = "custom", **fields) -> str:
         base = {
-            key: yaml.safe_dump(shipped[key], default_flow_style=True, sort_keys=False,
-                                width=math.inf).strip()
+            key: yaml.safe_dump(
+                shipped[key], default_flow_style=True, sort_keys=False, width=math.inf
+            ).strip()
             for key in ("walls", "start", "target", "settings")
-        }  # fmt: skip
+        }
         base.update(fields)
         text = "\n".join(f"{k}: {v}" for k, v in base.items() if v is not None) + "\n"
         path = tmp_path / f"{name}.yaml"

@@ -21,8 +21,12 @@ LAYERS = [
 
 
 def layer_of(module: str) -> int | None:
-    found = [(len(name), i) for i, names in enumerate(LAYERS) for name in names
-             if module == name or module.startswith(name + ".")]  # fmt: skip
+    found = [
+        (len(name), i)
+        for i, names in enumerate(LAYERS)
+        for name in names
+        if module == name or module.startswith(name + ".")
+    ]
     return max(found)[1] if found else None
 
 
@@ -44,8 +48,9 @@ def test_imports_point_from_the_commands_down_to_the_world_never_back_up():
             continue
         mine = layer_of(module)
         assert mine is not None, f"{module} belongs to no layer of docs/architecture.md"
-        upward += [f"{module} imports {name}" for name in imports(path)
-                   if (layer_of(name) or 0) > mine]  # fmt: skip
+        upward += [
+            f"{module} imports {name}" for name in imports(path) if (layer_of(name) or 0) > mine
+        ]
     assert upward == []
 
 

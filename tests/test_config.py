@@ -126,8 +126,13 @@ def test_the_schemas_defaults_are_the_default_run_that_conf_composes():
 def test_every_group_option_fills_its_whole_section():
     """A maze or method option that left a key out would inherit maze1's or mdac's value
     from the schema without a word."""
-    for group, section in (("maze", "maze"), ("method", "method"), ("logger", "logger"),
-                           ("worker", "worker"), ("reward", "reward")):  # fmt: skip
+    for group, section in (
+        ("maze", "maze"),
+        ("method", "method"),
+        ("logger", "logger"),
+        ("worker", "worker"),
+        ("reward", "reward"),
+    ):
         options = sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
         for name in options:
             keys = set(OmegaConf.load(CONF_DIR / group / f"{name}.yaml")) - {"defaults"}
@@ -139,20 +144,50 @@ def test_every_group_option_fills_its_whole_section():
 
 
 def test_what_a_resume_must_share_is_marked_in_the_schema():
-    assert identity_keys() == ["seed", "seeds", "speed", "maze.layout", "maze.settings",
-                               "maze.family", "maze.levels", "maze.family_parameters", "method", "train.num_envs", "train.updates_per_step",
-                               "train.fused_update", "learner", "worker", "reward", "obs",
-                               "network", "noise"]  # fmt: skip
+    assert identity_keys() == [
+        "seed",
+        "seeds",
+        "speed",
+        "maze.layout",
+        "maze.settings",
+        "maze.family",
+        "maze.levels",
+        "maze.family_parameters",
+        "method",
+        "train.num_envs",
+        "train.updates_per_step",
+        "train.fused_update",
+        "learner",
+        "worker",
+        "reward",
+        "obs",
+        "network",
+        "noise",
+    ]
 
 
 def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema():
     from mdac.compat import stored_config
 
-    old = {"maze": "maze3", "method": "ddpg", "speed": None, "seed": 0, "seeds": 5,
-           "device": "cpu", "episodes": 3000, "frames": None, "num_envs": 1,
-           "env_overrides": {}, "compile_physics": True, "hidden": (100, 20),
-           "learner": {"gamma": 0.9}, "noise_anneal_episodes": 2400, "eval_interval": 10,
-           "checkpoint_interval": 50, "progress": False}  # fmt: skip
+    old = {
+        "maze": "maze3",
+        "method": "ddpg",
+        "speed": None,
+        "seed": 0,
+        "seeds": 5,
+        "device": "cpu",
+        "episodes": 3000,
+        "frames": None,
+        "num_envs": 1,
+        "env_overrides": {},
+        "compile_physics": True,
+        "hidden": (100, 20),
+        "learner": {"gamma": 0.9},
+        "noise_anneal_episodes": 2400,
+        "eval_interval": 10,
+        "checkpoint_interval": 50,
+        "progress": False,
+    }
     s = stored_config(old)
     assert (s.maze.layout, s.maze.name, s.method.name, s.seeds) == ("maze3", "maze3", "ddpg", 5)
     assert (s.train.episodes, s.noise.anneal_episodes, s.network.hidden) == (3000, 2400, (100, 20))

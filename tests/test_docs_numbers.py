@@ -82,8 +82,14 @@ def test_the_sustained_episode_counts_episodes_as_the_run_numbers_them():
 def test_the_sustained_metric_is_declared_with_its_exact_definition():
     (metric,) = [m for m in METRICS if m.name == "sustained_episode"]
     assert metric.header == "sustained success from episode" and not metric.differences
-    for words in ("50 consecutive training episodes", "s >= e", "s + 49 <= the run's last",
-                  ">= 0.8", "at least 40 of its 50", "the run's last 50 episodes are below"):  # fmt: skip
+    for words in (
+        "50 consecutive training episodes",
+        "s >= e",
+        "s + 49 <= the run's last",
+        ">= 0.8",
+        "at least 40 of its 50",
+        "the run's last 50 episodes are below",
+    ):
         assert words in metric.definition
     assert (metrics.SUSTAINED_WINDOW, metrics.SUSTAINED_LEVEL) == (50, 0.8)
 

@@ -66,9 +66,16 @@ def overrides(name: str) -> tuple[str, ...]:
     # conf/worker/td3.yaml and conf/reward/per_module.yaml as the schema's keys (``config``
     # composes no Hydra groups).
     rest = [s for s in switches if s not in ("worker=td3", "reward=per_module")]
-    return (*rest, *TINY, "worker.name=td3", "worker.twin_critics=true",
-            "worker.policy_noise=0.2", "worker.policy_delay=2", "reward.name=per_module",
-            "reward.progress.speed=1.0")  # fmt: skip
+    return (
+        *rest,
+        *TINY,
+        "worker.name=td3",
+        "worker.twin_critics=true",
+        "worker.policy_noise=0.2",
+        "worker.policy_delay=2",
+        "reward.name=per_module",
+        "reward.progress.speed=1.0",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -109,8 +116,9 @@ def greedy_actions(run_dir: Path, obs: torch.Tensor) -> TensorDict:
 
 
 def drive_script():
-    spec = importlib.util.spec_from_file_location("drive_exported",
-                                                  REPO / "scripts" / "drive_exported.py")  # fmt: skip
+    spec = importlib.util.spec_from_file_location(
+        "drive_exported", REPO / "scripts" / "drive_exported.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -182,8 +190,9 @@ def test_the_drive_script_repeats_the_in_process_episode_in_gymnasium(runs, expo
     if name.startswith("mdac"):  # the gate opened and closed: the held speed is exercised
         assert set(got["speed_on"]) == {True, False}
     # The shipped maze under its name, with the run's settings, is the same world here.
-    (again,) = drive.drive(drive.load_policy(path, contract), drive.make_env(contract, "maze1"),
-                           contract, episodes=1)  # fmt: skip
+    (again,) = drive.drive(
+        drive.load_policy(path, contract), drive.make_env(contract, "maze1"), contract, episodes=1
+    )
     assert_same_episode(again, got, atol=0)
 
 
@@ -260,8 +269,9 @@ def test_one_seed_of_a_seed_batched_run_exports_that_seed(tmp_path):
     export_main([str(run_dir / "seed1"), "--out", str(out)])
     obs = torch.rand(100, 25, generator=torch.Generator().manual_seed(0))
     got = load_exported(out)(obs)["steer"]
-    torch.testing.assert_close(got, greedy_actions(run_dir / "seed1", obs)["steer"], atol=ATOL,
-                               rtol=0)  # fmt: skip
+    torch.testing.assert_close(
+        got, greedy_actions(run_dir / "seed1", obs)["steer"], atol=ATOL, rtol=0
+    )
     assert not torch.allclose(got, greedy_actions(run_dir / "seed0", obs)["steer"])
     assert json.loads(out.with_suffix(".json").read_text())["run"]["seed"] == 1
 
@@ -274,8 +284,9 @@ def test_the_drive_command_prints_json_and_imports_nothing_of_mdac(exported):
         "runpy.run_path('scripts/drive_exported.py', run_name='__main__')\n"
         "print(json.dumps(sorted(m for m in sys.modules if m.split('.')[0] == 'mdac')))\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True,
-                         timeout=300)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=300
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     *report, imported = out.stdout.strip().splitlines()
     result = json.loads("\n".join(report))

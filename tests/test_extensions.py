@@ -28,7 +28,7 @@ SWITCHES = {
     "noise.per_module": [
         "noise.per_module.speed.sigma_init=0.2",
         "noise.per_module.speed.anneal_episodes=2",
-    ],  # fmt: skip
+    ],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -37,7 +37,7 @@ AS_KEYS = {
         "worker.twin_critics=true",
         "worker.policy_noise=0.2",
         "worker.policy_delay=2",
-    ],  # fmt: skip
+    ],
     "reward=per_module": ["reward.name=per_module", "reward.progress.speed=1.0"],
     "obs.target=true": ["obs.target=true"],
     "noise.per_module": SWITCHES["noise.per_module"],
@@ -67,9 +67,16 @@ def test_every_switch_composes_with_every_method_and_maze(maze, method, switch):
 def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
     ddpg, td3 = composed().worker, composed("worker=td3").worker
     assert ddpg.is_ddpg and (ddpg.twin_critics, ddpg.policy_noise, ddpg.policy_delay) == (
-        False, 0.0, 1)  # fmt: skip
+        False,
+        0.0,
+        1,
+    )
     assert (td3.twin_critics, td3.policy_noise, td3.noise_clip, td3.policy_delay) == (
-        True, 0.2, 0.5, 2)  # fmt: skip
+        True,
+        0.2,
+        0.5,
+        2,
+    )
 
 
 @pytest.mark.parametrize(
@@ -78,23 +85,31 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
         (["reward.progress.speed=1.0"], r"reward.progress.speed=1.0 needs reward=per_module"),
         (["reward=per_module", "reward.progress.speed=0"], r"reward=per_module needs a"),
         (["reward.name=mine"], r"reward.name='mine': expected one of"),
-        (["method=double_ddpg", "reward=per_module", "reward.progress.manager=1"],
-         r"reward.progress.manager is set, but method double_ddpg has no manager"),
+        (
+            ["method=double_ddpg", "reward=per_module", "reward.progress.manager=1"],
+            r"reward.progress.manager is set, but method double_ddpg has no manager",
+        ),
         (["worker=td3", "worker.policy_delay=0"], r"worker.policy_delay must be >= 1"),
         (["worker=td3", "worker.policy_noise=-0.1"], r"worker.policy_noise must be a finite"),
-        (["noise.per_module.manager.sigma_init=0.1", "noise.per_module.manager.sigma_end=0.3"],
-         r"noise.per_module.manager: need 0 <= sigma_end <= sigma_init"),
-        (["method=double_ddpg", "noise.per_module.manager.sigma_init=0.1"],
-         r"noise.per_module.manager is set, but method double_ddpg has no manager"),
+        (
+            ["noise.per_module.manager.sigma_init=0.1", "noise.per_module.manager.sigma_end=0.3"],
+            r"noise.per_module.manager: need 0 <= sigma_end <= sigma_init",
+        ),
+        (
+            ["method=double_ddpg", "noise.per_module.manager.sigma_init=0.1"],
+            r"noise.per_module.manager is set, but method double_ddpg has no manager",
+        ),
         (["worker.twin_critics=true"], r"worker.name=ddpg with TD3's worker.twin_critics"),
         (["worker=td3", "worker.noise_clip=0"], r"worker.noise_clip=0 would switch"),
         (["worker=td3", "worker.name=sac"], r"worker.name='sac': expected"),
         (["noise.sigma_end=0.9"], r"^noise: need 0 <= sigma_end <= sigma_init"),
-        (["noise.per_module.speed.anneal_episodes=-1"],
-         r"noise.per_module.speed.anneal_episodes must be >= 0"),
+        (
+            ["noise.per_module.speed.anneal_episodes=-1"],
+            r"noise.per_module.speed.anneal_episodes must be >= 0",
+        ),
         (["maze.episodes=0"], r"maze.episodes must be >= 1"),
     ],
-)  # fmt: skip
+)
 def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
     with pytest.raises(ConfigError, match=message):
         composed(*overrides).check()
@@ -116,16 +131,17 @@ PATH_CASES = [
 def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, fused):
     """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
     counts and the weights of 16 straight ones (a few hundred frames)."""
-    args = ("method=mdac", f"train.fused_update={fused}", "checkpoint.interval=3",
-            *AS_KEYS[switch])  # fmt: skip
+    args = ("method=mdac", f"train.fused_update={fused}", "checkpoint.interval=3", *AS_KEYS[switch])
     first = train_run(config(*args, "train.episodes=8"), tmp_path / "split")
     resumed = train_run(config(*args, "train.episodes=16"), tmp_path / "split", resume=True)
     straight = train_run(config(*args, "train.episodes=16"), tmp_path / "straight")
     assert first["episodes"] == 8 and resumed["episodes"] == 16
     assert resumed["frames"] >= 200 and resumed["updates"] == straight["updates"]
     assert rows(tmp_path / "split" / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
-    a, b = (weights(torch.load(d / "checkpoint.pt", weights_only=False)["agent"])
-            for d in (tmp_path / "split", tmp_path / "straight"))  # fmt: skip
+    a, b = (
+        weights(torch.load(d / "checkpoint.pt", weights_only=False)["agent"])
+        for d in (tmp_path / "split", tmp_path / "straight")
+    )
     torch.testing.assert_close(a, b, rtol=0, atol=0)
 
 
@@ -133,8 +149,10 @@ def weights(agent_state: dict) -> dict:
     """The learned state: parameters, targets and optimizer moments (not the memories)."""
     if "params" in agent_state:  # the fast path
         return {k: agent_state[k] for k in ("params", "target", "adam", "updates")}
-    return {m: {k: v for k, v in lrn.items() if k != "buffer"}
-            for m, lrn in agent_state["learners"].items()}  # fmt: skip
+    return {
+        m: {k: v for k, v in lrn.items() if k != "buffer"}
+        for m, lrn in agent_state["learners"].items()
+    }
 
 
 def test_td3_trains_a_second_critic_and_delays_the_actor():
@@ -145,10 +163,14 @@ def test_td3_trains_a_second_critic_and_delays_the_actor():
         if fused:
             assert agent.groups == ("actor", "critic", "critic2")
             before = agent.params["actor"]["0.4.weight"].clone()
-            batch = {"observation": torch.rand(1, 16, 25), "action": torch.rand(1, 16, 1),
-                     "reward": torch.rand(1, 16, 1), "next_observation": torch.rand(1, 16, 25),
-                     "terminated": torch.zeros(1, 16, 1, dtype=torch.bool),
-                     "smoothing": torch.randn(1, 16, 1)}  # fmt: skip
+            batch = {
+                "observation": torch.rand(1, 16, 25),
+                "action": torch.rand(1, 16, 1),
+                "reward": torch.rand(1, 16, 1),
+                "next_observation": torch.rand(1, 16, 25),
+                "terminated": torch.zeros(1, 16, 1, dtype=torch.bool),
+                "smoothing": torch.randn(1, 16, 1),
+            }
             active = torch.ones(1, 1, dtype=torch.bool)
             agent.learn(batch, active)  # critic step 1: the actor waits
             assert torch.equal(agent.params["actor"]["0.4.weight"], before)
@@ -234,9 +256,13 @@ def test_the_progress_reward_on_maze1_against_hand_computed_values():
 
 
 def test_noise_per_module_sets_each_modules_schedule_apart():
-    s = config("method=mdac", "noise.sigma_init=0.5", "noise.anneal_episodes=10",
-               "noise.per_module.manager.sigma_init=0.2",
-               "noise.per_module.speed.anneal_episodes=2")  # fmt: skip
+    s = config(
+        "method=mdac",
+        "noise.sigma_init=0.5",
+        "noise.anneal_episodes=10",
+        "noise.per_module.manager.sigma_init=0.2",
+        "noise.per_module.speed.anneal_episodes=2",
+    )
     for fused in (True, False):
         s.train.fused_update = fused
         agent = make_agent(s, 25)

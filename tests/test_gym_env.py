@@ -31,8 +31,9 @@ def test_ids_are_registered_without_importing_the_package_first_even_after_an_av
         "assert obs.shape == (25,), obs.shape\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == ("['mdac/Corridor-v0', 'mdac/Maze1-v0', 'mdac/Maze2-v0', "
-                                  "'mdac/Maze3-v0']")  # fmt: skip
+    assert out.stdout.strip() == (
+        "['mdac/Corridor-v0', 'mdac/Maze1-v0', 'mdac/Maze2-v0', 'mdac/Maze3-v0']"
+    )
 
 
 @pytest.mark.parametrize("env_id", IDS)

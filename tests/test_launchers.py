@@ -12,9 +12,16 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = ["+experiment=maze1_methods", "seeds=2", "train.episodes=3", "eval.interval=3",
-        "threads=1", "train.progress=false", "train.compile_update=false",
-        "train.compile_physics=false"]  # fmt: skip
+TINY = [
+    "+experiment=maze1_methods",
+    "seeds=2",
+    "train.episodes=3",
+    "eval.interval=3",
+    "threads=1",
+    "train.progress=false",
+    "train.compile_update=false",
+    "train.compile_physics=false",
+]
 
 
 def sweep(tmp_path, *launcher):
@@ -23,8 +30,11 @@ def sweep(tmp_path, *launcher):
     assert done.returncode == 0, done.stderr[-3000:]
     summaries = sorted(tmp_path.glob("maze1/*/v0_*/seeds0-1/summary.json"))
     assert [p.parent.parent.parent.name + "/" + p.parent.parent.name for p in summaries] == [
-        "double_ddpg/v0_40", "double_ddpg/v0_60", "mdac/v0_40", "mdac/v0_60"
-    ]  # fmt: skip
+        "double_ddpg/v0_40",
+        "double_ddpg/v0_60",
+        "mdac/v0_40",
+        "mdac/v0_60",
+    ]
     for path in summaries:
         assert json.loads(path.read_text())["seeds"] == [0, 1]
     return done
@@ -60,8 +70,12 @@ def test_experiment_runs_in_parallel_with_the_joblib_launcher(tmp_path):
 @needs("hydra_plugins.hydra_submitit_launcher")
 def test_experiment_runs_through_submitit_like_on_a_cluster(tmp_path):
     """submitit's local executor: the code path of submitit_slurm, without a SLURM."""
-    sweep(tmp_path, "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=15",
-          "hydra.launcher.cpus_per_task=1")  # fmt: skip
+    sweep(
+        tmp_path,
+        "hydra/launcher=submitit_local",
+        "hydra.launcher.timeout_min=15",
+        "hydra.launcher.cpus_per_task=1",
+    )
     assert list(tmp_path.glob(".submitit/*/*_log.out"))  # submitit's own per-job logs
 
 
@@ -70,5 +84,9 @@ def test_experiment_runs_through_submitit_like_on_a_cluster(tmp_path):
 def test_experiment_runs_on_a_local_ray_instance(tmp_path):
     """Ray on loopback: the launcher starts a local Ray (no cluster address) and runs each
     job as a Ray task; a real cluster is `hydra.launcher.ray.init.address=<head>:6379`."""
-    sweep(tmp_path, "hydra/launcher=ray", "+hydra.launcher.ray.init.num_cpus=2",
-          "+hydra.launcher.ray.init.include_dashboard=false")  # fmt: skip
+    sweep(
+        tmp_path,
+        "hydra/launcher=ray",
+        "+hydra.launcher.ray.init.num_cpus=2",
+        "+hydra.launcher.ray.init.include_dashboard=false",
+    )

@@ -20,8 +20,11 @@ MAZE1_RING = yaml.safe_load((LAYOUT_DIR / "maze1.yaml").read_text())["walls"][0]
 # The shipped worlds as they were checked against MAZES.md, vertex by vertex, against a
 # transcription of the spec (7407ec7's envs/reference.py): the layout files are now the one
 # home of the geometry (the oracle reads them too), so their digests pin them to that check.
-SPEC_DIGESTS = {"maze1": "7098c1a4ff431ae2", "maze2": "5cd269ec5ea7eda1",
-                "maze3": "dd7a17968caf240f"}  # fmt: skip
+SPEC_DIGESTS = {
+    "maze1": "7098c1a4ff431ae2",
+    "maze2": "5cd269ec5ea7eda1",
+    "maze3": "dd7a17968caf240f",
+}
 
 
 @pytest.mark.parametrize("maze", ["maze1", "maze2", "maze3"])
@@ -32,8 +35,9 @@ def test_shipped_layout_files_are_the_worlds_checked_against_the_spec(maze):
     spec = LAYOUTS[maze]  # ... and the float64 oracle reads the same world
     np.testing.assert_array_equal(layout.walls[0][:-1], np.asarray(spec["walls"][0], float))
     assert layout.start == spec["start"] and layout.target == spec["target"]
-    assert dataclasses.asdict(layout.settings) == {k: spec[k] for k in
-                                                   dataclasses.asdict(layout.settings)}  # fmt: skip
+    assert dataclasses.asdict(layout.settings) == {
+        k: spec[k] for k in dataclasses.asdict(layout.settings)
+    }
 
 
 def test_available_mazes_lists_the_three_paper_mazes():
@@ -90,7 +94,7 @@ BAD_LAYOUTS = {
         {
             "walls": json.dumps(
                 [MAZE1_RING, [[150, 161], [152, 161], [152, 199], [150, 199], [150, 161]]]
-            )  # fmt: skip
+            )
         },
         r"target \[260.0, 160.0, 300.0, 200.0\] cannot be reached",
     ),
@@ -146,9 +150,7 @@ def test_bad_layout_is_refused_naming_file_and_problem(write_layout, case):
 
 def test_walls_of_two_polygons_crossing_are_refused(write_layout):
     path = write_layout(
-        walls=json.dumps(
-            [MAZE1_RING, [[100, 150], [120, 150], [120, 170], [100, 170], [100, 150]]]
-        )  # fmt: skip
+        walls=json.dumps([MAZE1_RING, [[100, 150], [120, 150], [120, 170], [100, 170], [100, 150]]])
     )
     with pytest.raises(LayoutError, match=r"walls\[0\] edge \d+ crosses walls\[1\]"):
         load_layout(path)

@@ -44,14 +44,23 @@ MAX_TURN = math.radians(FAMILY.settings["max_turn_deg"])
 # Levels 0-3, the first two with a block (6, 9) and the first test level of the default
 # family, as generated when the family was made: the same on every machine. A change to how
 # levels are made changes them: then bump envs.generation.GENERATOR_VERSION (runs record it).
-DIGESTS = {0: "39649fdcf6373f3d", 1: "25f0f392e4a9c54a", 2: "d969e37d62eebad4",
-           3: "b7219c786b0a1b75", 6: "d514f8d6c9530cc7", 9: "e968c9a0fc73cc43",
-           1_000_000: "8ebd0b558032a1a8"}  # fmt: skip
+DIGESTS = {
+    0: "39649fdcf6373f3d",
+    1: "25f0f392e4a9c54a",
+    2: "d969e37d62eebad4",
+    3: "b7219c786b0a1b75",
+    6: "d514f8d6c9530cc7",
+    9: "e968c9a0fc73cc43",
+    1_000_000: "8ebd0b558032a1a8",
+}
 GENERATOR_VERSION_OF_THESE_DIGESTS = 1
 # A fixed-action rollout of each paper maze with every measurement on, on the commit before
 # levels existed (542364c): a single-maze env steps bitwise as it did.
-SINGLE_MAZE_ROLLOUTS = {"maze1": "577a7cb8ed4ee727", "maze2": "1880bd68f7fb6d39",
-                        "maze3": "d1329a8b3b11f60c"}  # fmt: skip
+SINGLE_MAZE_ROLLOUTS = {
+    "maze1": "577a7cb8ed4ee727",
+    "maze2": "1880bd68f7fb6d39",
+    "maze3": "d1329a8b3b11f60c",
+}
 
 
 # -- the family ------------------------------------------------------------------------------
@@ -75,8 +84,13 @@ def test_generate_mazes_writes_the_same_files_each_time(tmp_path):
     for out in ("a", "b"):
         main(["--family", "corridor", "--seeds", "0", "1", "2", "3", "--out", str(tmp_path / out)])
     names = sorted(p.name for p in (tmp_path / "a").iterdir())
-    assert names == ["corridor-0.yaml", "corridor-1.yaml", "corridor-2.yaml", "corridor-3.yaml",
-                     "sheet.png"]  # fmt: skip
+    assert names == [
+        "corridor-0.yaml",
+        "corridor-1.yaml",
+        "corridor-2.yaml",
+        "corridor-3.yaml",
+        "sheet.png",
+    ]
     for name in names:
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
     env = MazeEnv(tmp_path / "a" / "corridor-2.yaml")  # a level file loads like any layout
@@ -116,8 +130,11 @@ def test_the_turn_bounds_are_the_world_notes_right_angle_figures():
 @pytest.mark.slow  # ~5 s: the same figures as scripts/family_stats.py, on fewer levels
 def test_a_robot_reacting_to_its_rays_finishes_block_free_levels_slowly_but_not_at_v0():
     finished = {V0 * SPEED_RATE_MIN: 0, V0: 0}
-    levels = [s for s in range(24) if all(f["kind"] == "turn" for f in
-                                          FAMILY.generate(s).generated["features"])]  # fmt: skip
+    levels = [
+        s
+        for s in range(24)
+        if all(f["kind"] == "turn" for f in FAMILY.generate(s).generated["features"])
+    ]
     for speed in finished:
         for seed in levels:
             env = MazeEnv(FAMILY.generate(seed), speed=speed)
@@ -202,8 +219,18 @@ def _rollout(env: MazeEnv, steps: int, seed: int = 0):
         td["speed_on"] = torch.rand(n, 1, generator=g) < 0.5
         td, root = env.step_and_maybe_reset(td)
         nxt = td["next"]
-        out.append(torch.cat([nxt["observation"], nxt["reward"], nxt["done"].float(),
-                              nxt["progress"], nxt["pose"]], -1))  # fmt: skip
+        out.append(
+            torch.cat(
+                [
+                    nxt["observation"],
+                    nxt["reward"],
+                    nxt["done"].float(),
+                    nxt["progress"],
+                    nxt["pose"],
+                ],
+                -1,
+            )
+        )
         td = root
     return torch.stack(out)  # (T, B, k)
 
@@ -220,15 +247,26 @@ def test_robots_in_their_own_levels_step_bitwise_like_one_env_per_level(compiled
     singles = [MazeEnv(levels.layout(i), batch_size=[1], **kw) for i in range(6)]
     tds = [env.reset() for env in singles]
     for t in range(300):
-        actions = (torch.rand(6, 1, generator=g) * 2 - 1, torch.rand(6, 1, generator=g) * 2 - 1,
-                   torch.rand(6, 1, generator=g) < 0.5)  # fmt: skip
+        actions = (
+            torch.rand(6, 1, generator=g) * 2 - 1,
+            torch.rand(6, 1, generator=g) * 2 - 1,
+            torch.rand(6, 1, generator=g) < 0.5,
+        )
         for i, env in enumerate(singles):
             td = tds[i]
             td["steer"], td["speed_cmd"], td["speed_on"] = (a[i : i + 1] for a in actions)
             td, tds[i] = env.step_and_maybe_reset(td)
             nxt = td["next"]
-            row = torch.cat([nxt["observation"], nxt["reward"], nxt["done"].float(),
-                             nxt["progress"], nxt["pose"]], -1)[0]  # fmt: skip
+            row = torch.cat(
+                [
+                    nxt["observation"],
+                    nxt["reward"],
+                    nxt["done"].float(),
+                    nxt["progress"],
+                    nxt["pose"],
+                ],
+                -1,
+            )[0]
             if compiled:
                 torch.testing.assert_close(row, many[t, i], atol=1e-3, rtol=1e-5)
                 done = row.shape[-1] - 5  # the done flag's column
@@ -272,17 +310,21 @@ def test_the_level_env_passes_torchrl_and_gymnasium_checks():
 
 def test_training_on_five_levels_then_evaluating_on_held_out_ones(tmp_path, capsys):
     run = tmp_path / "run"
-    summary = train_job(run, "maze=corridor", "maze.levels=5", "method=mdac", "train.episodes=4",
-                        "eval.interval=2")  # fmt: skip
+    summary = train_job(
+        run, "maze=corridor", "maze.levels=5", "method=mdac", "train.episodes=4", "eval.interval=2"
+    )
     assert summary["episodes"] == 4 and summary["world"]["name"] == "corridor"
     world = json.loads((run / "summary.json").read_text())["world"]
     assert world["digest"] == summary["world"]["digest"]
     report = evaluate_main([str(run), "--levels", "train", "test", "--episodes", "3"])
-    assert report["train"]["levels"] == [0, 3] and report["test"]["levels"] == [TEST_START,
-                                                                               TEST_START + 3]  # fmt: skip
+    assert report["train"]["levels"] == [0, 3] and report["test"]["levels"] == [
+        TEST_START,
+        TEST_START + 3,
+    ]
     assert [e["level"] for e in report["test"]["per_level"]] == [TEST_START + k for k in range(3)]
-    assert report["gap"]["success_rate"] == (report["train"]["success_rate"]
-                                             - report["test"]["success_rate"])  # fmt: skip
+    assert report["gap"]["success_rate"] == (
+        report["train"]["success_rate"] - report["test"]["success_rate"]
+    )
     saved = json.loads((run / "eval" / "report.json").read_text())
     assert saved["test"] == report["test"]
     assert (run / "eval" / "test_route.png").exists()
@@ -350,17 +392,28 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
 
     sweep = tmp_path / "sweep"
     short = ("seeds=2", "train.episodes=3", "eval.interval=3")
-    train_job(sweep / "corridor_levels4/mdac", "maze=corridor", "maze.levels=4", "+arm=mdac",
-              *short)  # fmt: skip
-    train_job(sweep / "corridor_levelsinfinite/ddpg", "maze=corridor", "maze.levels=infinite",
-              "+arm=ddpg_30", *short)  # fmt: skip
+    train_job(
+        sweep / "corridor_levels4/mdac", "maze=corridor", "maze.levels=4", "+arm=mdac", *short
+    )
+    train_job(
+        sweep / "corridor_levelsinfinite/ddpg",
+        "maze=corridor",
+        "maze.levels=infinite",
+        "+arm=ddpg_30",
+        *short,
+    )
     train_job(sweep / "maze1/mdac", "maze=maze1", "+arm=mdac", *short)  # tested on levels too
     out = tmp_path / "report"
     result = report_main([str(sweep), "--out", str(out), "--test-levels", "3", "--keep-runs"])
     rows = result["generalization"]["rows"]
     assert sorted((r["arm"], str(r["levels"]), r["seed"]) for r in rows) == [
-        ("ddpg at 30", "infinite", 0), ("ddpg at 30", "infinite", 1),
-        ("mdac", "4", 0), ("mdac", "4", 1), ("mdac", "maze1", 0), ("mdac", "maze1", 1)]  # fmt: skip
+        ("ddpg at 30", "infinite", 0),
+        ("ddpg at 30", "infinite", 1),
+        ("mdac", "4", 0),
+        ("mdac", "4", 1),
+        ("mdac", "maze1", 0),
+        ("mdac", "maze1", 1),
+    ]
     for row in rows:  # each seed on its own training levels and the held-out ones
         saved = json.loads((sweep / _seed_dir(row) / "levels_eval.json").read_text())
         assert [e["level"] for e in saved["test"]["per_level"]] == [
@@ -375,8 +428,12 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
         else:
             assert row["gap"] == row["train_success"] - row["test_success"]
             assert len(saved["train"]["per_level"]) == 3
-    for name in ("generalization.csv", "generalization.md", "test_success_vs_levels.png",
-                 "routes_test_levels.png"):  # fmt: skip
+    for name in (
+        "generalization.csv",
+        "generalization.md",
+        "test_success_vs_levels.png",
+        "routes_test_levels.png",
+    ):
         assert (out / name).exists(), name
     saved_maze2 = json.loads((sweep / "maze1/mdac/seed0/levels_eval.json").read_text())["maze2"]
     rebuilt = report_main(
@@ -386,8 +443,9 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
     assert json.dumps(rebuilt["generalization"]["rows"]) == json.dumps(rows)
     (sweep / "corridor_levels4/mdac/seed1/summary.json").unlink()  # as if still training
     partial = report_main([str(sweep), "--out", str(tmp_path / "partial"), "--test-levels", "3"])
-    assert ("mdac", 4, 1) not in {(r["arm"], r["levels"], r["seed"])
-                                  for r in partial["generalization"]["rows"]}  # fmt: skip
+    assert ("mdac", 4, 1) not in {
+        (r["arm"], r["levels"], r["seed"]) for r in partial["generalization"]["rows"]
+    }
     assert len(partial["generalization"]["rows"]) == len(rows) - 1
     # An evaluation cached by code that evaluated less (no zero-shot maze2) is done again.
     cached = sweep / "maze1/mdac/seed0" / "levels_eval.json"
@@ -399,8 +457,11 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
 
 
 def _seed_dir(row: dict) -> str:
-    job = {"4": "corridor_levels4/mdac", "infinite": "corridor_levelsinfinite/ddpg",
-           "maze1": "maze1/mdac"}[str(row["levels"])]  # fmt: skip
+    job = {
+        "4": "corridor_levels4/mdac",
+        "infinite": "corridor_levelsinfinite/ddpg",
+        "maze1": "maze1/mdac",
+    }[str(row["levels"])]
     return f"{job}/seed{row['seed']}"
 
 
@@ -434,8 +495,7 @@ def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_r
     from mdac.analysis.generalization import differences_table
 
     def row(arm, levels, test, gap=0.0, speed=30.0):
-        return {"arm": arm, "levels": levels, "test_success": test, "gap": gap,
-                "test_speed": speed}  # fmt: skip
+        return {"arm": arm, "levels": levels, "test_success": test, "gap": gap, "test_speed": speed}
 
     rows = [row("mdac", 100, t) for t in (0.7, 0.8, 0.9)]
     rows += [row("double_ddpg", 100, t) for t in (0.3, 0.4, 0.5)]
@@ -444,15 +504,22 @@ def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_r
     rows += [row("mdac", "maze1", 1.0), row("double_ddpg", "maze1", 0.0)]  # a paper maze
     table, markdown = differences_table(rows)
     assert [(d["first"], d["second"], d["levels"]) for d in table] == [
-        ("mdac", "double_ddpg", "maze1"), ("mdac", "double_ddpg", 10),
-        ("mdac", "double_ddpg", 100), ("mdac", "double_ddpg", "pooled: 10, 100")]  # fmt: skip
+        ("mdac", "double_ddpg", "maze1"),
+        ("mdac", "double_ddpg", 10),
+        ("mdac", "double_ddpg", 100),
+        ("mdac", "double_ddpg", "pooled: 10, 100"),
+    ]
     table = table[1:]
     pooled = table[2]["test_success"]  # the mean of the N = 10 and 100 differences only
     assert pooled["mean"] == pytest.approx(((0.5 - 0.4) + (0.8 - 0.4)) / 2) and pooled["n"] == 4
     assert "| mdac - double_ddpg | pooled: 10, 100 | +0.25 (n = 4, no CI) |" in markdown
     # Paper mazes by name, whatever order their rows (or a set of them) come in.
-    mazes = [row(arm, maze, t) for maze in ("maze2", "maze1") for arm in ("mdac", "double_ddpg")
-             for t in (0.1, 0.2)]  # fmt: skip
+    mazes = [
+        row(arm, maze, t)
+        for maze in ("maze2", "maze1")
+        for arm in ("mdac", "double_ddpg")
+        for t in (0.1, 0.2)
+    ]
     assert [d["levels"] for d in differences_table(mazes)[0]] == ["maze1", "maze2"]
     # Holm over the table's finite p: N = 100's (0.008) is the only one, so unchanged.
     assert [d["holm_p_test_success"] for d in table][1] == pytest.approx(0.0080, abs=1e-4)

@@ -351,8 +351,13 @@ def test_actions_that_require_grad_leave_no_autograd_history_in_the_env():
 def test_float64_actions_give_the_specs_float32_observations():
     env = MazeEnv("maze1", batch_size=[2], speed_control=True)
     env.reset()
-    out = step(env, steer=np.array([0.3, -0.2]), speed_cmd=np.array([0.5, 0.1]),
-               speed_on=np.array([True, False]), dtype=torch.float64)  # fmt: skip
+    out = step(
+        env,
+        steer=np.array([0.3, -0.2]),
+        speed_cmd=np.array([0.5, 0.1]),
+        speed_on=np.array([True, False]),
+        dtype=torch.float64,
+    )
     for key in ("observation", "reward", "pose", "speed"):
         assert out[key].dtype == torch.float32, key
     assert env._state.dtype == torch.float32

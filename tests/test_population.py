@@ -17,20 +17,32 @@ from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
 from mdac.methods import get_method
 from mdac.training import train
 
-NOISE = {m: dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
-         for m in ("manager", "steer", "speed")}  # fmt: skip
+NOISE = {
+    m: dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
+    for m in ("manager", "steer", "speed")
+}
 
 
 def transitions(n: int, obs_dim: int, gate_p: float, seed: int) -> TensorDict:
     g = torch.Generator().manual_seed(seed)
     r = lambda *shape: torch.rand(*shape, generator=g)  # noqa: E731
     terminated = r(n, 1) < 0.2
-    return TensorDict({
-        "observation": r(n, obs_dim), "manager": r(n, 1) * 2 - 1, "steer": r(n, 1) * 2 - 1,
-        "speed_cmd": r(n, 1) * 2 - 1, "speed_on": r(n, 1) < gate_p,
-        "next": {"observation": r(n, obs_dim), "reward": r(n, 1) - 0.5,
-                 "terminated": terminated, "done": terminated | (r(n, 1) < 0.1)},
-    }, batch_size=[n])  # fmt: skip
+    return TensorDict(
+        {
+            "observation": r(n, obs_dim),
+            "manager": r(n, 1) * 2 - 1,
+            "steer": r(n, 1) * 2 - 1,
+            "speed_cmd": r(n, 1) * 2 - 1,
+            "speed_on": r(n, 1) < gate_p,
+            "next": {
+                "observation": r(n, obs_dim),
+                "reward": r(n, 1) - 0.5,
+                "terminated": terminated,
+                "done": terminated | (r(n, 1) < 0.1),
+            },
+        },
+        batch_size=[n],
+    )
 
 
 def reference_params(agent: ReferenceAgent) -> dict[str, list[torch.Tensor]]:
@@ -71,28 +83,37 @@ WORKERS = {
     "ddpg": WorkerConfig(),
     "td3": WorkerConfig(
         "td3", twin_critics=True, policy_noise=0.2, noise_clip=0.5, policy_delay=2
-    ),  # conf/worker/td3.yaml  # fmt: skip
+    ),  # conf/worker/td3.yaml
 }
 # Every network with DDPG; TD3 with the paper's network and a deeper ELU one.
 CASES = [(n, "ddpg") for n in NETWORKS] + [("relu-100-20", "td3"), ("elu-64-32-16", "td3")]
 # By default: the paper's modules for each method (ddpg: one module, double_ddpg: two that
 # act every step, mdac: three, one masked), and mdac with a deeper ELU network and TD3's
 # workers. The rest of the grid, and every compiled case, under -m slow.
-DEFAULT = {("mdac", "relu-100-20", "ddpg"), ("double_ddpg", "relu-100-20", "ddpg"),
-           ("ddpg", "relu-100-20", "ddpg"), ("mdac", "elu-64-32-16", "td3")}  # fmt: skip
+DEFAULT = {
+    ("mdac", "relu-100-20", "ddpg"),
+    ("double_ddpg", "relu-100-20", "ddpg"),
+    ("ddpg", "relu-100-20", "ddpg"),
+    ("mdac", "elu-64-32-16", "td3"),
+}
 UPDATE_CASES = [
-    pytest.param(compile, method, network, worker,
-                 marks=() if not compile and (method, network, worker) in DEFAULT
-                 else pytest.mark.slow)
+    pytest.param(
+        compile,
+        method,
+        network,
+        worker,
+        marks=() if not compile and (method, network, worker) in DEFAULT else pytest.mark.slow,
+    )
     for compile in (False, True)
     for method in ("mdac", "double_ddpg", "ddpg")
     for network, worker in CASES
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize("compile, method, network, worker", UPDATE_CASES)
-def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network, worker,
-                                                       monkeypatch):  # fmt: skip
+def test_stacked_update_equals_per_module_torchrl_loss(
+    method, compile, network, worker, monkeypatch
+):
     """Two seeds stacked vs two reference agents (DDPGLoss, or TD3Loss for worker=td3, +
     torch Adam + SoftUpdate, TorchRL buffers) fed the same transitions, the same batch
     indices and (TD3) the same target-smoothing noise, for 30 rounds; for networks of
@@ -102,10 +123,20 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
     references = []
     for seed in seeds:
         torch.manual_seed(seed)
-        references.append(ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4,
-                                worker=work))  # fmt: skip
-    pop = StackedAgent(get_method(method), seeds, 25, net, learner, NOISE, robots_per_seed=4,
-                     compile_update=compile, worker=work)  # fmt: skip
+        references.append(
+            ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4, worker=work)
+        )
+    pop = StackedAgent(
+        get_method(method),
+        seeds,
+        25,
+        net,
+        learner,
+        NOISE,
+        robots_per_seed=4,
+        compile_update=compile,
+        worker=work,
+    )
     initial = population_params(pop, 0)
     for i, ref in enumerate(references):
         start = population_params(pop, i)
@@ -114,8 +145,10 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
 
     for round_ in range(30):
         # Few gated steps early: MDAC's speed worker becomes ready rounds after the others.
-        data = [transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i)
-                for i in range(len(seeds))]  # fmt: skip
+        data = [
+            transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i)
+            for i in range(len(seeds))
+        ]
         pop.store(torch.stack(data, 0).reshape(-1))  # seed after seed, as the env batches
         for i, ref in enumerate(references):
             ref.store(data[i])
@@ -146,8 +179,11 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
                 torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6, msg=key)
         assert pop.module_updates(i) == ref.module_updates()
     trained = population_params(pop, 0)
-    moved = max((a - b).abs().max().item() for key in trained
-                for a, b in zip(trained[key], initial[key], strict=True))  # fmt: skip
+    moved = max(
+        (a - b).abs().max().item()
+        for key in trained
+        for a, b in zip(trained[key], initial[key], strict=True)
+    )
     assert moved > 1e-4  # the comparison is of trained parameters, not of the initial ones
     if method == "mdac":
         counts = pop.module_updates(0)
@@ -155,8 +191,15 @@ def test_stacked_update_equals_per_module_torchrl_loss(method, compile, network,
 
 
 def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
-    pop = StackedAgent(get_method("mdac"), [0, 1, 2], 25, NetworkConfig(),
-                     LearnerConfig(), NOISE, robots_per_seed=2)  # fmt: skip
+    pop = StackedAgent(
+        get_method("mdac"),
+        [0, 1, 2],
+        25,
+        NetworkConfig(),
+        LearnerConfig(),
+        NOISE,
+        robots_per_seed=2,
+    )
     data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
     flat = torch.stack(data, 0).reshape(-1)
     pop.store(flat)
@@ -240,7 +283,8 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
         for name, x in a["params"][group].items():
             assert torch.equal(x[2], b["params"][group][name][0]), name
     assert (a["memory"]["size"][2] == 256).all() and torch.equal(
-        a["memory"]["cursor"][2], b["memory"]["cursor"][0])  # fmt: skip
+        a["memory"]["cursor"][2], b["memory"]["cursor"][0]
+    )
 
 
 def test_seeds_need_the_fast_path():
@@ -261,8 +305,14 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     from mdac.analysis.evaluate import load_run
     from mdac.training.greedy import evaluate
 
-    s = config("method=mdac", "seeds=2", "train.frames=600", "eval.interval=0",
-               "network.hidden=[32,16]", f"network.activation={activation}")  # fmt: skip
+    s = config(
+        "method=mdac",
+        "seeds=2",
+        "train.frames=600",
+        "eval.interval=0",
+        "network.hidden=[32,16]",
+        f"network.activation={activation}",
+    )
     summary = train(s, tmp_path)
     state = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
     pop = make_agent(s, state["obs_dim"])
@@ -274,8 +324,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
             _, policy, env, _ = load_run(tmp_path / f"seed{i}")
             single = policy(TensorDict({"observation": obs[i : i + 1]}, batch_size=[1]))
             for key in ("manager", "steer", "speed_cmd"):
-                torch.testing.assert_close(single[key][0], stacked[key][i], rtol=1e-5,
-                                           atol=1e-6)  # fmt: skip
+                torch.testing.assert_close(single[key][0], stacked[key][i], rtol=1e-5, atol=1e-6)
             greedy = evaluate(policy, env)["episodes"][0]
             final = summary["per_seed"][i]["final_greedy"]
             assert (greedy["steps"], greedy["success"]) == (final["steps"], final["success"])
@@ -287,8 +336,9 @@ def test_both_paths_implement_the_training_agent_interface_with_the_same_return_
 
     from mdac.agents import TrainingAgent
 
-    wanted = [n for n, v in vars(TrainingAgent).items() if inspect.isfunction(v)
-              and not n.startswith("_")]  # fmt: skip
+    wanted = [
+        n for n, v in vars(TrainingAgent).items() if inspect.isfunction(v) and not n.startswith("_")
+    ]
     assert {"store", "update", "anneal", "snapshot", "state_dict"} <= set(wanted)
     results = {}
     for fused in (True, False):

@@ -31,9 +31,18 @@ FIGURES = ("reward.png", "steps.png", "success.png", "routes.png", "speed.png", 
 def sweep(tmp_path_factory):
     """The maze1_methods preset, shrunk: 2 methods x 2 speeds, 2 seeds batched per job."""
     out = tmp_path_factory.mktemp("sweep")
-    cmd = [sys.executable, "train.py", "-m", "+experiment=maze1_methods", "seeds=2",
-           "train.episodes=12", "eval.interval=3", f"hydra.sweep.dir={out}", "logger=wandb",
-           *EAGER]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "train.py",
+        "-m",
+        "+experiment=maze1_methods",
+        "seeds=2",
+        "train.episodes=12",
+        "eval.interval=3",
+        f"hydra.sweep.dir={out}",
+        "logger=wandb",
+        *EAGER,
+    ]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
     return out
@@ -59,8 +68,7 @@ def kept_report(sweep, tmp_path_factory):
 
 def test_the_experiment_preset_runs_one_job_per_method_and_speed(sweep):
     jobs = sorted(p.parent.relative_to(sweep).as_posix() for p in sweep.rglob("checkpoint.pt"))
-    assert jobs == [f"maze1/{m}/v0_{v}/seeds0-1" for m in ("double_ddpg", "mdac")
-                    for v in (40, 60)]  # fmt: skip
+    assert jobs == [f"maze1/{m}/v0_{v}/seeds0-1" for m in ("double_ddpg", "mdac") for v in (40, 60)]
 
 
 def test_each_job_of_the_sweep_is_its_own_wandb_run_in_the_sweeps_group(sweep):
@@ -78,8 +86,12 @@ def test_report_writes_every_figure_and_the_table(kept_report):
     for name in FIGURES:
         assert (out / name).stat().st_size > 10_000, name  # a real picture, not an empty axes
     table = (out / "results.md").read_text()
-    for condition in ("double_ddpg, v0 = 40", "double_ddpg, v0 = 60", "mdac, v0 = 40",
-                      "mdac, v0 = 60"):  # fmt: skip
+    for condition in (
+        "double_ddpg, v0 = 40",
+        "double_ddpg, v0 = 60",
+        "mdac, v0 = 40",
+        "mdac, v0 = 60",
+    ):
         assert f"| {condition} | 2 |" in table
     results = json.loads((out / "results.json").read_text())
     assert len(results["conditions"]) == 4
@@ -122,8 +134,7 @@ def test_a_difference_over_strata_weighs_each_stratum_alike_whatever_its_seeds()
     from mdac.analysis.statistics import stratified_difference, welch_p
 
     a, b = [[1.0] * 8, [0.0, 0.0]], [[1.0, 1.0], [0.0] * 8]
-    assert stratified_difference(a, b) == {"n": 10, "of": 10, "mean": 0.0, "low": 0.0,
-                                           "high": 0.0}  # fmt: skip
+    assert stratified_difference(a, b) == {"n": 10, "of": 10, "mean": 0.0, "low": 0.0, "high": 0.0}
     a, b = [[0.6, 0.9, 0.7], [0.2, 0.4]], [[0.5, 0.6], [0.1, 0.3, 0.2, 0.2]]
     stat = stratified_difference(a, b)
     assert stat["mean"] == pytest.approx(((0.6 + 0.9 + 0.7) / 3 - 0.55 + 0.3 - 0.2) / 2)
@@ -152,18 +163,27 @@ def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method(
     variant in every panel; labels name the maze once a report spans several."""
     from mdac.analysis.plots import _facets, _names
 
-    groups = {(maze, method, v0, f"worker={worker}"): []
-              for maze, v0 in (("maze2", 50.0), ("maze3", 40.0))
-              for method in ("double_ddpg", "mdac") for worker in ("ddpg", "td3")}  # fmt: skip
+    groups = {
+        (maze, method, v0, f"worker={worker}"): []
+        for maze, v0 in (("maze2", 50.0), ("maze3", 40.0))
+        for method in ("double_ddpg", "mdac")
+        for worker in ("ddpg", "td3")
+    }
     panels, colors, series, columns = _facets(groups)
-    assert list(panels) == ["maze2, double_ddpg", "maze2, mdac", "maze3, double_ddpg",
-                            "maze3, mdac"]  # fmt: skip
+    assert list(panels) == [
+        "maze2, double_ddpg",
+        "maze2, mdac",
+        "maze3, double_ddpg",
+        "maze3, mdac",
+    ]
     assert columns == 2
     assert {series[c] for c in groups} == {"worker=ddpg", "worker=td3"}
     for condition in groups:
         assert colors[condition] == colors[("maze2", "mdac", 50.0, condition[3])]
-    assert colors[("maze2", "mdac", 50.0, "worker=ddpg")] != colors[("maze2", "mdac", 50.0,
-                                                                       "worker=td3")]  # fmt: skip
+    assert (
+        colors[("maze2", "mdac", 50.0, "worker=ddpg")]
+        != colors[("maze2", "mdac", 50.0, "worker=td3")]
+    )
     assert (
         _names(groups)[("maze3", "mdac", 40.0, "worker=td3")] == "maze3, mdac, v0 = 40 (worker=td3)"
     )
@@ -204,10 +224,15 @@ def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
 
     def config(seed, gamma, method, commit):
         history = [{"commit": commit, "started": {"episodes": [0]}, "ended": {"episodes": [9]}}]
-        return {"seed": seed, "speed": 40, "learner": {"gamma": gamma, "tau": 0.1},
-                "method": {"name": method, "modules": [method]}, "code": {"commit": commit},
-                "history": history,
-                "maze": {"name": "maze1", "settings": {"step_reward": None}}}  # fmt: skip
+        return {
+            "seed": seed,
+            "speed": 40,
+            "learner": {"gamma": gamma, "tau": 0.1},
+            "method": {"name": method, "modules": [method]},
+            "code": {"commit": commit},
+            "history": history,
+            "maze": {"name": "maze1", "settings": {"step_reward": None}},
+        }
 
     same = _variants({"a": config(0, 0.9, "mdac", "x"), "b": config(1, 0.9, "ddpg", "y")})
     assert same == {"a": "", "b": ""}  # seed, method, code version and history: no condition
@@ -229,14 +254,23 @@ def test_a_setting_is_named_wherever_it_was_varied_and_the_default_speed_is_the_
     from mdac.analysis.runs import _variants
 
     def config(maze, speed, worker, v0=40.0):
-        return {"speed": speed, "world": {"settings": {"v0": v0}},
-                "method": {"name": "mdac"}, "maze": {"name": maze},
-                "worker": {"name": worker, "twin_critics": worker == "td3"}}  # fmt: skip
+        return {
+            "speed": speed,
+            "world": {"settings": {"v0": v0}},
+            "method": {"name": "mdac"},
+            "maze": {"name": maze},
+            "worker": {"name": worker, "twin_critics": worker == "td3"},
+        }
 
     labels = _variants({"a": config("maze1", None, "ddpg"), "b": config("maze1", 40.0, "td3")})
     assert labels == {"a": "worker=ddpg", "b": "worker=td3"}
-    partial = _variants({"a": config("maze1", None, "ddpg"), "b": config("maze1", None, "td3"),
-                         "c": config("maze3", None, "td3")})  # fmt: skip
+    partial = _variants(
+        {
+            "a": config("maze1", None, "ddpg"),
+            "b": config("maze1", None, "td3"),
+            "c": config("maze3", None, "td3"),
+        }
+    )
     assert partial["c"] == "worker=td3"
 
 
@@ -246,11 +280,16 @@ def test_a_setting_is_named_wherever_it_was_varied_and_the_default_speed_is_the_
 REPORT_TURNS = {
     "maze1": {"corners": [(60, 160)], "tightest": [(60, 160)]},
     "maze2": {"corners": [(250, 80), (260, 255), (250, 285), (55, 285)], "tightest": [(55, 285)]},
-    "maze3": {"corners": [(420, 60), (420, 140), (60, 180), (60, 260)],
-              "tightest": [(420, 60), (420, 140), (60, 180), (60, 260)]},
-}  # fmt: skip
-SHIPPED_DIGESTS = {"maze1": "7098c1a4ff431ae2", "maze2": "5cd269ec5ea7eda1",
-                   "maze3": "dd7a17968caf240f"}  # fmt: skip
+    "maze3": {
+        "corners": [(420, 60), (420, 140), (60, 180), (60, 260)],
+        "tightest": [(420, 60), (420, 140), (60, 180), (60, 260)],
+    },
+}
+SHIPPED_DIGESTS = {
+    "maze1": "7098c1a4ff431ae2",
+    "maze2": "5cd269ec5ea7eda1",
+    "maze3": "dd7a17968caf240f",
+}
 COMMITTED = ROOT / "docs" / "results" / "maze2_methods" / "runs"  # two methods, 10 seeds each
 
 
@@ -290,12 +329,16 @@ def test_committed_runs_recorded_without_turns_are_measured_at_the_shipped_turns
         ("{corners: [[60, 160]]}", r"turns must have exactly .*missing \['tightest'\]"),
         ("{corners: [[60]], tightest: [[60, 160]]}", r"turns.corners\[0\] must be a list of 2"),
         ("{corners: [], tightest: [[60, 160]]}", r"turns.corners must be a non-empty list"),
-        ("{corners: [[60, 160], [600, 160]], tightest: [[60, 160]]}",
-         r"turns.corners\[1\] \[600.0, 160.0\] lies outside the world"),
-        ("{corners: [[60, 160]], tightest: [[60, 200]]}",
-         r"turns.tightest\[0\] \[60.0, 200.0\] is not one of turns.corners"),
+        (
+            "{corners: [[60, 160], [600, 160]], tightest: [[60, 160]]}",
+            r"turns.corners\[1\] \[600.0, 160.0\] lies outside the world",
+        ),
+        (
+            "{corners: [[60, 160]], tightest: [[60, 200]]}",
+            r"turns.tightest\[0\] \[60.0, 200.0\] is not one of turns.corners",
+        ),
     ],
-)  # fmt: skip
+)
 def test_bad_turns_are_refused_naming_the_key(write_layout, turns, message):
     path = write_layout(turns=turns)
     with pytest.raises(LayoutError, match=message) as err:
@@ -308,8 +351,10 @@ def test_turns_annotate_a_layout_without_changing_its_world(write_layout):
     turned = load_layout(
         write_layout("turned", turns="{corners: [[60, 160]], tightest: [[60, 160]]}")
     )
-    assert plain.turns is None and turned.turns == {"corners": ((60.0, 160.0),),
-                                                    "tightest": ((60.0, 160.0),)}  # fmt: skip
+    assert plain.turns is None and turned.turns == {
+        "corners": ((60.0, 160.0),),
+        "tightest": ((60.0, 160.0),),
+    }
     assert layout_digest(plain) == layout_digest(turned) == SHIPPED_DIGESTS["maze1"]
     assert "turns" not in layout_to_dict(plain)
 
@@ -319,18 +364,31 @@ def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatc
     definition under the table, the differences table and results.json all follow."""
     from mdac.analysis import report
 
-    for figure in ("plot_curves", "plot_success", "plot_routes", "plot_speeds",
-                   "plot_speed_routes"):  # fmt: skip
+    for figure in (
+        "plot_curves",
+        "plot_success",
+        "plot_routes",
+        "plot_speeds",
+        "plot_speed_routes",
+    ):
         monkeypatch.setattr(report, figure, lambda *args, **kwargs: None)
-    renamed = tuple(dataclasses.replace(m, header="SPEED (renamed)", definition="a new text")
-                    if m.name == "mean_speed" else m for m in METRICS)  # fmt: skip
+    renamed = tuple(
+        dataclasses.replace(m, header="SPEED (renamed)", definition="a new text")
+        if m.name == "mean_speed"
+        else m
+        for m in METRICS
+    )
     monkeypatch.setattr(metrics, "METRICS", renamed)
     report.report(COMMITTED, tmp_path)
     table = (tmp_path / "results.md").read_text()
     header, differences = (line for line in table.splitlines() if line.startswith("| condition"))
     assert header == "| condition | seeds | " + " | ".join(m.header for m in renamed) + " |"
-    assert differences == "| condition | difference | " + " | ".join(
-        m.header for m in renamed if m.differences) + " |"  # fmt: skip
+    assert (
+        differences
+        == "| condition | difference | "
+        + " | ".join(m.header for m in renamed if m.differences)
+        + " |"
+    )
     assert "SPEED (renamed)" in differences and "| mean speed |" not in table
     assert "- *SPEED (renamed)*: a new text" in table
     for m in renamed:

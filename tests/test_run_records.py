@@ -43,16 +43,23 @@ def snapshot(run_dir: Path) -> dict[str, bytes]:
 
 def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
     """A real ``python train.py``, from its command line to the run's files."""
-    cmd = [sys.executable, str(ROOT / "train.py"), f"hydra.run.dir={tmp_path}", *EAGER,
-           "method=ddpg", "train.episodes=2"]  # fmt: skip
+    cmd = [
+        sys.executable,
+        str(ROOT / "train.py"),
+        f"hydra.run.dir={tmp_path}",
+        *EAGER,
+        "method=ddpg",
+        "train.episodes=2",
+    ]
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     config = yaml.safe_load((tmp_path / "config.yaml").read_text())
     assert config["world"]["settings"]["max_turn_deg"] == 5.0  # as the issue asks: 5.0
     assert "max_turn_deg: 5.0" in (tmp_path / "config.yaml").read_text()
     assert config["world"]["settings"]["v0"] == 40.0 and len(config["world"]["digest"]) == 16
-    commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
-                            text=True).stdout.strip()  # fmt: skip
+    commit = subprocess.run(
+        ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True
+    ).stdout.strip()
     assert config["code"]["commit"] == commit and isinstance(config["code"]["dirty"], bool)
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["world"]["settings"]["max_turn_deg"] == 5.0
@@ -64,9 +71,10 @@ def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
 
 def test_the_old_world_is_one_override_away_and_recorded_as_such(tmp_path):
     train_job(tmp_path, "method=ddpg", "train.episodes=1", "maze.settings.max_turn_deg=6")
-    assert yaml.safe_load((tmp_path / "config.yaml").read_text())["world"]["settings"][
-        "max_turn_deg"
-    ] == 6  # fmt: skip
+    assert (
+        yaml.safe_load((tmp_path / "config.yaml").read_text())["world"]["settings"]["max_turn_deg"]
+        == 6
+    )
 
 
 def test_a_refused_resume_rewrites_nothing_of_the_run(tmp_path):
@@ -111,8 +119,9 @@ def test_an_edited_layout_file_is_refused_on_resume_and_evaluation_uses_the_stor
     layout.write_text(layout.read_text().replace("step_reward: 0.001", "step_reward: 0.5"))
     before = snapshot(run_dir)
     with pytest.raises(ValueError) as refused:
-        train_job(run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}",
-                  "resume=true")  # fmt: skip
+        train_job(
+            run_dir, "method=ddpg", "train.episodes=4", f"maze.layout={layout}", "resume=true"
+        )
     message = str(refused.value)
     assert "different world" in message and "maze.settings.step_reward: 0.001 -> 0.5" in message
     assert snapshot(run_dir) == before
@@ -126,10 +135,16 @@ def test_an_edited_layout_file_is_refused_on_resume_and_evaluation_uses_the_stor
 
 def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time; from mdac.training.runlock import run_lock\n"
-         f"with run_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(60)"],
-        cwd=ROOT, stdout=subprocess.PIPE, text=True,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from mdac.training.runlock import run_lock\n"
+            f"with run_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(60)",
+        ],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     try:
         assert holder.stdout.readline().strip() == "held"
         with pytest.raises(

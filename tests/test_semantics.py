@@ -16,8 +16,12 @@ from mdac.training.builders import make_env
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
     # The reference path: TorchRL ReplayBuffers one can read (the fast path's memories are
     # checked against the same rule in test_population.py).
-    s = config(f"method={method}", f"train.num_envs={num_envs}", "noise.sigma_init=0.8",
-               "train.fused_update=false")  # fmt: skip
+    s = config(
+        f"method={method}",
+        f"train.num_envs={num_envs}",
+        "noise.sigma_init=0.8",
+        "train.fused_update=false",
+    )
     env = make_env(s)
     agent = make_agent(s, env.observation_spec["observation"].shape[-1])
     collector = Collector(
@@ -133,8 +137,13 @@ def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_upda
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-    s = config("method=mdac", "noise.sigma_init=0.5", "noise.sigma_end=0.0",
-               "noise.anneal_episodes=4", f"train.fused_update={fused_update}")  # fmt: skip
+    s = config(
+        "method=mdac",
+        "noise.sigma_init=0.5",
+        "noise.sigma_end=0.0",
+        "noise.anneal_episodes=4",
+        f"train.fused_update={fused_update}",
+    )
     agent = make_agent(s, obs_dim=25)
     td = TensorDict({"observation": torch.rand(1, 25)}, batch_size=[1])
     with set_exploration_type(ExplorationType.DETERMINISTIC):

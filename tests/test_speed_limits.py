@@ -92,8 +92,11 @@ def test_speed_limits_prints_one_json_object_per_speed():
 
     out = subprocess.run(
         [sys.executable, "scripts/speed_limits.py", "maze1", "--speeds", "30", "70", "--json"],
-        cwd=Path(__file__).parents[1], capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
+        cwd=Path(__file__).parents[1],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert out.returncode == 0, out.stderr[-2000:]
     result = __import__("json").loads(out.stdout)
     assert [r["speed"] for r in result] == [30.0, 70.0]

@@ -82,15 +82,30 @@ def test_a_second_run_in_the_same_directory_needs_resume(tmp_path):
 # once by default); a second SIGKILL run, with them on, under -m slow.
 @pytest.mark.parametrize(
     "switches",
-    [[], pytest.param(["worker=td3", "reward=per_module", "obs.target=true",
-                       "noise.per_module.speed.sigma_init=0.2"], marks=pytest.mark.slow)],
+    [
+        [],
+        pytest.param(
+            [
+                "worker=td3",
+                "reward=per_module",
+                "obs.target=true",
+                "noise.per_module.speed.sigma_init=0.2",
+            ],
+            marks=pytest.mark.slow,
+        ),
+    ],
     ids=["paper", "all-extensions"],
-)  # fmt: skip
+)
 def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches):
     """A real ``python train.py`` killed with SIGKILL between two checkpoints, then resumed
     (in this process, as train.py's job): the rows of a straight run."""
-    args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5",
-            *switches]  # fmt: skip
+    args = [
+        "method=double_ddpg",
+        "train.episodes=40",
+        "checkpoint.interval=10",
+        "eval.interval=5",
+        *switches,
+    ]
     train_job(tmp_path / "straight", *args)
 
     killed = tmp_path / "killed"
@@ -161,8 +176,15 @@ def test_ddpg_learns_maze1_at_speed_20(tmp_path):
     5deg world (`train.py method=ddpg speed=20 seeds=3 train.frames=10000 eval.interval=5`):
     first greedy success at 5433, 1238 and 1649 frames for seeds 0, 1, 2 (episodes 75, 30,
     75); every later evaluation of seed 1 succeeded. The default, compiled path."""
-    train_job(tmp_path, "method=ddpg", "speed=20", "seed=1", "train.frames=4000", "eval.interval=5",
-              compiled=True)  # fmt: skip
+    train_job(
+        tmp_path,
+        "method=ddpg",
+        "speed=20",
+        "seed=1",
+        "train.frames=4000",
+        "eval.interval=5",
+        compiled=True,
+    )
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["first_greedy_success"] is not None, summary
     evals = rows(tmp_path / "eval.csv")

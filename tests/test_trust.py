@@ -57,8 +57,13 @@ def test_a_checkpoint_that_would_run_code_is_refused_and_runs_nothing(shared_run
         export_main([str(shared_run), "--out", str(shared_run / "policy.pt2")])
     assert not marker.exists()
     with pytest.raises(CheckpointError, match=r"checkpoint.pt is refused.*run code"):
-        train(config("method=mdac", "learner.buffer_size=64", "network.hidden=[8]",
-                     "train.episodes=5"), shared_run, resume=True)  # fmt: skip
+        train(
+            config(
+                "method=mdac", "learner.buffer_size=64", "network.hidden=[8]", "train.episodes=5"
+            ),
+            shared_run,
+            resume=True,
+        )
     assert not marker.exists()
 
 
@@ -66,8 +71,11 @@ def test_a_checkpoint_that_would_run_code_is_refused_and_runs_nothing(shared_run
 def test_a_damaged_checkpoint_is_named_with_what_is_wrong(shared_run, damage, capsys):
     path = shared_run / "checkpoint.pt"
     data = path.read_bytes()
-    path.write_bytes({"empty": b"", "truncated": data[: len(data) // 2],
-                      "garbage": b"not a checkpoint at all"}[damage])  # fmt: skip
+    path.write_bytes(
+        {"empty": b"", "truncated": data[: len(data) // 2], "garbage": b"not a checkpoint at all"}[
+            damage
+        ]
+    )
     with pytest.raises(CheckpointError, match=rf"{path} is not a readable checkpoint"):
         read_checkpoint(path)
     with pytest.raises(SystemExit):
@@ -100,8 +108,7 @@ def test_a_layout_whose_start_lies_inside_the_target_is_refused(tmp_path):
 
 
 def test_a_layout_of_too_many_vertices_is_refused_before_any_quadratic_work(tmp_path):
-    ring = [[20 + 0.05 * i, 20] for i in range(5000)] + [[300, 20], [300, 200], [20, 200],
-                                                           [20, 20]]  # fmt: skip
+    ring = [[20 + 0.05 * i, 20] for i in range(5000)] + [[300, 20], [300, 200], [20, 200], [20, 20]]
     path = write(tmp_path, "big.yaml", walls=[ring])
     start = time.perf_counter()
     with pytest.raises(LayoutError, match=r"5004 vertices in all; at most 1000"):
@@ -149,9 +156,14 @@ def test_a_speed_faster_than_one_world_per_step_is_refused():
     assert MazeEnv("maze1", batch_size=[1], speed=3500).layout.settings.v0 == 3500
 
 
-@pytest.mark.parametrize("kwargs, name", [({"speed_control": "no"}, "speed_control"),
-                                          ({"target_in_obs": 1}, "target_in_obs"),
-                                          ({"speed": "fast"}, "speed")])  # fmt: skip
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"speed_control": "no"}, "speed_control"),
+        ({"target_in_obs": 1}, "target_in_obs"),
+        ({"speed": "fast"}, "speed"),
+    ],
+)
 def test_gymnasium_keyword_arguments_of_the_wrong_type_are_refused(kwargs, name):
     with pytest.raises(TypeError, match=rf"{name}="):
         gymnasium.make("mdac/Maze1-v0", **kwargs)
@@ -161,10 +173,20 @@ def test_a_resume_that_would_change_the_noise_schedule_is_refused_by_key(tmp_pat
     """On 7407ec7 this ran on silently: noise_scale jumped from 0.4988 to 0.2989 at episode
     4 and config.yaml then said 0.3 for the whole run."""
     train(config("train.episodes=3"), tmp_path)
-    with pytest.raises(ValueError, match=r"noise.per_module.manager.sigma_init: None -> 0.1, "
-                                         r"noise.sigma_init: 0.5 -> 0.3"):  # fmt: skip
-        train(config("train.episodes=6", "noise.sigma_init=0.3",
-                     "noise.per_module.manager.sigma_init=0.1"), tmp_path, resume=True)  # fmt: skip
+    with pytest.raises(
+        ValueError,
+        match=r"noise.per_module.manager.sigma_init: None -> 0.1, "
+        r"noise.sigma_init: 0.5 -> 0.3",
+    ):
+        train(
+            config(
+                "train.episodes=6",
+                "noise.sigma_init=0.3",
+                "noise.per_module.manager.sigma_init=0.1",
+            ),
+            tmp_path,
+            resume=True,
+        )
     for changed in ("train.updates_per_step=2", "obs.target=true"):
         with pytest.raises(ValueError, match=changed.split("=")[0]):
             train(config("train.episodes=6", changed), tmp_path, resume=True)
@@ -230,8 +252,11 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
     from mdac.analysis.report import report
     from mdac.training.provenance import code_version
 
-    overrides = [*recorded_overrides(shared_run, "train.episodes"), "train.episodes=5",
-                 "resume=true"]  # fmt: skip
+    overrides = [
+        *recorded_overrides(shared_run, "train.episodes"),
+        "train.episodes=5",
+        "resume=true",
+    ]
     train_job(shared_run, *overrides)
     old, code = "7407ec7f7d6c2121368bec527da85f4f77990db5", code_version()
     now = code["commit"]
@@ -260,8 +285,9 @@ def test_a_users_own_envs_package_wins_in_their_project(tmp_path):
     (tmp_path / "envs").mkdir()
     (tmp_path / "envs" / "__init__.py").write_text("MINE = 1\n")
     code = "import envs; print(envs.__file__, envs.MINE)"
-    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
-                         text=True, check=True)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True
+    )
     assert out.stdout.split() == [str(tmp_path / "envs" / "__init__.py"), "1"]
 
 
@@ -277,8 +303,11 @@ def test_a_refused_command_leaves_no_empty_run_directory(tmp_path):
 
     run_dir = tmp_path / "run"
     root = Path(__file__).parents[1]
-    out = subprocess.run([sys.executable, str(root / "train.py"), "speed=-1",
-                          f"hydra.run.dir={run_dir}"], capture_output=True, text=True)  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, str(root / "train.py"), "speed=-1", f"hydra.run.dir={run_dir}"],
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode != 0 and "speed must be > 0" in out.stderr
     assert not run_dir.exists()
 

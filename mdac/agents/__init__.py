@@ -13,13 +13,20 @@ def make_agent(config: RunConfig, obs_dim: int) -> TrainingAgent:
     """The stacked path (any number of seeds) or the reference path (one seed)."""
     method, robots = get_method(config.method), config.train.num_envs
     noise = {m: config.noise.schedule(m) for m in method.modules}
-    common = dict(network=config.network, learner=config.learner, noise=noise,
-                  robots_per_seed=robots, device=config.device, worker=config.worker,
-                  progress_weights=config.reward.weights())  # fmt: skip
+    common = dict(
+        network=config.network,
+        learner=config.learner,
+        noise=noise,
+        robots_per_seed=robots,
+        device=config.device,
+        worker=config.worker,
+        progress_weights=config.reward.weights(),
+    )
     if not config.train.fused_update:
         return ReferenceAgent(method, config.seed, obs_dim, **common)
-    return StackedAgent(method, config.seed_list, obs_dim,
-                        compile_update=config.train.compile_update, **common)  # fmt: skip
+    return StackedAgent(
+        method, config.seed_list, obs_dim, compile_update=config.train.compile_update, **common
+    )
 
 
 __all__ = ["Losses", "TrainingAgent", "make_agent"]

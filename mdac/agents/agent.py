@@ -66,8 +66,9 @@ class SeedBookkeeping:
     """What both paths keep per seed: the exploration noise (a schedule, a sigma and a
     random stream per module and seed) and which seeds still learn (``live``)."""
 
-    def __init__(self, method: Method, seeds: list[int], robots_per_seed: int,
-                 noise: dict[str, dict], device):  # fmt: skip
+    def __init__(
+        self, method: Method, seeds: list[int], robots_per_seed: int, noise: dict[str, dict], device
+    ):
         self.method, self.seeds, self.robots = method, list(seeds), robots_per_seed
         self.device = torch.device(device)
         action_keys = {m: ACTION_KEYS[m] for m in method.modules}

@@ -90,16 +90,26 @@ class Exploration:
     """The noise of every module of S seeds: per module a schedule, a sigma per seed and a
     stream. ``schedules``: module -> {sigma_init, sigma_end, anneal_episodes}."""
 
-    def __init__(self, action_keys: dict[str, str], seeds: list[int], robots_per_seed: int,
-                 schedules: dict[str, dict], device):  # fmt: skip
+    def __init__(
+        self,
+        action_keys: dict[str, str],
+        seeds: list[int],
+        robots_per_seed: int,
+        schedules: dict[str, dict],
+        device,
+    ):
         self.schedules = {
-            m: (float(schedules[m]["sigma_init"]), float(schedules[m]["sigma_end"]),
-                int(schedules[m]["anneal_episodes"]))
+            m: (
+                float(schedules[m]["sigma_init"]),
+                float(schedules[m]["sigma_end"]),
+                int(schedules[m]["anneal_episodes"]),
+            )
             for m in action_keys
-        }  # fmt: skip
+        }
         self.episodes = [0] * len(seeds)  # each seed's finished episodes
-        self.sigma = {m: torch.full((len(seeds),), self.schedules[m][0], device=device)
-                      for m in action_keys}  # fmt: skip
+        self.sigma = {
+            m: torch.full((len(seeds),), self.schedules[m][0], device=device) for m in action_keys
+        }
         self.streams = {
             m: SeedStream(seeds, _NOISE_SALT + k, (robots_per_seed, 1), "normal", device)
             for k, m in enumerate(action_keys)
@@ -107,7 +117,7 @@ class Exploration:
         self.modules = {
             m: TensorDictModule(
                 SeedNoise(self.streams[m], self.sigma[m]), in_keys=[key], out_keys=[key]
-            )  # fmt: skip
+            )
             for m, key in action_keys.items()
         }
 
@@ -122,8 +132,10 @@ class Exploration:
             sigma[i] = sigma_at(self.episodes[i], *self.schedules[m])
 
     def state_dict(self) -> dict:
-        return {"episodes": self.episodes, "streams": {m: s.state_dict() for m, s in
-                                                       self.streams.items()}}  # fmt: skip
+        return {
+            "episodes": self.episodes,
+            "streams": {m: s.state_dict() for m, s in self.streams.items()},
+        }
 
     def load_state_dict(self, state: dict) -> None:
         self.episodes = list(state["episodes"])

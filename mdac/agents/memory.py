@@ -34,8 +34,13 @@ class StackedMemory:
     table, a transition per row (so a step's writes and a batch's reads are one index each)."""
 
     def __init__(self, seeds: int, modules: int, capacity: int, obs_dim: int, device):
-        widths = {"observation": obs_dim, "action": 1, "reward": 1,
-                  "next_observation": obs_dim, "terminated": 1}  # fmt: skip
+        widths = {
+            "observation": obs_dim,
+            "action": 1,
+            "reward": 1,
+            "next_observation": obs_dim,
+            "terminated": 1,
+        }
         self.table = torch.zeros(seeds, modules, capacity, sum(widths.values()), device=device)
         self.slices, start = {}, 0
         for name, width in widths.items():
@@ -54,10 +59,16 @@ class StackedMemory:
         if s.numel() == 0:
             return
         shared = lambda x: x.unsqueeze(2).expand(seeds, robots, modules, x.shape[-1])  # noqa: E731
-        transitions = torch.cat([
-            shared(rows["observation"]), rows["action"].unsqueeze(-1), rows["reward"].unsqueeze(-1),
-            shared(rows["next_observation"]), shared(rows["terminated"].to(self.table.dtype)),
-        ], -1)  # (S, E, K, F)  # fmt: skip
+        transitions = torch.cat(
+            [
+                shared(rows["observation"]),
+                rows["action"].unsqueeze(-1),
+                rows["reward"].unsqueeze(-1),
+                shared(rows["next_observation"]),
+                shared(rows["terminated"].to(self.table.dtype)),
+            ],
+            -1,
+        )  # (S, E, K, F)
         rank = (mask.cumsum(-1) - 1)[s, k, e]  # order within this step, as an extend writes
         slot = (s * modules + k) * self.capacity + (self.cursor[s, k] + rank) % self.capacity
         self.table.view(-1, self.table.shape[-1])[slot] = transitions[s, e, k]

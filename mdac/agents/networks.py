@@ -19,14 +19,20 @@ from mdac.methods import ACTION_KEYS, Method
 
 def _mlp(in_features: int, network: NetworkConfig | None) -> MLP:
     network = network or NetworkConfig()
-    return MLP(in_features=in_features, out_features=1, num_cells=list(network.hidden),
-               activation_class=getattr(nn, ACTIVATIONS[network.activation]))  # fmt: skip
+    return MLP(
+        in_features=in_features,
+        out_features=1,
+        num_cells=list(network.hidden),
+        activation_class=getattr(nn, ACTIVATIONS[network.activation]),
+    )
 
 
 def make_actor(
-    obs_dim: int, action_key: str, network: NetworkConfig | None = None,
+    obs_dim: int,
+    action_key: str,
+    network: NetworkConfig | None = None,
     obs_key: str = "observation",
-) -> TensorDictModule:  # fmt: skip
+) -> TensorDictModule:
     """obs -> hidden... -> 1, tanh output: one action in [-1, 1]."""
     net = nn.Sequential(_mlp(obs_dim, network), nn.Tanh())
     return TensorDictModule(net, in_keys=[obs_key], out_keys=[action_key])
@@ -51,8 +57,9 @@ def make_critic(
     value_key: str = "state_action_value",
 ) -> ValueOperator:
     """(obs + 1) -> hidden... -> 1: Q(s, a) for this module's action."""
-    return ValueOperator(QNet(obs_dim, network), in_keys=[obs_key, action_key],
-                         out_keys=[value_key])  # fmt: skip
+    return ValueOperator(
+        QNet(obs_dim, network), in_keys=[obs_key, action_key], out_keys=[value_key]
+    )
 
 
 def make_actors(
@@ -62,15 +69,20 @@ def make_actors(
 
 
 def make_networks(
-    method: Method, obs_dim: int, network: NetworkConfig, twin_critics: bool,
+    method: Method,
+    obs_dim: int,
+    network: NetworkConfig,
+    twin_critics: bool,
     device: torch.device | str = "cpu",
-) -> dict[str, dict[str, nn.Module]]:  # fmt: skip
+) -> dict[str, dict[str, nn.Module]]:
     """Every module's actor, critic and (TD3) second critic: ``{"actor": {module: net},
     "critic": ..., "critic2": ...}``. The one order of the initial weights' random draws
     (every actor, then every critic, then the second critics), which both update paths
     use, so a seed starts from the same weights on either."""
-    critics = lambda: {m: make_critic(obs_dim, ACTION_KEYS[m], network).to(device)  # noqa: E731
-                       for m in method.modules}  # fmt: skip
+    critics = lambda: {
+        m: make_critic(obs_dim, ACTION_KEYS[m], network).to(device)  # noqa: E731
+        for m in method.modules
+    }
     nets = {"actor": make_actors(method, obs_dim, network, device), "critic": critics()}
     if twin_critics:
         nets["critic2"] = critics()

@@ -32,8 +32,9 @@ def make_gate(method: Method) -> TensorDictModule | None:
     gate = GATES[method.gate]
     if gate is None:
         return None
-    return TensorDictModule(_GateModule(gate), in_keys=[ACTION_KEYS[gate.reads]],
-                            out_keys=[GATE_KEY])  # fmt: skip
+    return TensorDictModule(
+        _GateModule(gate), in_keys=[ACTION_KEYS[gate.reads]], out_keys=[GATE_KEY]
+    )
 
 
 def make_policy(

@@ -27,30 +27,40 @@ from mdac.methods import ACTION_KEYS, Method
 class ModuleLearner:
     """One module (manager, steer or speed): memory, loss, targets, optimisers."""
 
-    def __init__(self, name: str, actor: TensorDictModule, critics: list[TensorDictModule],
-                 config: LearnerConfig, worker: WorkerConfig,
-                 device: torch.device | str = "cpu"):  # fmt: skip
+    def __init__(
+        self,
+        name: str,
+        actor: TensorDictModule,
+        critics: list[TensorDictModule],
+        config: LearnerConfig,
+        worker: WorkerConfig,
+        device: torch.device | str = "cpu",
+    ):
         self.name, self.config, self.worker = name, config, worker
         self.action_key = ACTION_KEYS[name]
         self.buffer = module_buffer(config, device)
         # Target copies of both actor and critic(s), soft-updated.
         loss_algorithm = algorithm(worker)
-        self.loss, critic_params = loss_algorithm.reference_loss(actor, critics, worker,
-                                                                 self.action_key)  # fmt: skip
+        self.loss, critic_params = loss_algorithm.reference_loss(
+            actor, critics, worker, self.action_key
+        )
         self.value_loss_key = loss_algorithm.VALUE_LOSS
         self.loss.make_value_estimator(ValueEstimators.TD0, gamma=config.gamma)
         self.target_update = SoftUpdate(self.loss, tau=config.tau)
         adam = dict(betas=config.adam_betas, eps=config.adam_eps)
-        self.actor_optim = torch.optim.Adam(self.loss.actor_network_params.values(True, True),
-                                            lr=config.lr_actor, **adam)  # fmt: skip
-        self.critic_optim = torch.optim.Adam(critic_params.values(True, True),
-                                             lr=config.lr_critic, **adam)  # fmt: skip
+        self.actor_optim = torch.optim.Adam(
+            self.loss.actor_network_params.values(True, True), lr=config.lr_actor, **adam
+        )
+        self.critic_optim = torch.optim.Adam(
+            critic_params.values(True, True), lr=config.lr_critic, **adam
+        )
         self.updates = 0
 
     def store(self, steps: TensorDictBase, mine: StoredSteps) -> int:
         """Add this module's share of a flat batch of steps (``stored_steps``)."""
-        data = steps.select("observation", ("next", "observation"), ("next", "done"),
-                            ("next", "terminated"))  # fmt: skip
+        data = steps.select(
+            "observation", ("next", "observation"), ("next", "done"), ("next", "terminated")
+        )
         data.set(self.action_key, mine.action)
         data.set(("next", "reward"), mine.reward)
         if mine.keep is not None:
@@ -78,8 +88,10 @@ class ModuleLearner:
         if self.updates % self.worker.policy_delay == 0:
             self.actor_optim.step()
             self.target_update.step()
-        return {"loss_actor": losses["loss_actor"].detach().reshape(1),
-                "loss_value": loss_value.detach().reshape(1)}  # fmt: skip
+        return {
+            "loss_actor": losses["loss_actor"].detach().reshape(1),
+            "loss_value": loss_value.detach().reshape(1),
+        }
 
     def state_dict(self) -> dict:
         return {
@@ -101,10 +113,19 @@ class ModuleLearner:
 class ReferenceAgent(SeedBookkeeping):
     """One seed, one ``ModuleLearner`` per module."""
 
-    def __init__(self, method: Method, seed: int, obs_dim: int, network: NetworkConfig,
-                 learner: LearnerConfig, noise: dict[str, dict], robots_per_seed: int = 1,
-                 device: str | torch.device = "cpu", worker: WorkerConfig | None = None,
-                 progress_weights: dict[str, float] | None = None):  # fmt: skip
+    def __init__(
+        self,
+        method: Method,
+        seed: int,
+        obs_dim: int,
+        network: NetworkConfig,
+        learner: LearnerConfig,
+        noise: dict[str, dict],
+        robots_per_seed: int = 1,
+        device: str | torch.device = "cpu",
+        worker: WorkerConfig | None = None,
+        progress_weights: dict[str, float] | None = None,
+    ):
         worker = worker or WorkerConfig()
         nets = make_networks(method, obs_dim, network, worker.twin_critics, device)
         super().__init__(method, [seed], robots_per_seed, noise, device)
@@ -115,7 +136,7 @@ class ReferenceAgent(SeedBookkeeping):
         self.learners = {
             m: ModuleLearner(
                 m, nets["actor"][m], [nets[g][m] for g in critic_groups], learner, worker, device
-            )  # fmt: skip
+            )
             for m in method.modules
         }
 

@@ -112,8 +112,7 @@ class StackedAgent(SeedBookkeeping):
                 nets.setdefault(group, []).extend(by_module[m].module for m in self.modules)
         # The networks are these modules: the update and the policy call them with stacked
         # parameters; the modules themselves only lend their code (and initial weights).
-        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], learner,
-                                         self.worker)  # fmt: skip
+        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], learner, self.worker)
         self.groups = ("actor", *self.update_step.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
         self.params = {g: by_seed(stack_parameters(nets[g])) for g in self.groups}  # (S, K, .)
@@ -125,11 +124,13 @@ class StackedAgent(SeedBookkeeping):
         batch_shape = (K, learner.batch_size)
         self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, batch_shape, "uniform", device)}
         if self.worker.policy_noise > 0:  # TD3's target smoothing, drawn per seed
-            self.streams["smoothing"] = SeedStream(seeds, _SMOOTHING_SALT, (*batch_shape, 1),
-                                                   "normal", device)  # fmt: skip
+            self.streams["smoothing"] = SeedStream(
+                seeds, _SMOOTHING_SALT, (*batch_shape, 1), "normal", device
+            )
         self._actor_template, self._compile = nets["actor"][0], compile_update
-        self.policy = make_policy(method, self._actor_modules(self.params["actor"]),
-                                  self.exploration.modules)  # fmt: skip
+        self.policy = make_policy(
+            method, self._actor_modules(self.params["actor"]), self.exploration.modules
+        )
         # Greedy evaluations are snapshots of a seed's actors at its evaluation episode, run
         # later as one batched rollout of S snapshots (the world and greedy policy are
         # deterministic and evaluation draws no random numbers, so the result is the same).
@@ -151,7 +152,7 @@ class StackedAgent(SeedBookkeeping):
             m: TensorDictModule(
                 StackedActor(
                     self._actor_template, {n: p[:, k] for n, p in stacked.items()}, self._compile
-                ),  # fmt: skip
+                ),
                 in_keys=["observation"],
                 out_keys=[ACTION_KEYS[m]],
             )
@@ -203,8 +204,10 @@ class StackedAgent(SeedBookkeeping):
         on = active.reshape(-1)
         actor = torch.where(on, loss_actor, nan).view(S, K)
         value = torch.where(on, loss_value, nan).view(S, K)
-        return {m: {"loss_actor": actor[:, k], "loss_value": value[:, k]}
-                for k, m in enumerate(self.modules)}  # fmt: skip
+        return {
+            m: {"loss_actor": actor[:, k], "loss_value": value[:, k]}
+            for k, m in enumerate(self.modules)
+        }
 
     # -- per-seed bookkeeping -------------------------------------------------------------
 
@@ -227,16 +230,22 @@ class StackedAgent(SeedBookkeeping):
 
     def state_dict(self) -> dict:
         return {
-            "params": self.params, "target": self.target, "adam": self.adam,
-            "updates": self.updates, "memory": self.memory.state_dict(),
+            "params": self.params,
+            "target": self.target,
+            "adam": self.adam,
+            "updates": self.updates,
+            "memory": self.memory.state_dict(),
             "exploration": self.exploration.state_dict(),
             "streams": {k: v.state_dict() for k, v in self.streams.items()},
-        }  # fmt: skip
+        }
 
     def load_state_dict(self, state: dict) -> None:
         state = stacked_state(state, self.params)  # a checkpoint of an earlier layout too
-        for mine, saved in ((self.params, state["params"]), (self.target, state["target"]),
-                            *((self.adam[k], state["adam"][k]) for k in self.adam)):  # fmt: skip
+        for mine, saved in (
+            (self.params, state["params"]),
+            (self.target, state["target"]),
+            *((self.adam[k], state["adam"][k]) for k in self.adam),
+        ):
             for g in self.groups:
                 for name, p in mine[g].items():
                     p.copy_(saved[g][name])

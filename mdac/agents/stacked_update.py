@@ -65,8 +65,13 @@ class StackedUpdate:
     """The losses, gradients and update of K stacked actor-critic modules, with the loss of
     the worker algorithm ``worker`` calls for (DDPG, or TD3 with its switches on)."""
 
-    def __init__(self, actor: nn.Module, critic: nn.Module, config: LearnerConfig,
-                 worker: WorkerConfig | None = None):  # fmt: skip
+    def __init__(
+        self,
+        actor: nn.Module,
+        critic: nn.Module,
+        config: LearnerConfig,
+        worker: WorkerConfig | None = None,
+    ):
         self.actor, self.critic = StackedModule(actor), StackedModule(critic)
         self.config, self.worker = config, worker or WorkerConfig()
         self.critic_groups = ("critic", "critic2") if self.worker.twin_critics else ("critic",)
@@ -75,12 +80,29 @@ class StackedUpdate:
         # loss as a separate, undifferentiated argument (the TorchRL losses hold it fixed).
         self._grads = vmap(grad(self.losses, argnums=(0, 1), has_aux=True))
 
-    def losses(self, actor: Params, critics: tuple[Params, ...], fixed_critic: Params,
-               target_actor: Params, target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+    def losses(
+        self,
+        actor: Params,
+        critics: tuple[Params, ...],
+        fixed_critic: Params,
+        target_actor: Params,
+        target_critics: tuple[Params, ...],
+        batch: dict,
+    ):
         """One module's summed loss and (actor loss, value loss)."""
         q, mu = self.critic.one, self.actor.one
-        return self._loss(q, mu, self.worker, self.config.gamma, actor, critics, fixed_critic,
-                          target_actor, target_critics, batch)  # fmt: skip
+        return self._loss(
+            q,
+            mu,
+            self.worker,
+            self.config.gamma,
+            actor,
+            critics,
+            fixed_critic,
+            target_actor,
+            target_critics,
+            batch,
+        )
 
     def step(
         self,
@@ -97,9 +119,13 @@ class StackedUpdate:
         step counts, ``active`` (K,) bool, batches (K, B, ...)."""
         c, groups = self.config, self.critic_groups
         (grad_actor, grad_critics), (loss_actor, loss_value) = self._grads(
-            live["actor"], tuple(live[g] for g in groups), live["critic"], target["actor"],
-            tuple(target[g] for g in groups), batch,
-        )  # fmt: skip
+            live["actor"],
+            tuple(live[g] for g in groups),
+            live["critic"],
+            target["actor"],
+            tuple(target[g] for g in groups),
+            batch,
+        )
         grads = {"actor": grad_actor, **dict(zip(groups, grad_critics, strict=True))}
         lrs = {"actor": c.lr_actor, **{g: c.lr_critic for g in groups}}
         beta1, beta2 = c.adam_betas

@@ -35,8 +35,9 @@ def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: f
     return reward if not weight else reward + weight * progress
 
 
-def stored_steps(method: Method, steps: TensorDictBase,
-                 progress_weights: dict[str, float]) -> dict[str, StoredSteps]:  # fmt: skip
+def stored_steps(
+    method: Method, steps: TensorDictBase, progress_weights: dict[str, float]
+) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""
     nxt = steps.get("next")
     reward = nxt.get("reward")
@@ -45,6 +46,7 @@ def stored_steps(method: Method, steps: TensorDictBase,
     for m in method.modules:
         keep = steps.get(GATE_KEY).reshape(-1) if m == method.gated else None
         weight = progress_weights.get(m, 0.0)
-        out[m] = StoredSteps(steps.get(ACTION_KEYS[m]), module_reward(reward, progress, weight),
-                             keep)  # fmt: skip
+        out[m] = StoredSteps(
+            steps.get(ACTION_KEYS[m]), module_reward(reward, progress, weight), keep
+        )
     return out

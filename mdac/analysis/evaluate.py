@@ -77,8 +77,9 @@ def one_seed_env(settings, layout, batch: int = 1, streams: list[int] | None = N
     """An env for one seed's policy: a run may train several seeds in one process, but an
     evaluation drives one seed's robots (``batch`` of them, robot i on level stream
     ``streams[i]`` of a level set)."""
-    return make_env(dataclasses.replace(settings, seeds=1), batch=batch, layout=layout,
-                    streams=streams)  # fmt: skip
+    return make_env(
+        dataclasses.replace(settings, seeds=1), batch=batch, layout=layout, streams=streams
+    )
 
 
 def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelSet:
@@ -87,8 +88,10 @@ def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelS
     with the run's speed and turn rate."""
     if isinstance(world, MazeLayout):
         if split == "train":
-            raise ValueError(f"--levels train: the run trained in {world.name}, on no level "
-                             "set (--levels test evaluates it on held-out levels)")  # fmt: skip
+            raise ValueError(
+                f"--levels train: the run trained in {world.name}, on no level "
+                "set (--levels test evaluates it on held-out levels)"
+            )
         s = world.settings
         world = LevelSet.train(CorridorFamily(), INFINITE).with_overrides(
             v0=s.v0, max_turn_deg=s.max_turn_deg, pose_in_obs=s.pose_in_obs
@@ -109,9 +112,11 @@ def zero_shot_env(settings, run_env, maze: str):
     env = one_seed_env(settings, layout)
     width, wanted = (e.observation_spec["observation"].shape[-1] for e in (env, run_env))
     if width != wanted:
-        raise ValueError(f"--maze {maze}: its observation has width {width} "
-                         f"(pose_in_obs={layout.settings.pose_in_obs}), the policy expects "
-                         f"{wanted}")  # fmt: skip
+        raise ValueError(
+            f"--maze {maze}: its observation has width {width} "
+            f"(pose_in_obs={layout.settings.pose_in_obs}), the policy expects "
+            f"{wanted}"
+        )
     return env
 
 
@@ -123,8 +128,12 @@ def evaluate_levels(settings, policy, world, split: str, episodes: int) -> dict:
     result = summarize(greedy_episodes(policy, env))
     for seed, episode in zip(seeds, result["episodes"], strict=True):
         episode["level"] = seed
-    return {"split": split, "levels": [levels.start, levels.start + levels.count],
-            **result, "env": env}  # fmt: skip
+    return {
+        "split": split,
+        "levels": [levels.start, levels.start + levels.count],
+        **result,
+        "env": env,
+    }
 
 
 def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
@@ -162,9 +171,12 @@ def _figures(result: dict) -> dict:
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("run_dir", help="a training run directory (holds checkpoint.pt)")
-    parser.add_argument("--episodes", type=int, default=None,
-                        help="greedy episodes to run (default 1; with --levels: levels per "
-                             "set, default 100)")  # fmt: skip
+    parser.add_argument(
+        "--episodes",
+        type=int,
+        default=None,
+        help="greedy episodes to run (default 1; with --levels: levels per set, default 100)",
+    )
     parser.add_argument(
         "--levels",
         nargs="+",
@@ -194,8 +206,10 @@ def main(argv: list[str] | None = None) -> dict:
         world = env.levels if env.levels is not None else env.layout
         if args.maze:
             env = zero_shot_env(settings, env, args.maze)
-        sets = {split: evaluate_levels(settings, policy, world, split, episodes)
-                for split in args.levels or ()}  # fmt: skip
+        sets = {
+            split: evaluate_levels(settings, policy, world, split, episodes)
+            for split in args.levels or ()
+        }
     except (FileNotFoundError, ValueError) as err:
         parser.error(str(err))
     method = get_method(settings.method)
@@ -210,33 +224,63 @@ def main(argv: list[str] | None = None) -> dict:
         for split, result in sets.items():
             level_env = result.pop("env")
             first = result["episodes"][0]
-            _pictures(first, level_env.robot_layout(0), out, f"{split}_", method.name,
-                      f"{split} level {first['level']}", level_env.layout.settings.v0,
-                      args.video)  # fmt: skip
-            report[split] = {**_figures(result), "levels": result["levels"],
-                             "per_level": [{k: e[k] for k in ("level", "success", "steps",
-                                                               "mean_speed")}
-                                           for e in result["episodes"]]}  # fmt: skip
+            _pictures(
+                first,
+                level_env.robot_layout(0),
+                out,
+                f"{split}_",
+                method.name,
+                f"{split} level {first['level']}",
+                level_env.layout.settings.v0,
+                args.video,
+            )
+            report[split] = {
+                **_figures(result),
+                "levels": result["levels"],
+                "per_level": [
+                    {k: e[k] for k in ("level", "success", "steps", "mean_speed")}
+                    for e in result["episodes"]
+                ],
+            }
         if len(sets) == 2:
-            report["gap"] = {k: report["train"][k] - report["test"][k]
-                             for k in ("success_rate", "mean_steps", "mean_speed")}  # fmt: skip
-        summary = "; ".join(f"{split} levels {r['levels'][0]}..{r['levels'][1] - 1}: greedy "
-                            f"success {r['success_rate']:.2f}" for split, r in
-                            ((s, report[s]) for s in sets))  # fmt: skip
+            report["gap"] = {
+                k: report["train"][k] - report["test"][k]
+                for k in ("success_rate", "mean_steps", "mean_speed")
+            }
+        summary = "; ".join(
+            f"{split} levels {r['levels'][0]}..{r['levels'][1] - 1}: greedy "
+            f"success {r['success_rate']:.2f}"
+            for split, r in ((s, report[s]) for s in sets)
+        )
         world_name = "corridor"
     else:
         result = evaluate(policy, env, episodes)
         first = result["episodes"][0]
-        _pictures(first, env.layout, out, "", method.name, env.layout.name,
-                  env.layout.settings.v0, args.video)  # fmt: skip
-        report.update({
-            "world": {"name": env.layout.name, "digest": layout_digest(env.layout),
-                      "settings": dataclasses.asdict(env.layout.settings)},
-            **_figures(result),
-        })  # fmt: skip
-        summary = (f"greedy success rate {result['success_rate']:.2f} over {episodes} "
-                   f"episode(s), mean steps {result['mean_steps']:.1f}, mean speed "
-                   f"{result['mean_speed']:.1f}")  # fmt: skip
+        _pictures(
+            first,
+            env.layout,
+            out,
+            "",
+            method.name,
+            env.layout.name,
+            env.layout.settings.v0,
+            args.video,
+        )
+        report.update(
+            {
+                "world": {
+                    "name": env.layout.name,
+                    "digest": layout_digest(env.layout),
+                    "settings": dataclasses.asdict(env.layout.settings),
+                },
+                **_figures(result),
+            }
+        )
+        summary = (
+            f"greedy success rate {result['success_rate']:.2f} over {episodes} "
+            f"episode(s), mean steps {result['mean_steps']:.1f}, mean speed "
+            f"{result['mean_speed']:.1f}"
+        )
         world_name = env.layout.name
     (out / "report.json").write_text(json.dumps(report, indent=2, default=str))
     print(
@@ -246,8 +290,16 @@ def main(argv: list[str] | None = None) -> dict:
     return report
 
 
-def _pictures(episode: dict, layout, out: Path, prefix: str, method: str, where: str,
-              v0: float, video: str | None = None) -> None:  # fmt: skip
+def _pictures(
+    episode: dict,
+    layout,
+    out: Path,
+    prefix: str,
+    method: str,
+    where: str,
+    v0: float,
+    video: str | None = None,
+) -> None:
     """route.png (the greedy route on the maze), speed.png, and optionally a video."""
     from PIL import Image
 

@@ -82,23 +82,36 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
 
     checkpoint, cache = run.job / CHECKPOINT, run.path / LEVELS_EVAL
     saved = json.loads(cache.read_text()) if cache.exists() else None
-    current = saved is not None and saved.get("levels") == levels and (
-        saved.get("version", 1) == EVALUATION_VERSION)  # fmt: skip
+    current = (
+        saved is not None
+        and saved.get("levels") == levels
+        and (saved.get("version", 1) == EVALUATION_VERSION)
+    )
     if not checkpoint.exists():  # a kept copy (--keep-runs): its evaluation was kept with it
         if not current:
-            raise UnreadableRun(f"{run.path}: no {CHECKPOINT} to evaluate and no {LEVELS_EVAL} "
-                                f"of {levels} levels (version {EVALUATION_VERSION})")  # fmt: skip
+            raise UnreadableRun(
+                f"{run.path}: no {CHECKPOINT} to evaluate and no {LEVELS_EVAL} "
+                f"of {levels} levels (version {EVALUATION_VERSION})"
+            )
         if missing := [k for k in _evaluated(run) if k not in saved]:
-            log.warning("generalization: %s/%s holds no %s (kept by older code; no "
-                        "checkpoint to evaluate again)", run.path, LEVELS_EVAL,
-                        ", ".join(missing))  # fmt: skip
+            log.warning(
+                "generalization: %s/%s holds no %s (kept by older code; no "
+                "checkpoint to evaluate again)",
+                run.path,
+                LEVELS_EVAL,
+                ", ".join(missing),
+            )
         return saved
     digest = _checkpoint_digest(checkpoint)
     if current and saved.get("checkpoint") == digest and set(_evaluated(run)) <= set(saved):
         return saved
     settings, policy, env, counters = load_run(run.path)
-    out = {"version": EVALUATION_VERSION, "checkpoint": digest, "levels": levels,
-           "trained_episodes": counters["episodes"]}  # fmt: skip
+    out = {
+        "version": EVALUATION_VERSION,
+        "checkpoint": digest,
+        "levels": levels,
+        "trained_episodes": counters["episodes"],
+    }
     if is_level_run(run):
         world, splits = env.levels, ("train", "test")
     else:  # a paper-maze run: its own maze is what it trained on
@@ -112,11 +125,16 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
         for k, episode in enumerate(result["episodes"]):
             layout = level_env.levels.layout(episode["level"])
             corners = corner_speeds(layout.turns, greedy_columns(episode))
-            per_level.append({"level": episode["level"], "success": episode["success"],
-                              "steps": episode["steps"], "mean_speed": episode["mean_speed"],
-                              **corners,
-                              **({"route": _route(episode)} if split == "test" and
-                                 k < ROUTES_KEPT else {})})  # fmt: skip
+            per_level.append(
+                {
+                    "level": episode["level"],
+                    "success": episode["success"],
+                    "steps": episode["steps"],
+                    "mean_speed": episode["mean_speed"],
+                    **corners,
+                    **({"route": _route(episode)} if split == "test" and k < ROUTES_KEPT else {}),
+                }
+            )
         out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
     for maze in _evaluated(run)[2:]:
         result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
@@ -166,10 +184,14 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[di
         evaluations[run.path] = e
         test = e["test"]["per_level"]
         nan = {"success_rate": math.nan}
-        row = {"arm": arm(run), "levels": n_levels(run), "seed": run.seed,
-               "trained_episodes": e["trained_episodes"],
-               "train_success": e.get("train", nan)["success_rate"],
-               "test_success": e["test"]["success_rate"]}  # fmt: skip
+        row = {
+            "arm": arm(run),
+            "levels": n_levels(run),
+            "seed": run.seed,
+            "trained_episodes": e["trained_episodes"],
+            "train_success": e.get("train", nan)["success_rate"],
+            "test_success": e["test"]["success_rate"],
+        }
         row["gap"] = row["train_success"] - row["test_success"]
         row["test_steps"] = _finite_mean([x for x in test if x["success"]], "steps")
         row["test_speed"] = e["test"]["mean_speed"]
@@ -228,12 +250,18 @@ def _row_order(levels) -> tuple[float, str]:
 
 # The contrasts the benchmark asks about, each (first, second): first - second per N.
 # The reward switch is a contender of its own too: against the two baselines.
-CONTRASTS = (("mdac", "double_ddpg"), ("mdac", "ddpg at 30"),
-             ("mdac + per_module reward", "mdac"),
-             ("mdac + per_module reward", "double_ddpg"),
-             ("mdac + per_module reward", "ddpg at 30"))  # fmt: skip
-CONTRASTED = (("test_success", "success, test levels", 2), ("gap", "train - test", 2),
-              ("test_speed", "mean speed, test", 1))  # fmt: skip
+CONTRASTS = (
+    ("mdac", "double_ddpg"),
+    ("mdac", "ddpg at 30"),
+    ("mdac + per_module reward", "mdac"),
+    ("mdac + per_module reward", "double_ddpg"),
+    ("mdac + per_module reward", "ddpg at 30"),
+)
+CONTRASTED = (
+    ("test_success", "success, test levels", 2),
+    ("gap", "train - test", 2),
+    ("test_speed", "mean speed, test", 1),
+)
 
 
 def pooled_levels(levels: list) -> str:
@@ -258,11 +286,20 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
         def sets(name, key):
             return [[x[key] for x in cells[name, lv]] for lv in strata]
 
-        stats = {key: stratified_difference(sets(first, key), sets(second, key))
-                 for key, _, _ in CONTRASTED}  # fmt: skip
+        stats = {
+            key: stratified_difference(sets(first, key), sets(second, key))
+            for key, _, _ in CONTRASTED
+        }
         welch = welch_p(sets(first, "test_success"), sets(second, "test_success"))
-        out.append({"first": first, "second": second, "levels": label, **stats,
-                    "welch_p_test_success": welch})  # fmt: skip
+        out.append(
+            {
+                "first": first,
+                "second": second,
+                "levels": label,
+                **stats,
+                "welch_p_test_success": welch,
+            }
+        )
 
     levels = sorted({lv for _, lv in cells}, key=_row_order)
     for first, second in CONTRASTS:
@@ -274,15 +311,22 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
             contrast(first, second, trained, pooled_levels(trained))
     for d, adjusted in zip(out, holm([d["welch_p_test_success"] for d in out]), strict=True):
         d["holm_p_test_success"] = adjusted
-    lines = ["| difference | training levels | " + " | ".join(c[1] for c in CONTRASTED)
-             + " | Welch p, test success | Holm p (over the table) |",
-             "|" + "---|" * (4 + len(CONTRASTED))]  # fmt: skip
+    lines = [
+        "| difference | training levels | "
+        + " | ".join(c[1] for c in CONTRASTED)
+        + " | Welch p, test success | Holm p (over the table) |",
+        "|" + "---|" * (4 + len(CONTRASTED)),
+    ]
     for d in out:
         figures = " | ".join(_signed(d[k], digits) for k, _, digits in CONTRASTED)
-        p_text = [f"{d[k]:.3f}" if np.isfinite(d[k]) else "–"
-                  for k in ("welch_p_test_success", "holm_p_test_success")]  # fmt: skip
-        lines.append(f"| {d['first']} - {d['second']} | {d['levels']} | {figures} | "
-                     f"{p_text[0]} | {p_text[1]} |")  # fmt: skip
+        p_text = [
+            f"{d[k]:.3f}" if np.isfinite(d[k]) else "–"
+            for k in ("welch_p_test_success", "holm_p_test_success")
+        ]
+        lines.append(
+            f"| {d['first']} - {d['second']} | {d['levels']} | {figures} | "
+            f"{p_text[0]} | {p_text[1]} |"
+        )
     return out, ("\n".join(lines) + "\n" if out else "")
 
 
@@ -318,13 +362,17 @@ def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
                 f"{stat['mean']:.{digits}f} [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
             )
 
-        lines.append(f"| {name} | {levels} | {len(seeds)} | "
-                     + " | ".join(fmt(stats[k], d) for k, _, d in COLUMNS) + " |")  # fmt: skip
+        lines.append(
+            f"| {name} | {levels} | {len(seeds)} | "
+            + " | ".join(fmt(stats[k], d) for k, _, d in COLUMNS)
+            + " |"
+        )
     return out, "\n".join(lines) + "\n"
 
 
-def generalization(runs: list[RunRecord], out: Path, title: str,
-                   levels: int = TEST_LEVELS) -> dict | None:  # fmt: skip
+def generalization(
+    runs: list[RunRecord], out: Path, title: str, levels: int = TEST_LEVELS
+) -> dict | None:
     """The level-trained runs' evaluation (and the paper-maze runs' on the test levels),
     table and figures into ``out``; None where no run trained on levels."""
     if not any(is_level_run(r) for r in runs):
@@ -332,8 +380,11 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
     runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
     unfinished = [r for r in runs if not (r.path / "summary.json").exists()]
     for r in unfinished:  # a policy still training is no result yet
-        log.warning("generalization: leaving out %s (still training: %d episodes so far)",
-                    r.path, len(r.episodes.get("episode", ())))  # fmt: skip
+        log.warning(
+            "generalization: leaving out %s (still training: %d episodes so far)",
+            r.path,
+            len(r.episodes.get("episode", ())),
+        )
     runs = [r for r in runs if r not in unfinished]
     rows, evaluations = seed_rows(runs, levels)
     if not rows:
@@ -366,8 +417,12 @@ def generalization(runs: list[RunRecord], out: Path, title: str,
         "differences": _finite(contrasts),
     }  # NaN -> null: strict JSON
     (out / "generalization.json").write_text(json.dumps(strict, indent=2, default=str))
-    plot_levels_curve([r for r in table if _order(r["levels"]) > 0],
-                      out / "test_success_vs_levels.png", title, levels)  # fmt: skip
+    plot_levels_curve(
+        [r for r in table if _order(r["levels"]) > 0],
+        out / "test_success_vs_levels.png",
+        title,
+        levels,
+    )
     evaluated = {r.path: r for r in runs if is_level_run(r) and r.path in evaluations}
     plot_test_routes(list(evaluated.values()), evaluations, out / "routes_test_levels.png", title)
     return {"rows": rows, "table": table, "differences": contrasts, "markdown": markdown}
@@ -400,16 +455,19 @@ def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) ->
             line = ax.plot(xs, means, marker="o", label=name)[0]
             ax.fill_between(xs, lows, highs, color=line.get_color(), alpha=0.15)
     ticks = [*finite, x_inf]
-    for ax, label in zip(axes, (f"greedy success on {levels} test levels",
-                                "train - test success"), strict=True):  # fmt: skip
+    for ax, label in zip(
+        axes, (f"greedy success on {levels} test levels", "train - test success"), strict=True
+    ):
         ax.set_xscale("log")
         ax.set_xticks(ticks, [f"{t:g}" for t in finite] + ["infinite"])
         ax.set(xlabel="training levels N", ylabel=label)
         ax.grid(alpha=0.3)
     axes[0].set_ylim(-0.02, 1.02)
     axes[0].legend(fontsize=8)
-    fig.suptitle(f"{title}: success on held-out levels and the train - test gap, against N "
-                 "(mean over seeds, 95% CI)")  # fmt: skip
+    fig.suptitle(
+        f"{title}: success on held-out levels and the train - test gap, against N "
+        "(mean over seeds, 95% CI)"
+    )
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -428,8 +486,9 @@ def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title
     if not chosen:
         return
     levels = ROUTES_KEPT
-    fig, axes = plt.subplots(len(chosen), levels, figsize=(3 * levels, 3 * len(chosen)),
-                             dpi=110, squeeze=False)  # fmt: skip
+    fig, axes = plt.subplots(
+        len(chosen), levels, figsize=(3 * levels, 3 * len(chosen)), dpi=110, squeeze=False
+    )
     v0 = max(r.v0 for r in chosen.values())  # one colour scale for every arm
     for row, (name, run) in enumerate(chosen.items()):
         world = LevelSet.from_record(run.config["world"])  # its own family
@@ -438,8 +497,15 @@ def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title
             ax = axes[row][col]
             _draw_maze(plt, ax, world.layout(episode["level"]))
             route = np.asarray(episode["route"])
-            points = ax.scatter(route[:, 0], route[:, 1], c=route[:, 2], s=3, cmap="viridis",
-                                vmin=0.4 * v0, vmax=1.4 * v0)  # fmt: skip
+            points = ax.scatter(
+                route[:, 0],
+                route[:, 1],
+                c=route[:, 2],
+                s=3,
+                cmap="viridis",
+                vmin=0.4 * v0,
+                vmax=1.4 * v0,
+            )
             if not episode["success"]:
                 ax.plot(route[-1, 0], route[-1, 1], "rx", ms=8)
             ax.set_title(f"{name} (N={n_levels(run)})\nlevel {episode['level']}", fontsize=7)

@@ -35,46 +35,101 @@ class Metric:
 
 
 METRICS: tuple[Metric, ...] = (
-    Metric("stable_episode", "stable success at episode", 0,
-           "episodes until stable success: the first evaluation episode e from which the "
-           f"greedy success rate over the evaluations in [e, e + {STABLE_WINDOW}) is >= "
-           f"{STABLE_LEVEL} (mean over the seeds that reached it; 'reached' counts them)"),
-    Metric("sustained_episode", "sustained success from episode", 0,
-           "episodes until sustained success: the first training episode e that starts a "
-           f"window of {SUSTAINED_WINDOW} consecutive training episodes inside the run, such "
-           f"that every such window [s, s + {SUSTAINED_WINDOW}) with s >= e (and s + "
-           f"{SUSTAINED_WINDOW - 1} <= the run's last episode) has a training success rate "
-           f">= {SUSTAINED_LEVEL:g}, i.e. at least {SUSTAINED_LEVEL * SUSTAINED_WINDOW:.0f} of "
-           f"its {SUSTAINED_WINDOW} episodes reach the target; no value where the run's last "
-           f"{SUSTAINED_WINDOW} episodes are below that (mean over the seeds that reached it; "
-           "'reached' counts them)"),
-    Metric("first_success", "first success (episode)", 0,
-           "first training episode that reached the target"),
-    Metric("successes", "successful episodes", 0,
-           "training episodes that reached the target, in the whole run", differences=True),
-    Metric("final_success", f"success, last {LAST}", 2,
-           f"training success rate over the last {LAST} episodes", differences=True),
-    Metric("final_greedy", "greedy success, last evals", 2,
-           f"greedy success rate over the evaluations of the last {LAST} episodes",
-           differences=True),
-    Metric("steps_to_target", "steps to target", 0,
-           f"steps of the successful training episodes among the last {LAST}"),
-    Metric("mean_speed", "mean speed", 1, f"mean speed over the last {LAST} training episodes",
-           differences=True),
-    Metric("speed_worker_fraction", "speed worker acted", 2,
-           f"fraction of steps the speed worker acted, last {LAST} training episodes"),
-    Metric("straight_speed", "speed: straight", 1,
-           "final greedy episode: mean speed on the straight before the tightest turn (steps "
-           f"farther than {STRAIGHT_DISTANCE:g} from every turn's inner corner)"),
-    Metric("corner_speed", "speed: corner", 1,
-           "final greedy episode: mean speed at the tightest turn (steps within "
-           f"{CORNER_RADIUS:g} of its inner corner)"),
-    Metric("after_speed", "speed: after", 1,
-           "final greedy episode: mean speed after the tightest turn, to the end"),
-    Metric("slows_at_corner", "slows at corner, speeds up after", 2,
-           "fraction of seeds whose final greedy episode slows at the corner (corner <= "
-           f"{SLOWER:g} x straight) and speeds up after (after >= {FASTER:g} x corner)"),
-)  # fmt: skip
+    Metric(
+        "stable_episode",
+        "stable success at episode",
+        0,
+        "episodes until stable success: the first evaluation episode e from which the "
+        f"greedy success rate over the evaluations in [e, e + {STABLE_WINDOW}) is >= "
+        f"{STABLE_LEVEL} (mean over the seeds that reached it; 'reached' counts them)",
+    ),
+    Metric(
+        "sustained_episode",
+        "sustained success from episode",
+        0,
+        "episodes until sustained success: the first training episode e that starts a "
+        f"window of {SUSTAINED_WINDOW} consecutive training episodes inside the run, such "
+        f"that every such window [s, s + {SUSTAINED_WINDOW}) with s >= e (and s + "
+        f"{SUSTAINED_WINDOW - 1} <= the run's last episode) has a training success rate "
+        f">= {SUSTAINED_LEVEL:g}, i.e. at least {SUSTAINED_LEVEL * SUSTAINED_WINDOW:.0f} of "
+        f"its {SUSTAINED_WINDOW} episodes reach the target; no value where the run's last "
+        f"{SUSTAINED_WINDOW} episodes are below that (mean over the seeds that reached it; "
+        "'reached' counts them)",
+    ),
+    Metric(
+        "first_success",
+        "first success (episode)",
+        0,
+        "first training episode that reached the target",
+    ),
+    Metric(
+        "successes",
+        "successful episodes",
+        0,
+        "training episodes that reached the target, in the whole run",
+        differences=True,
+    ),
+    Metric(
+        "final_success",
+        f"success, last {LAST}",
+        2,
+        f"training success rate over the last {LAST} episodes",
+        differences=True,
+    ),
+    Metric(
+        "final_greedy",
+        "greedy success, last evals",
+        2,
+        f"greedy success rate over the evaluations of the last {LAST} episodes",
+        differences=True,
+    ),
+    Metric(
+        "steps_to_target",
+        "steps to target",
+        0,
+        f"steps of the successful training episodes among the last {LAST}",
+    ),
+    Metric(
+        "mean_speed",
+        "mean speed",
+        1,
+        f"mean speed over the last {LAST} training episodes",
+        differences=True,
+    ),
+    Metric(
+        "speed_worker_fraction",
+        "speed worker acted",
+        2,
+        f"fraction of steps the speed worker acted, last {LAST} training episodes",
+    ),
+    Metric(
+        "straight_speed",
+        "speed: straight",
+        1,
+        "final greedy episode: mean speed on the straight before the tightest turn (steps "
+        f"farther than {STRAIGHT_DISTANCE:g} from every turn's inner corner)",
+    ),
+    Metric(
+        "corner_speed",
+        "speed: corner",
+        1,
+        "final greedy episode: mean speed at the tightest turn (steps within "
+        f"{CORNER_RADIUS:g} of its inner corner)",
+    ),
+    Metric(
+        "after_speed",
+        "speed: after",
+        1,
+        "final greedy episode: mean speed after the tightest turn, to the end",
+    ),
+    Metric(
+        "slows_at_corner",
+        "slows at corner, speeds up after",
+        2,
+        "fraction of seeds whose final greedy episode slows at the corner (corner <= "
+        f"{SLOWER:g} x straight) and speeds up after (after >= {FASTER:g} x corner)",
+    ),
+)
 
 
 def definitions() -> dict[str, str]:
@@ -94,8 +149,9 @@ def corner_speeds(turns: dict | None, greedy: dict[str, np.ndarray] | None) -> d
     "at the corner" within CORNER_RADIUS of a tightest-turn corner, "on a straight" farther
     than STRAIGHT_DISTANCE from every turn's corner. NaN where the maze has no turns listed
     or the episode never reached the corner."""
-    out = dict.fromkeys(("straight_speed", "corner_speed", "after_speed", "slows_at_corner"),
-                        np.nan)  # fmt: skip
+    out = dict.fromkeys(
+        ("straight_speed", "corner_speed", "after_speed", "slows_at_corner"), np.nan
+    )
     if turns is None or greedy is None or len(greedy.get("x", ())) < 2:
         return out
     xy = np.column_stack([greedy["x"], greedy["y"]])[1:]  # row t: after step t

@@ -75,8 +75,9 @@ def _curve_axes(groups: dict, height: float):
     panels, colors, series, cols = _facets(groups)
     rows = (len(panels) + cols - 1) // cols
     width = 8 if len(panels) == 1 else 6
-    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), dpi=120,
-                             squeeze=False, sharey="row")  # fmt: skip
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(width * cols, height * rows), dpi=120, squeeze=False, sharey="row"
+    )
     for ax in axes.flat[len(panels) :]:
         ax.set_visible(False)
     return plt, fig, list(zip(axes.flat, panels.items(), strict=False)), colors, series
@@ -101,11 +102,13 @@ def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, ti
             for row in raw:
                 ax.plot(x, row, color=color, alpha=0.05, lw=0.5)
             mean, low, high = _band(np.stack([_smooth(row, smooth) for row in raw]))
-            ax.plot(x, mean, color=color, lw=1.8,
-                    label=f"{series[condition]} ({len(runs)} seeds)")  # fmt: skip
+            ax.plot(x, mean, color=color, lw=1.8, label=f"{series[condition]} ({len(runs)} seeds)")
             ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
-        ax.set(xlabel="episode", ylabel=ylabel,
-               title=panel or f"{title} (smoothed over {smooth} episodes)")  # fmt: skip
+        ax.set(
+            xlabel="episode",
+            ylabel=ylabel,
+            title=panel or f"{title} (smoothed over {smooth} episodes)",
+        )
         ax.legend(loc="best", fontsize=7)
     _finish_curves(plt, fig, f"{title} (smoothed over {smooth} episodes)", path)
 
@@ -124,8 +127,12 @@ def plot_success(groups: dict, path: Path, title: str, window: int = 5):
             color = colors[condition]
             ax.plot(x, mean, color=color, lw=1.5, label=series[condition])
             ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
-        ax.set(xlabel="episode", ylabel="greedy success rate", ylim=(-0.03, 1.03),
-               title=panel or f"{title} (mean of the last {window} evaluations)")  # fmt: skip
+        ax.set(
+            xlabel="episode",
+            ylabel="greedy success rate",
+            ylim=(-0.03, 1.03),
+            title=panel or f"{title} (mean of the last {window} evaluations)",
+        )
         ax.legend(loc="best", fontsize=7)
     _finish_curves(plt, fig, f"{title} (mean of the last {window} evaluations)", path)
 
@@ -140,8 +147,9 @@ def _panels(n: int, width: float, height: float):
     plt = _plt()
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), dpi=110,
-                             squeeze=False)  # fmt: skip
+    fig, axes = plt.subplots(
+        rows, cols, figsize=(width * cols, height * rows), dpi=110, squeeze=False
+    )
     for ax in axes.flat[n:]:
         ax.set_visible(False)
     return plt, fig, list(axes.flat[:n])
@@ -157,8 +165,14 @@ def plot_routes(groups: dict, path: Path, title: str):
                 continue
             ok = _greedy_success(r)
             label = f"seed {r.seed}" + ("" if ok else " (fails)")
-            ax.plot(r.greedy["x"], r.greedy["y"], color=f"C{k}", lw=1.2,
-                    ls="-" if ok else ":", label=label)  # fmt: skip
+            ax.plot(
+                r.greedy["x"],
+                r.greedy["y"],
+                color=f"C{k}",
+                lw=1.2,
+                ls="-" if ok else ":",
+                label=label,
+            )
         ax.set_title(_panel_title(names[condition]), fontsize=8)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, loc="lower right")
@@ -191,21 +205,24 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
         v0 = condition[2]
         _draw_maze(plt, ax, runs[0].layout)
         for cx, cy in (runs[0].layout.turns or {}).get("tightest", []):
-            ax.add_patch(plt.Circle((cx, cy), CORNER_RADIUS, fill=False, ls="--", lw=0.7,
-                                    color="grey"))  # fmt: skip
+            ax.add_patch(
+                plt.Circle((cx, cy), CORNER_RADIUS, fill=False, ls="--", lw=0.7, color="grey")
+            )
         norm = plt.Normalize(0.4 * v0, 1.4 * v0)
         shown = 0
         for r in runs:
             if r.greedy is None or not _greedy_success(r):
                 continue
             xy = np.column_stack([r.greedy["x"], r.greedy["y"]])
-            lines = LineCollection(np.stack([xy[:-1], xy[1:]], 1), cmap="plasma", norm=norm,
-                                   lw=1.6, alpha=0.8)  # fmt: skip
+            lines = LineCollection(
+                np.stack([xy[:-1], xy[1:]], 1), cmap="plasma", norm=norm, lw=1.6, alpha=0.8
+            )
             lines.set_array(r.greedy["speed"][1:])  # segment t is driven at step t's speed
             ax.add_collection(lines)
             shown += 1
-        fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap="plasma"), ax=ax, shrink=0.7,
-                     label="speed")  # fmt: skip
+        fig.colorbar(
+            plt.cm.ScalarMappable(norm=norm, cmap="plasma"), ax=ax, shrink=0.7, label="speed"
+        )
         ax.set_title(_panel_title(f"{names[condition]}: {shown}/{len(runs)} seeds"), fontsize=8)
     fig.suptitle(f"{title}: successful final greedy routes, coloured by speed", fontsize=9)
     fig.tight_layout()
@@ -219,8 +236,13 @@ def plot_speeds(groups: dict, path: Path, title: str):
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):
             if r.greedy is not None:
-                ax.plot(r.greedy["step"][1:], r.greedy["speed"][1:], color=f"C{k}", lw=1,
-                        label=f"seed {r.seed}")  # fmt: skip
+                ax.plot(
+                    r.greedy["step"][1:],
+                    r.greedy["speed"][1:],
+                    color=f"C{k}",
+                    lw=1,
+                    label=f"seed {r.seed}",
+                )
         ax.axhline(condition[2], color="grey", lw=0.8, ls="--")
         ax.set(xlabel="step", ylabel="speed")
         ax.set_title(_panel_title(names[condition]), fontsize=8)

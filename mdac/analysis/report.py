@@ -88,14 +88,19 @@ def table(groups: dict) -> tuple[list[dict], str]:
         worlds = {r.layout.settings.max_turn_deg for r in runs}
         if len(worlds) > 1:
             raise ValueError(f"{names[condition]} mixes runs of turn rates {sorted(worlds)}")
-        rows.append({
-            "maze": condition[0], "method": condition[1], "v0": condition[2],
-            "variant": condition[3],
-            "max_turn_deg": worlds.pop(),
-            "seeds": sorted(r.seed for r in runs),
-            "episodes": [int(r.episodes["episode"][-1]) for r in runs],
-            "stats": stats, "per_seed": per_seed,
-        })  # fmt: skip
+        rows.append(
+            {
+                "maze": condition[0],
+                "method": condition[1],
+                "v0": condition[2],
+                "variant": condition[3],
+                "max_turn_deg": worlds.pop(),
+                "seeds": sorted(r.seed for r in runs),
+                "episodes": [int(r.episodes["episode"][-1]) for r in runs],
+                "stats": stats,
+                "per_seed": per_seed,
+            }
+        )
     header = "| condition | seeds | " + " | ".join(m.header for m in metrics.METRICS) + " |"
     lines = [header, "|" + "---|" * (len(metrics.METRICS) + 2)]
     for row in rows:
@@ -129,29 +134,50 @@ def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
         for k, later in enumerate(ordered):
             for earlier in ordered[:k]:
                 a, b = methods[later]["per_seed"], methods[earlier]["per_seed"]
-                stats = {m.name: mean_difference([p[m.name] for p in a], [p[m.name] for p in b])
-                         for m in compared}  # fmt: skip
+                stats = {
+                    m.name: mean_difference([p[m.name] for p in a], [p[m.name] for p in b])
+                    for m in compared
+                }
                 label = _label((name, later, v0, variant), maze=maze, method=False)
-                out.append({"maze": name, "v0": v0, "variant": variant, "label": label,
-                            "methods": [later, earlier], "stats": stats})  # fmt: skip
+                out.append(
+                    {
+                        "maze": name,
+                        "v0": v0,
+                        "variant": variant,
+                        "label": label,
+                        "methods": [later, earlier],
+                        "stats": stats,
+                    }
+                )
     if not out:
         return out, ""
-    lines = ["## Differences between methods", "",
-             "| condition | difference | " + " | ".join(m.header for m in compared) + " |",
-             "|" + "---|" * (len(compared) + 2)]  # fmt: skip
+    lines = [
+        "## Differences between methods",
+        "",
+        "| condition | difference | " + " | ".join(m.header for m in compared) + " |",
+        "|" + "---|" * (len(compared) + 2),
+    ]
     for row in out:
         cells = [_fmt(row["stats"][m.name], m.digits) for m in compared]
         pair = " - ".join(row["methods"])
         lines.append(f"| {row['label']} | {pair} | " + " | ".join(cells) + " |")
-    lines += ["", "Difference of the two methods' means over seeds [95% percentile-bootstrap "
-              "CI, each method's seeds resampled on their own]; an interval that excludes 0 "
-              "puts one method ahead beyond the seeds' spread."]  # fmt: skip
+    lines += [
+        "",
+        "Difference of the two methods' means over seeds [95% percentile-bootstrap "
+        "CI, each method's seeds resampled on their own]; an interval that excludes 0 "
+        "puts one method ahead beyond the seeds' spread.",
+    ]
     return out, "\n".join(lines) + "\n"
 
 
-def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
-           title: str | None = None, keep: bool = False,
-           test_levels: int = TEST_LEVELS) -> dict:  # fmt: skip
+def report(
+    root: str | Path,
+    out: str | Path | None = None,
+    smooth: int = 20,
+    title: str | None = None,
+    keep: bool = False,
+    test_levels: int = TEST_LEVELS,
+) -> dict:
     """Every figure and table of the runs under ``root`` into ``out`` (default
     ``<root>/report``); ``keep``: copy the runs' small files to ``<out>/runs``."""
     root = Path(root)
@@ -162,8 +188,9 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
     for run in sorted(runs, key=lambda r: (r.maze, r.method, r.v0, r.variant, r.seed)):
         groups.setdefault(run.condition, []).append(run)
     experiments = {r.config.get("experiment") for r in runs}
-    title = title or (experiments.pop() if len(experiments) == 1 and None not in experiments
-                      else root.name)  # fmt: skip
+    title = title or (
+        experiments.pop() if len(experiments) == 1 and None not in experiments else root.name
+    )
     plot_curves(groups, "return", "reward per episode", out / "reward.png", smooth, title)
     plot_curves(groups, "steps", "steps per episode", out / "steps.png", smooth, title)
     plot_success(groups, out / "success.png", title)
@@ -181,20 +208,31 @@ def report(root: str | Path, out: str | Path | None = None, smooth: int = 20,
             f"- {r.path.relative_to(root)}: {', '.join(_short(c) for c in r.commits)}\n"
             for r in several
         )
-    (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n"
-                                    + markdown)  # fmt: skip
+    (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n" + markdown)
     levels = generalization(runs, out, title, test_levels)  # level-set runs: held-out levels
     if keep:  # last: with each seed's evaluation on held-out levels
         keep_runs(runs, root, out / "runs")
-    (out / "results.json").write_text(json.dumps(
-        {"source": str(root), "runs_read": sorted({str(r.job) for r in runs}),
-         "commits": {str(r.path.relative_to(root)): list(r.commits) for r in runs},
-         "metrics": metrics.definitions(), "conditions": rows,
-         "differences": contrasts}, indent=2,
-        default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),
-    ))  # fmt: skip
-    log.info("report of %d runs in %d conditions written to %s; read the jobs %s", len(runs),
-             len(groups), out, ", ".join(sorted({str(r.job) for r in runs})))  # fmt: skip
+    (out / "results.json").write_text(
+        json.dumps(
+            {
+                "source": str(root),
+                "runs_read": sorted({str(r.job) for r in runs}),
+                "commits": {str(r.path.relative_to(root)): list(r.commits) for r in runs},
+                "metrics": metrics.definitions(),
+                "conditions": rows,
+                "differences": contrasts,
+            },
+            indent=2,
+            default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),
+        )
+    )
+    log.info(
+        "report of %d runs in %d conditions written to %s; read the jobs %s",
+        len(runs),
+        len(groups),
+        out,
+        ", ".join(sorted({str(r.job) for r in runs})),
+    )
     return {
         "out": out,
         "runs": len(runs),
@@ -227,8 +265,9 @@ def main(argv: list[str] | None = None) -> dict:
     if not Path(args.sweep_dir).is_dir():
         parser.error(f"{args.sweep_dir} is not a directory")
     try:
-        result = report(args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs,
-                        args.test_levels)  # fmt: skip
+        result = report(
+            args.sweep_dir, args.out, args.smooth, args.title, args.keep_runs, args.test_levels
+        )
     except FileNotFoundError as err:
         parser.error(str(err))
     print(result["markdown"])

@@ -53,10 +53,26 @@ class RunRecord:
 # already names (maze, method and its definition, v0). Everything
 # else that differs between the jobs of a report (learner.gamma, maze.settings.step_reward,
 # ...) does, so runs of different settings are never pooled.
-NOT_A_CONDITION = ("seed", "seeds", "resume", "threads", "device", "experiment", "code",
-                   "history", "world", "logger", "hydra", "speed", "maze.name", "maze.layout",
-                   "method", "train.progress", "train.compile_physics",
-                   "train.compile_update")  # fmt: skip
+NOT_A_CONDITION = (
+    "seed",
+    "seeds",
+    "resume",
+    "threads",
+    "device",
+    "experiment",
+    "code",
+    "history",
+    "world",
+    "logger",
+    "hydra",
+    "speed",
+    "maze.name",
+    "maze.layout",
+    "method",
+    "train.progress",
+    "train.compile_physics",
+    "train.compile_update",
+)
 
 
 def _flat(node, prefix: str = "") -> dict[str, str]:
@@ -84,8 +100,11 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
     keys = [k for k in keys if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]
     # A key some jobs lack (written by code older than the setting) counts only where the
     # jobs that have it disagree: those jobs ran with the default of their time.
-    differing = [k for k in keys if any(len({flat[j][k] for j in jobs if k in flat[j]}) > 1
-                                        for jobs in groups.values())]  # fmt: skip
+    differing = [
+        k
+        for k in keys
+        if any(len({flat[j][k] for j in jobs if k in flat[j]}) > 1 for jobs in groups.values())
+    ]
     for section in {k[: -len(".name")] for k in differing if k.endswith(".name")}:
         inside = lambda k, sec=section: k.startswith(sec + ".") and k != sec + ".name"  # noqa: E731
         named_by = {}  # section name -> its other keys' values, if the name decides them
@@ -95,8 +114,10 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
         if all(len(v) == 1 for v in named_by.values()):
             differing = [k for k in differing if not inside(k)]
     label = lambda k: k[: -len(".name")] if k.endswith(".name") else k  # noqa: E731
-    return {job: ", ".join(f"{label(k)}={json.loads(f[k])}" for k in differing if k in f)
-            for job, f in flat.items()}  # fmt: skip
+    return {
+        job: ", ".join(f"{label(k)}={json.loads(f[k])}" for k in differing if k in f)
+        for job, f in flat.items()
+    }
 
 
 class UnreadableRun(ValueError):
@@ -195,12 +216,19 @@ def find_runs(root: str | Path) -> list[RunRecord]:
                 log.warning("skipping %s: no episodes yet", path)
                 continue
             run = RunRecord(
-                maze=str(cfg.maze.name), method=str(cfg.method.name),
-                v0=float(layout.settings.v0), seed=seed, path=path, job=job, episodes=episodes,
+                maze=str(cfg.maze.name),
+                method=str(cfg.method.name),
+                v0=float(layout.settings.v0),
+                seed=seed,
+                path=path,
+                job=job,
+                episodes=episodes,
                 evals=_read_csv(path / "eval.csv"),
-                greedy=_read_csv(greedy) if greedy.exists() else None, layout=layout,
-                commits=_commits(summary, config), config=config,
-            )  # fmt: skip
+                greedy=_read_csv(greedy) if greedy.exists() else None,
+                layout=layout,
+                commits=_commits(summary, config),
+                config=config,
+            )
         except (UnreadableRun, LayoutError, OmegaConfBaseException, KeyError, TypeError) as err:
             log.warning("skipping the run in %s: %s", path, err)
             continue
@@ -226,9 +254,13 @@ def _greedy_success(run: RunRecord) -> bool:
 def keep_runs(runs: list[RunRecord], root: Path, out: Path) -> None:
     """Copy each run's small files (and its job's config.yaml) to ``out`` (same layout)."""
     for run in runs:
-        for src_dir, names in ((run.job, ["config.yaml"]),
-                               (run.path, ["episodes.csv", "eval.csv", "greedy_episode.csv",
-                                           "summary.json", LEVELS_EVAL])):  # fmt: skip
+        for src_dir, names in (
+            (run.job, ["config.yaml"]),
+            (
+                run.path,
+                ["episodes.csv", "eval.csv", "greedy_episode.csv", "summary.json", LEVELS_EVAL],
+            ),
+        ):
             dst_dir = out / src_dir.relative_to(root)
             dst_dir.mkdir(parents=True, exist_ok=True)
             for name in names:

@@ -14,16 +14,21 @@ def mean_ci(values, seed: int = 0) -> dict:
 
     values = np.asarray(values, dtype=float)
     ok = values[np.isfinite(values)]
-    out = {"n": int(len(ok)), "of": int(len(values)), "mean": np.nan, "low": np.nan,
-           "high": np.nan}  # fmt: skip
+    out = {"n": int(len(ok)), "of": int(len(values)), "mean": np.nan, "low": np.nan, "high": np.nan}
     if len(ok) == 0:
         return out
     out["mean"] = float(ok.mean())
     if len(ok) == 1 or np.all(ok == ok[0]):
         out["low"] = out["high"] = out["mean"]
         return out
-    res = bootstrap((ok,), np.mean, confidence_level=0.95, n_resamples=5000,
-                    method="percentile", rng=np.random.default_rng(seed))  # fmt: skip
+    res = bootstrap(
+        (ok,),
+        np.mean,
+        confidence_level=0.95,
+        n_resamples=5000,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
     out["low"], out["high"] = (
         float(res.confidence_interval.low),
         float(res.confidence_interval.high),
@@ -67,8 +72,14 @@ def stratified_difference(a_strata, b_strata, seed: int = 0) -> dict:
         pairs = zip(samples[:k], samples[k:], strict=True)
         return sum(x.mean(axis) - y.mean(axis) for x, y in pairs) / k
 
-    res = bootstrap((*a, *b), statistic, confidence_level=0.95, n_resamples=5000,
-                    method="percentile", rng=np.random.default_rng(seed))  # fmt: skip
+    res = bootstrap(
+        (*a, *b),
+        statistic,
+        confidence_level=0.95,
+        n_resamples=5000,
+        method="percentile",
+        rng=np.random.default_rng(seed),
+    )
     out["low"], out["high"] = (
         float(res.confidence_interval.low),
         float(res.confidence_interval.high),

@@ -84,9 +84,11 @@ class RunConfig:
         ):
             if value < 1:
                 raise ConfigError(f"{key} must be >= 1, got {value}")
-        for key, value in (("train.updates_per_step", t.updates_per_step),
-                           ("eval.interval", self.eval.interval),
-                           ("checkpoint.interval", self.checkpoint.interval)):  # fmt: skip
+        for key, value in (
+            ("train.updates_per_step", t.updates_per_step),
+            ("eval.interval", self.eval.interval),
+            ("checkpoint.interval", self.checkpoint.interval),
+        ):
             if value < 0:
                 raise ConfigError(f"{key} must be >= 0, got {value}")
         if self.threads is not None and self.threads < 1:
@@ -127,15 +129,18 @@ class RunConfig:
             elif isinstance(node, (list, tuple)):
                 for i, v in enumerate(node):
                     walk(v, f"{key}[{i}]")
-            elif isinstance(node, float) and not (math.isfinite(node) and
-                                                   abs(node) <= FLOAT32_MAX):  # fmt: skip
-                raise ConfigError(f"{key}={node!r}: not a finite float32 number (|x| <= "
-                                  f"{FLOAT32_MAX:.4g}), the precision it is used in")  # fmt: skip
+            elif isinstance(node, float) and not (math.isfinite(node) and abs(node) <= FLOAT32_MAX):
+                raise ConfigError(
+                    f"{key}={node!r}: not a finite float32 number (|x| <= "
+                    f"{FLOAT32_MAX:.4g}), the precision it is used in"
+                )
 
         walk(dataclasses.asdict(self), "")
         if self.learner.adam_eps < FLOAT32_TINY:  # would round to 0 in float32
-            raise ConfigError(f"learner.adam_eps={self.learner.adam_eps!r}: below float32's "
-                              f"smallest normal number {FLOAT32_TINY:.4g}")  # fmt: skip
+            raise ConfigError(
+                f"learner.adam_eps={self.learner.adam_eps!r}: below float32's "
+                f"smallest normal number {FLOAT32_TINY:.4g}"
+            )
 
     def _check_world(self) -> None:
         """One world: a layout, or a family's levels (their parameters are checked where the
@@ -148,19 +153,26 @@ class RunConfig:
             if m.layout is None:
                 raise ConfigError("maze.layout=null needs maze.family (e.g. maze=corridor)")
             if m.levels is not None or m.family_parameters:
-                raise ConfigError(f"maze.levels / maze.family_parameters need maze.family; "
-                                  f"maze.layout={m.layout!r} is one drawn maze")  # fmt: skip
+                raise ConfigError(
+                    f"maze.levels / maze.family_parameters need maze.family; "
+                    f"maze.layout={m.layout!r} is one drawn maze"
+                )
             return
         if m.family not in FAMILIES:
             raise ConfigError(f"maze.family={m.family!r}: expected one of {sorted(FAMILIES)}")
         if m.layout is not None:
-            raise ConfigError(f"maze.layout={m.layout!r} and maze.family={m.family!r}: a run "
-                              "has one world (maze.layout=null for generated levels)")  # fmt: skip
+            raise ConfigError(
+                f"maze.layout={m.layout!r} and maze.family={m.family!r}: a run "
+                "has one world (maze.layout=null for generated levels)"
+            )
         levels = m.levels
-        if levels != INFINITE and (isinstance(levels, bool) or not isinstance(levels, int)
-                                   or not 1 <= levels <= TEST_START):  # fmt: skip
-            raise ConfigError(f"maze.levels={levels!r}: expected a number of training levels "
-                              f"in [1, {TEST_START}] or {INFINITE!r}")  # fmt: skip
+        if levels != INFINITE and (
+            isinstance(levels, bool) or not isinstance(levels, int) or not 1 <= levels <= TEST_START
+        ):
+            raise ConfigError(
+                f"maze.levels={levels!r}: expected a number of training levels "
+                f"in [1, {TEST_START}] or {INFINITE!r}"
+            )
 
     def _check_reward(self) -> None:
         r = self.reward

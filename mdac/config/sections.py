@@ -19,8 +19,7 @@ class ConfigError(ValueError):
 
 def _identity(default=dataclasses.MISSING, factory=dataclasses.MISSING):
     """A field a resumed run must share with the run that wrote its checkpoint."""
-    return dataclasses.field(default=default, default_factory=factory,
-                             metadata={"identity": True})  # fmt: skip
+    return dataclasses.field(default=default, default_factory=factory, metadata={"identity": True})
 
 
 def _section(cls):
@@ -29,8 +28,14 @@ def _section(cls):
 
 # network.activation: the hidden layers' nonlinearity, by its torch.nn class (the actor's
 # output is always tanh; mdac.agents.networks builds the layers).
-ACTIVATIONS = {"relu": "ReLU", "tanh": "Tanh", "elu": "ELU", "leaky_relu": "LeakyReLU",
-               "gelu": "GELU", "silu": "SiLU"}  # fmt: skip
+ACTIVATIONS = {
+    "relu": "ReLU",
+    "tanh": "Tanh",
+    "elu": "ELU",
+    "leaky_relu": "LeakyReLU",
+    "gelu": "GELU",
+    "silu": "SiLU",
+}
 
 
 @dataclasses.dataclass
@@ -129,9 +134,15 @@ class WorkerConfig:
                 raise ValueError(f"worker.{key} must be a finite number >= 0, got {value}")
         if self.policy_noise > 0 and self.noise_clip == 0:
             raise ValueError("worker.noise_clip=0 would switch worker.policy_noise off: set it > 0")
-        tricks = [k for k, on in (("twin_critics", self.twin_critics),
-                                  ("policy_noise", self.policy_noise > 0),
-                                  ("policy_delay", self.policy_delay > 1)) if on]  # fmt: skip
+        tricks = [
+            k
+            for k, on in (
+                ("twin_critics", self.twin_critics),
+                ("policy_noise", self.policy_noise > 0),
+                ("policy_delay", self.policy_delay > 1),
+            )
+            if on
+        ]
         if self.name == "ddpg" and tricks:  # the label names the run (directories, reports)
             raise ValueError(
                 f"worker.name=ddpg with TD3's {', '.join(f'worker.{k}' for k in tricks)}: "
@@ -199,8 +210,11 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
 
     def own(self, module: str) -> dict:
         """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
-        return {k: v for k, v in dataclasses.asdict(getattr(self.per_module, module)).items()
-                if v is not None}  # fmt: skip
+        return {
+            k: v
+            for k, v in dataclasses.asdict(getattr(self.per_module, module)).items()
+            if v is not None
+        }
 
     def schedule(self, module: str) -> dict:
         """``module``'s sigma_init, sigma_end and anneal_episodes."""

@@ -7,5 +7,12 @@ pt2 or onnx, and loading it back) with its JSON contract (``contract``); docs/ex
 from mdac.export.contract import ObservationWidthError, check_observation, contract_path
 from mdac.export.exporter import ExportedPolicy, export_run, load_exported, main
 
-__all__ = ["ExportedPolicy", "ObservationWidthError", "check_observation", "contract_path",
-           "export_run", "load_exported", "main"]  # fmt: skip
+__all__ = [
+    "ExportedPolicy",
+    "ObservationWidthError",
+    "check_observation",
+    "contract_path",
+    "export_run",
+    "load_exported",
+    "main",
+]

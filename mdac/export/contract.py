@@ -71,68 +71,97 @@ def check_observation(shape: Sequence[int], contract: dict) -> None:
 
 def observation_layout(width: int, pose_in_obs: bool, target_in_obs: bool) -> dict:
     """Which entries of the observation are which (``envs.physics.MazePhysics.observe``)."""
-    parts = [{
-        "name": "rays", "start": 0, "stop": N_RAYS,
-        "meaning": f"{N_RAYS} ray readings: distance to the first wall / {RAY_RANGE:g} "
-                   f"(1 = nothing within range), rays at heading + linspace("
-                   f"{-np.degrees(RAY_FAN):g}, {np.degrees(RAY_FAN):g}, {N_RAYS}) degrees, "
-                   "from the robot's right to its left",
-    }]  # fmt: skip
+    parts = [
+        {
+            "name": "rays",
+            "start": 0,
+            "stop": N_RAYS,
+            "meaning": f"{N_RAYS} ray readings: distance to the first wall / {RAY_RANGE:g} "
+            f"(1 = nothing within range), rays at heading + linspace("
+            f"{-np.degrees(RAY_FAN):g}, {np.degrees(RAY_FAN):g}, {N_RAYS}) degrees, "
+            "from the robot's right to its left",
+        }
+    ]
     at = N_RAYS
     if pose_in_obs:
-        parts.append({
-            "name": "pose", "start": at, "stop": at + POSE_DIM,
-            "meaning": "x / world_size, y / world_size, theta / (2 pi), "
-                       f"v / ({SPEED_RATE_MIN + SPEED_RATE_SPAN:g} v0), each clipped to [0, 1]",
-        })  # fmt: skip
+        parts.append(
+            {
+                "name": "pose",
+                "start": at,
+                "stop": at + POSE_DIM,
+                "meaning": "x / world_size, y / world_size, theta / (2 pi), "
+                f"v / ({SPEED_RATE_MIN + SPEED_RATE_SPAN:g} v0), each clipped to [0, 1]",
+            }
+        )
         at += POSE_DIM
     if target_in_obs:
-        parts.append({
-            "name": "target", "start": at, "stop": at + TARGET_DIM,
-            "meaning": "the target centre's bearing in the robot's frame as (cos + 1) / 2 "
-                       "and (sin + 1) / 2, and its distance / world_size clipped to [0, 1]",
-        })  # fmt: skip
+        parts.append(
+            {
+                "name": "target",
+                "start": at,
+                "stop": at + TARGET_DIM,
+                "meaning": "the target centre's bearing in the robot's frame as (cos + 1) / 2 "
+                "and (sin + 1) / 2, and its distance / world_size clipped to [0, 1]",
+            }
+        )
         at += TARGET_DIM
     if at != width:
         raise ValueError(f"observation layout adds up to {at} entries, the env gives {width}")
-    return {"width": width, "dtype": "float32", "shape": ["B", width], "range": [0.0, 1.0],
-            "parts": parts}  # fmt: skip
+    return {
+        "width": width,
+        "dtype": "float32",
+        "shape": ["B", width],
+        "range": [0.0, 1.0],
+        "parts": parts,
+    }
 
 
 def action_contract(method_name: str, v0: float) -> list[dict]:
     """Each output: its name, dtype, shape, range and meaning, in output order."""
     method = get_method(method_name)
     rate_max = SPEED_RATE_MIN + SPEED_RATE_SPAN
-    outputs = [{
-        "name": ACTION_KEYS["steer"], "dtype": "float32", "shape": ["B", 1],
-        "range": [-1.0, 1.0],
-        "meaning": "steering: heading change = steer x max_turn_deg this step",
-    }]  # fmt: skip
+    outputs = [
+        {
+            "name": ACTION_KEYS["steer"],
+            "dtype": "float32",
+            "shape": ["B", 1],
+            "range": [-1.0, 1.0],
+            "meaning": "steering: heading change = steer x max_turn_deg this step",
+        }
+    ]
     if not method.speed_control:
         return outputs
     gate = GATES[method.gate]
-    rule = {"always": "always True (double DDPG: the speed worker acts every step)",
-            "manager": "manager > 0 (MDAC: the manager lets the speed worker act)"}  # fmt: skip
+    rule = {
+        "always": "always True (double DDPG: the speed worker acts every step)",
+        "manager": "manager > 0 (MDAC: the manager lets the speed worker act)",
+    }
     outputs += [
         {
-            "name": ACTION_KEYS["speed"], "dtype": "float32", "shape": ["B", 1],
+            "name": ACTION_KEYS["speed"],
+            "dtype": "float32",
+            "shape": ["B", 1],
             "range": [-1.0, 1.0],
             "meaning": f"speed command u: v = v0 x ({SPEED_RATE_MIN:g} + "
-                       f"{0.5 * SPEED_RATE_SPAN:g} (u + 1)), i.e. {SPEED_RATE_MIN:g} .. "
-                       f"{rate_max:g} x v0 (v0 = {v0:g}; u = 0.2 keeps v0); applies only "
-                       "where speed_on is True",
+            f"{0.5 * SPEED_RATE_SPAN:g} (u + 1)), i.e. {SPEED_RATE_MIN:g} .. "
+            f"{rate_max:g} x v0 (v0 = {v0:g}; u = 0.2 keeps v0); applies only "
+            "where speed_on is True",
         },
         {
-            "name": GATE_KEY, "dtype": "bool", "shape": ["B", 1], "range": [False, True],
+            "name": GATE_KEY,
+            "dtype": "bool",
+            "shape": ["B", 1],
+            "range": [False, True],
             "meaning": "does the speed command apply this step? False: the speed is held. "
-                       f"Here: {rule.get(method.gate, f'the {gate.gates} gate of {gate.reads}')}",
+            f"Here: {rule.get(method.gate, f'the {gate.gates} gate of {gate.reads}')}",
         },
-    ]  # fmt: skip
+    ]
     return outputs
 
 
-def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
-                       target_in_obs: bool, levels=None) -> dict:  # fmt: skip
+def gymnasium_contract(
+    world_name: str, settings: dict, speed_control: bool, target_in_obs: bool, levels=None
+) -> dict:
     """How to make the Gymnasium env of this world and feed it the outputs.
 
     The Gymnasium env applies a speed command on every step and has no ``speed_on``. Where
@@ -146,14 +175,20 @@ def gymnasium_contract(world_name: str, settings: dict, speed_control: bool,
         overrides.update(levels=levels.count or "infinite", family=levels.family.to_dict())
     return {
         "id": env_id,  # None: not a shipped maze; pass the recorded world as ``maze``
-        "kwargs": {"speed": settings["v0"], "speed_control": speed_control,
-                   "target_in_obs": target_in_obs, **overrides},  # fmt: skip
+        "kwargs": {
+            "speed": settings["v0"],
+            "speed_control": speed_control,
+            "target_in_obs": target_in_obs,
+            **overrides,
+        },
         "action": "[steer, u] with speed control, else [steer]; where speed_on is False, "
-                  "u = hold_command(info['speed'])" if speed_control else "[steer]",
+        "u = hold_command(info['speed'])"
+        if speed_control
+        else "[steer]",
         "hold_command": f"u = 2 (v / v0 - {SPEED_RATE_MIN:g}) / {SPEED_RATE_SPAN:g} - 1",
         "speed_rate_min": SPEED_RATE_MIN,
         "speed_rate_span": SPEED_RATE_SPAN,
-    }  # fmt: skip
+    }
 
 
 def weights_digest(policy: torch.nn.Module) -> str:
@@ -179,8 +214,9 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
     digest = layout_digest(layout) if env.levels is None else env.levels.record()["digest"]
     recorded = record.get("world", {}).get("digest")
     if recorded is not None and recorded != digest:
-        raise RuntimeError(f"{run_dir}: the rebuilt world has digest {digest}, the run "
-                           f"recorded {recorded}")  # fmt: skip
+        raise RuntimeError(
+            f"{run_dir}: the rebuilt world has digest {digest}, the run recorded {recorded}"
+        )
     width = env.observation_spec["observation"].shape[-1]
     outputs = action_contract(method.name, layout.settings.v0)
     dirs = seed_dirs(settings, _checkpoint_path(run_dir).parent)
@@ -192,9 +228,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         "modules": list(method.modules),
         "input_names": ["observation"],
         "output_names": [o["name"] for o in outputs],
-        "observation": observation_layout(
-            width, layout.settings.pose_in_obs, settings.obs.target
-        ),  # fmt: skip
+        "observation": observation_layout(width, layout.settings.pose_in_obs, settings.obs.target),
         "outputs": outputs,
         "world": {
             "name": layout.name if env.levels is None else env.levels.name,
@@ -206,7 +240,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
                 {"layout": layout_to_dict(layout)}
                 if env.levels is None
                 else {"levels": env.levels.record()}
-            ),  # fmt: skip
+            ),
         },
         "gymnasium": gymnasium_contract(
             layout.name if env.levels is None else env.levels.name,
@@ -214,7 +248,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
             method.speed_control,
             settings.obs.target,
             env.levels,
-        ),  # fmt: skip
+        ),
         "run": {
             "run_dir": str(run_dir.resolve()),
             "seed": seed,

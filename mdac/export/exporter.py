@@ -88,8 +88,13 @@ def _as_tuple(out) -> tuple:
 
 def export_pt2(graph, example: torch.Tensor, path: Path) -> None:
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
-        program = torch.export.export(graph, args=(), kwargs={"observation": example},
-                                      dynamic_shapes=_dynamic_batch(), strict=False)  # fmt: skip
+        program = torch.export.export(
+            graph,
+            args=(),
+            kwargs={"observation": example},
+            dynamic_shapes=_dynamic_batch(),
+            strict=False,
+        )
     _check_no_noise(program)
     torch.export.save(program, str(path))
 
@@ -106,10 +111,16 @@ def export_onnx(graph, example: torch.Tensor, path: Path, names: list[str]) -> N
     try:
         with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
             program = torch.onnx.export(
-                graph, args=(), kwargs={"observation": example}, f=None, dynamo=True,
-                dynamic_shapes=_dynamic_batch(), input_names=["observation"],
-                output_names=names, verbose=False,
-            )  # fmt: skip
+                graph,
+                args=(),
+                kwargs={"observation": example},
+                f=None,
+                dynamo=True,
+                dynamic_shapes=_dynamic_batch(),
+                input_names=["observation"],
+                output_names=names,
+                verbose=False,
+            )
     finally:
         registration.setLevel(level)
     _check_no_noise(program.exported_program)
@@ -127,8 +138,7 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
     keys = list(env.action_spec.keys())  # the env's action keys, in the env's order
     contract = build_contract(run_dir, settings, env, counters, policy)
     if keys != contract["output_names"]:
-        raise RuntimeError(f"env action keys {keys} != contract outputs "
-                           f"{contract['output_names']}")  # fmt: skip
+        raise RuntimeError(f"env action keys {keys} != contract outputs {contract['output_names']}")
     out = Path(out) if out else run_dir / "export" / f"policy.{fmt}"
     if out.suffix != f".{fmt}":
         raise ValueError(f"--out {out}: a {fmt} file must end in .{fmt}")
@@ -144,8 +154,14 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
         export_onnx(graph, example, out, keys)
     contract_path(out).write_text(_dumps(contract))
     _check_agrees(out, graph, width)
-    log.info("exported %s (%s, %s) to %s and %s", run_dir, contract["method"], fmt, out,
-             contract_path(out).name)  # fmt: skip
+    log.info(
+        "exported %s (%s, %s) to %s and %s",
+        run_dir,
+        contract["method"],
+        fmt,
+        out,
+        contract_path(out).name,
+    )
     return out
 
 
@@ -179,8 +195,10 @@ class ExportedPolicy:
         self.path = Path(path)
         json_path = contract_path(self.path)
         if not json_path.exists():
-            raise FileNotFoundError(f"no {json_path.name} beside {self.path}: the contract "
-                                    "is written by python -m mdac.export")  # fmt: skip
+            raise FileNotFoundError(
+                f"no {json_path.name} beside {self.path}: the contract "
+                "is written by python -m mdac.export"
+            )
         self.contract = json.loads(json_path.read_text())
         self.output_names: list[str] = list(self.contract["output_names"])
         self.format = self.path.suffix.lstrip(".")
@@ -223,8 +241,11 @@ def main(argv: list[str] | None = None) -> Path:
     parser = argparse.ArgumentParser(
         prog="python -m mdac.export", description=__doc__.split("\n\n")[0]
     )
-    parser.add_argument("run_dir", help="a training run directory (for a seed-batched run, "
-                        "one seed's directory <run>/seed<k>)")  # fmt: skip
+    parser.add_argument(
+        "run_dir",
+        help="a training run directory (for a seed-batched run, "
+        "one seed's directory <run>/seed<k>)",
+    )
     parser.add_argument("--format", choices=FORMATS, default="pt2", help="default: pt2")
     parser.add_argument(
         "--out", default=None, help="the file to write (default <run_dir>/export/policy.<format>)"

@@ -21,8 +21,7 @@ def make_layout(config: RunConfig) -> MazeLayout | LevelSet:
     (``maze.family``) the family's training levels with them."""
     m = config.maze
     if m.family is None:
-        return resolve_layout(m.layout, config.speed, overrides_key="maze.settings",
-                              **m.settings)  # fmt: skip
+        return resolve_layout(m.layout, config.speed, overrides_key="maze.settings", **m.settings)
     try:
         family = FAMILIES[m.family].from_dict(m.family_parameters)
         levels = LevelSet.train(family, m.levels)
@@ -53,9 +52,12 @@ def level_streams(config: RunConfig, batch: int) -> list[int]:
     return [(config.seed + i // n) * n + i % n for i in range(batch)]
 
 
-def make_env(config: RunConfig, batch: int | None = None,
-             layout: MazeLayout | LevelSet | None = None,
-             streams: list[int] | None = None):  # fmt: skip
+def make_env(
+    config: RunConfig,
+    batch: int | None = None,
+    layout: MazeLayout | LevelSet | None = None,
+    streams: list[int] | None = None,
+):
     """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots),
     in ``layout`` (already resolved, e.g. the world a run stored) or the config's world.
     With a level set each robot draws its own levels, from ``streams`` (one per robot;

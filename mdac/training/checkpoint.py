@@ -76,8 +76,10 @@ def save_checkpoint(path: Path, payload: dict) -> None:
             f.write(buffer.getbuffer())
     except OSError as err:
         tmp.unlink(missing_ok=True)
-        raise OSError(err.errno, f"could not write the checkpoint {path} ({err.strerror}); "
-                      "the previous one is kept") from err  # fmt: skip
+        raise OSError(
+            err.errno,
+            f"could not write the checkpoint {path} ({err.strerror}); the previous one is kept",
+        ) from err
     os.replace(tmp, path)
 
 
@@ -136,8 +138,9 @@ def _check_same_run(saved: dict, config: RunConfig) -> None:
     changed = {}  # the leaf keys (noise.per_module.manager.sigma_init), not whole sections
     for key in identity_keys():
         old, new = _leaves(select(before, key), key), _leaves(select(now, key), key)
-        changed |= {k: (old.get(k), new.get(k)) for k in old.keys() | new.keys()
-                    if old.get(k) != new.get(k)}  # fmt: skip
+        changed |= {
+            k: (old.get(k), new.get(k)) for k in old.keys() | new.keys() if old.get(k) != new.get(k)
+        }
     if changed:
         detail = ", ".join(f"{k}: {a!r} -> {b!r}" for k, (a, b) in sorted(changed.items()))
         raise ValueError(

@@ -44,16 +44,18 @@ def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
     out = []
     for i in range(n):
         steps = int(ended_at[i]) + 1 if ended_at[i] >= 0 else len(speeds)
-        out.append({
-            "success": bool(success[steps - 1, i, 0]),
-            "steps": steps,
-            # fsum: exact, so a robot's figures do not depend on how many share the batch
-            "return": math.fsum(rewards[:steps, i, 0].tolist()),
-            "mean_speed": math.fsum(speeds[:steps, i, 0].tolist()) / steps,
-            "poses": poses[: steps + 1, i].numpy(),
-            "readings": obs[: steps + 1, i, :N_RAYS].numpy(),
-            "speeds": speeds[:steps, i, 0].numpy(),
-        })  # fmt: skip
+        out.append(
+            {
+                "success": bool(success[steps - 1, i, 0]),
+                "steps": steps,
+                # fsum: exact, so a robot's figures do not depend on how many share the batch
+                "return": math.fsum(rewards[:steps, i, 0].tolist()),
+                "mean_speed": math.fsum(speeds[:steps, i, 0].tolist()) / steps,
+                "poses": poses[: steps + 1, i].numpy(),
+                "readings": obs[: steps + 1, i, :N_RAYS].numpy(),
+                "speeds": speeds[:steps, i, 0].numpy(),
+            }
+        )
     return out
 
 

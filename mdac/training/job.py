@@ -20,8 +20,9 @@ from mdac.training.runlock import run_lock
 log = logging.getLogger(__name__)
 
 
-def run_job(config: RunConfig, run_dir: str | Path,
-            hydra_files: dict[str, str] | None = None) -> dict:  # fmt: skip
+def run_job(
+    config: RunConfig, run_dir: str | Path, hydra_files: dict[str, str] | None = None
+) -> dict:
     """Train ``config`` in ``run_dir``; returns the run's summary.
 
     Everything is checked before anything of the run is written: the ranges, the world (a
@@ -47,12 +48,18 @@ def run_job(config: RunConfig, run_dir: str | Path,
                 (run_dir / ".hydra" / name).write_text(text)
         lg = config.logger
         logger = make_logger(
-            lg.backend, run_dir, f"{config.maze.name}-{config.method.name}-{run_dir.name}",
-            project=lg.project, group=lg.group, mode=lg.mode, config=resolved,
-        )  # fmt: skip
+            lg.backend,
+            run_dir,
+            f"{config.maze.name}-{config.method.name}-{run_dir.name}",
+            project=lg.project,
+            group=lg.group,
+            mode=lg.mode,
+            config=resolved,
+        )
         try:
-            summary = train(config, run_dir, logger=logger, resume=config.resume,
-                            resolved=resolved, start=start)  # fmt: skip
+            summary = train(
+                config, run_dir, logger=logger, resume=config.resume, resolved=resolved, start=start
+            )
         finally:
             close_logger(logger)
     log.info("run directory: %s", run_dir)

@@ -52,12 +52,19 @@ def run_start(config: RunConfig, run_dir: Path, resume: bool) -> RunStart:
     layout = make_layout(config)
     world = world_record(layout)
     restored = load_resume_point(run_dir, config, world, resume)
-    return RunStart(layout, world, code_version(), restored,
-                    finished_summary(config, run_dir, restored))  # fmt: skip
+    return RunStart(
+        layout, world, code_version(), restored, finished_summary(config, run_dir, restored)
+    )
 
 
-def train(config: RunConfig, run_dir: str | Path, logger=None, resume: bool = False,
-          resolved: dict | None = None, start: RunStart | None = None) -> dict:  # fmt: skip
+def train(
+    config: RunConfig,
+    run_dir: str | Path,
+    logger=None,
+    resume: bool = False,
+    resolved: dict | None = None,
+    start: RunStart | None = None,
+) -> dict:
     """Train one method for ``config.seeds`` seeds; each seed's directory gets episodes.csv,
     eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
 
@@ -121,8 +128,11 @@ def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: 
     for i in range(config.seeds):
         agent.snapshot(i, i)
     final = greedy_episodes(agent.eval_policy, eval_env)
-    provenance = {"world": {k: world[k] for k in ("name", "digest", "settings")}, "code": code,
-                  "history": run.counters["history"]}  # fmt: skip
+    provenance = {
+        "world": {k: world[k] for k in ("name", "digest", "settings")},
+        "code": code,
+        "history": run.counters["history"],
+    }
     summary = write_summaries(config, agent, final, run_dir, run.counters, provenance)
     log.info("finished: %s", summary)
     return summary

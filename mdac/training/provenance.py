@@ -69,8 +69,14 @@ def history_of(restored: dict | None) -> list[dict]:
     if "history" in counters:
         return counters["history"]
     code = restored.get("code") or {"commit": None, "dirty": None}
-    return [{"commit": code["commit"], "dirty": code["dirty"], "started": None,
-             "ended": _position(counters)}]  # fmt: skip
+    return [
+        {
+            "commit": code["commit"],
+            "dirty": code["dirty"],
+            "started": None,
+            "ended": _position(counters),
+        }
+    ]
 
 
 def world_record(layout: MazeLayout | LevelSet) -> dict:
@@ -103,8 +109,9 @@ def world_changes(saved: dict, now: dict) -> list[str]:
         if saved.get("digest") == now.get("digest"):
             return []
         keys = sorted((set(saved) | set(now)) - {"digest", "source"})
-        return [f"{k}: {saved.get(k)!r} -> {now.get(k)!r}" for k in keys
-                if saved.get(k) != now.get(k)] or ["the levels' generator changed"]  # fmt: skip
+        return [
+            f"{k}: {saved.get(k)!r} -> {now.get(k)!r}" for k in keys if saved.get(k) != now.get(k)
+        ] or ["the levels' generator changed"]
     if layout_digest(saved) == layout_digest(now):  # from the contents: robust to int/float
         return []
     changes = [
@@ -113,7 +120,8 @@ def world_changes(saved: dict, now: dict) -> list[str]:
         if saved["settings"].get(k) != v
     ]
     changes += [
-        f"layout {k} changed" for k in ("walls", "start", "target", "world_size")
+        f"layout {k} changed"
+        for k in ("walls", "start", "target", "world_size")
         if saved.get(k) != now.get(k)
-    ]  # fmt: skip
+    ]
     return changes or ["the layout changed"]

@@ -27,9 +27,16 @@ EVAL_CSV = "eval.csv"
 GREEDY_CSV = "greedy_episode.csv"  # the final greedy episode, step by step
 
 EPISODE_FIELDS = [
-    "episode", "frames", "return", "steps", "success", "collision", "mean_speed",
-    "speed_worker_fraction", "noise_scale",
-]  # fmt: skip
+    "episode",
+    "frames",
+    "return",
+    "steps",
+    "success",
+    "collision",
+    "mean_speed",
+    "speed_worker_fraction",
+    "noise_scale",
+]
 EVAL_FIELDS = ["episode", "frames", "success_rate", "mean_steps", "mean_return", "mean_speed"]
 
 
@@ -55,15 +62,17 @@ class EpisodeTracker:
         success, collision = nxt.get("success").reshape(-1), nxt.get("collision").reshape(-1)
         for i in done.nonzero().flatten().tolist():
             n = self.steps[i].item()
-            rows.append({
-                "robot": i,
-                "return": self.ret[i].item(),
-                "steps": int(n),
-                "success": int(success[i]),
-                "collision": int(collision[i]),
-                "mean_speed": self.speed[i].item() / n,
-                "speed_worker_fraction": self.acted[i].item() / n,
-            })  # fmt: skip
+            rows.append(
+                {
+                    "robot": i,
+                    "return": self.ret[i].item(),
+                    "steps": int(n),
+                    "success": int(success[i]),
+                    "collision": int(collision[i]),
+                    "mean_speed": self.speed[i].item() / n,
+                    "speed_worker_fraction": self.acted[i].item() / n,
+                }
+            )
             self.ret[i] = self.steps[i] = self.speed[i] = self.acted[i] = 0.0
         return rows
 
@@ -125,8 +134,12 @@ def greedy_columns(episode: dict) -> dict[str, np.ndarray]:
     """A greedy episode (``mdac.training.greedy``) as ``greedy_episode.csv`` holds it: x, y,
     theta and speed per row, row t after step t (row 0 the start: no speed yet, NaN)."""
     poses = episode["poses"]
-    return {"x": poses[:, 0], "y": poses[:, 1], "theta": poses[:, 2],
-            "speed": np.concatenate([[np.nan], episode["speeds"]])}  # fmt: skip
+    return {
+        "x": poses[:, 0],
+        "y": poses[:, 1],
+        "theta": poses[:, 2],
+        "speed": np.concatenate([[np.nan], episode["speeds"]]),
+    }
 
 
 def write_summaries(config, agent, final: list[dict], run_dir, counters, provenance) -> dict:

@@ -65,8 +65,17 @@ class TrainingRun:
     """What the steps of the training loop share: counters per seed, the CSVs and the
     logger, the evaluation slots, the checkpoint. One method per step of the loop."""
 
-    def __init__(self, config: RunConfig, run_dir: Path, agent: TrainingAgent, eval_env, logger,
-                 restored: dict | None, record: dict, env=None):  # fmt: skip
+    def __init__(
+        self,
+        config: RunConfig,
+        run_dir: Path,
+        agent: TrainingAgent,
+        eval_env,
+        logger,
+        restored: dict | None,
+        record: dict,
+        env=None,
+    ):
         self.config, self.agent, self.eval_env, self.logger = config, agent, eval_env, logger
         # A level set's training env: each checkpoint records the episodes each robot has
         # finished, which (with its stream) decides the levels it plays next.
@@ -108,9 +117,13 @@ class TrainingRun:
         # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as
         # one batched rollout when every slot is taken, before a checkpoint and at the end.
         self.pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
-        self.bar = tqdm(total=config.seeds * config.train.episodes, initial=self.episodes(),
-                        disable=not config.train.progress, unit="ep",
-                        desc=f"{agent.method.name} {config.maze.name}")  # fmt: skip
+        self.bar = tqdm(
+            total=config.seeds * config.train.episodes,
+            initial=self.episodes(),
+            disable=not config.train.progress,
+            unit="ep",
+            desc=f"{agent.method.name} {config.maze.name}",
+        )
         # Training time over all the processes of a run (a resumed run adds its own).
         self.started, self.seconds_before = time.perf_counter(), self.counters.get("seconds", 0.0)
         self.episodes_at_checkpoint = self.episodes()
@@ -175,8 +188,15 @@ class TrainingRun:
         if self.logger is None:
             return
         prefix, episode = self.prefix[i], row["episode"]
-        for key in ("return", "steps", "success", "collision", "mean_speed",
-                    "speed_worker_fraction", "noise_scale"):  # fmt: skip
+        for key in (
+            "return",
+            "steps",
+            "success",
+            "collision",
+            "mean_speed",
+            "speed_worker_fraction",
+            "noise_scale",
+        ):
             self.logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
         for m in self.noise_modules:
             self.logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m), step=episode)
@@ -189,8 +209,10 @@ class TrainingRun:
         if not self.pending:
             return
         config = self.config
-        runs = [greedy_episodes(self.agent.eval_policy, self.eval_env)
-                for _ in range(config.eval.episodes)]  # fmt: skip
+        runs = [
+            greedy_episodes(self.agent.eval_policy, self.eval_env)
+            for _ in range(config.eval.episodes)
+        ]
         for slot, (i, episode, frames) in enumerate(self.pending):
             result = summarize([run[slot] for run in runs])
             self.eval_logs[i].write({**result, "episode": episode, "frames": frames})
@@ -198,8 +220,7 @@ class TrainingRun:
                 self.per_seed[i]["first_greedy_success"] = episode
             if self.logger is not None:
                 for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
-                    self.logger.log_scalar(f"{self.prefix[i]}eval/{key}", result[key],
-                                           step=episode)  # fmt: skip
+                    self.logger.log_scalar(f"{self.prefix[i]}eval/{key}", result[key], step=episode)
         self.pending.clear()
 
     # -- checkpoints ---------------------------------------------------------------------
@@ -226,14 +247,17 @@ class TrainingRun:
         if self.level_env is not None:  # every robot is inside an episode it began: not done
             self.counters["level_episodes"] = (self.level_env.level_episodes - 1).tolist()
         self._write_config()
-        save_checkpoint(self.checkpoint_path, {
-            "kind": type(self.agent).__name__,
-            "agent": self.agent.state_dict(),
-            "counters": self.counters,
-            "rng": rng_state(),
-            "settings": dataclasses.asdict(self.config),
-            **self.record,
-        })  # fmt: skip
+        save_checkpoint(
+            self.checkpoint_path,
+            {
+                "kind": type(self.agent).__name__,
+                "agent": self.agent.state_dict(),
+                "counters": self.counters,
+                "rng": rng_state(),
+                "settings": dataclasses.asdict(self.config),
+                **self.record,
+            },
+        )
 
     def close(self) -> None:
         for log_file in self.episode_logs + self.eval_logs:

@@ -30,9 +30,17 @@ def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
     return loss, loss.value_network_params
 
 
-def bellman_losses(q: Net, mu: Net, gamma: float, next_action: torch.Tensor, actor: Params,
-                   critics: tuple[Params, ...], fixed_critic: Params,
-                   target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+def bellman_losses(
+    q: Net,
+    mu: Net,
+    gamma: float,
+    next_action: torch.Tensor,
+    actor: Params,
+    critics: tuple[Params, ...],
+    fixed_critic: Params,
+    target_critics: tuple[Params, ...],
+    batch: dict,
+):
     """(summed loss, (actor loss, value loss)) given the target action: the TD target takes
     the smallest target critic's value; the value loss sums every critic's MSE; the actor
     ascends ``fixed_critic`` (the first critic, held fixed: not differentiated)."""
@@ -46,10 +54,20 @@ def bellman_losses(q: Net, mu: Net, gamma: float, next_action: torch.Tensor, act
     return loss_actor + loss_value, (loss_actor, loss_value)
 
 
-def functional_loss(q: Net, mu: Net, worker: WorkerConfig, gamma: float, actor: Params,
-                    critics: tuple[Params, ...], fixed_critic: Params, target_actor: Params,
-                    target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+def functional_loss(
+    q: Net,
+    mu: Net,
+    worker: WorkerConfig,
+    gamma: float,
+    actor: Params,
+    critics: tuple[Params, ...],
+    fixed_critic: Params,
+    target_actor: Params,
+    target_critics: tuple[Params, ...],
+    batch: dict,
+):
     """One module's DDPG loss, as ``DDPGLoss`` has it."""
     next_action = mu(target_actor, batch["next_observation"])
-    return bellman_losses(q, mu, gamma, next_action, actor, critics, fixed_critic,
-                          target_critics, batch)  # fmt: skip
+    return bellman_losses(
+        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch
+    )

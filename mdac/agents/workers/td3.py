@@ -34,10 +34,16 @@ def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
     if twin and len(critics) < 2:
         raise ValueError("twin critics need the second critic module")
     loss = TD3Loss(
-        actor, critics[0], action_spec=Bounded(-1.0, 1.0, shape=(1,)),
-        num_qvalue_nets=2 if twin else 1, policy_noise=worker.policy_noise,
-        noise_clip=worker.noise_clip, loss_function="l2", delay_actor=True, delay_qvalue=True,
-    )  # fmt: skip
+        actor,
+        critics[0],
+        action_spec=Bounded(-1.0, 1.0, shape=(1,)),
+        num_qvalue_nets=2 if twin else 1,
+        policy_noise=worker.policy_noise,
+        noise_clip=worker.noise_clip,
+        loss_function="l2",
+        delay_actor=True,
+        delay_qvalue=True,
+    )
     loss.set_keys(action=action_key)
     with torch.no_grad():
         for params in (loss.qvalue_network_params, loss.target_qvalue_network_params):
@@ -46,14 +52,24 @@ def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
     return loss, loss.qvalue_network_params
 
 
-def functional_loss(q: Net, mu: Net, worker: WorkerConfig, gamma: float, actor: Params,
-                    critics: tuple[Params, ...], fixed_critic: Params, target_actor: Params,
-                    target_critics: tuple[Params, ...], batch: dict):  # fmt: skip
+def functional_loss(
+    q: Net,
+    mu: Net,
+    worker: WorkerConfig,
+    gamma: float,
+    actor: Params,
+    critics: tuple[Params, ...],
+    fixed_critic: Params,
+    target_actor: Params,
+    target_critics: tuple[Params, ...],
+    batch: dict,
+):
     """One module's TD3 loss, as ``TD3Loss`` has it (one or two critics)."""
     next_action = mu(target_actor, batch["next_observation"])
     if worker.policy_noise > 0:  # target policy smoothing
         smoothing = batch["smoothing"] * worker.policy_noise
         next_action = next_action + smoothing.clamp(-worker.noise_clip, worker.noise_clip)
         next_action = next_action.clamp(-1.0, 1.0)
-    return bellman_losses(q, mu, gamma, next_action, actor, critics, fixed_critic,
-                          target_critics, batch)  # fmt: skip
+    return bellman_losses(
+        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch
+    )
