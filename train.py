@@ -24,8 +24,8 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from mdac.composition import hydra_files, register, typed
+from mdac.record.layout import RunDirectory
 from mdac.training.job import run_job
-from mdac.training.runlock import LOCK_FILE
 
 register()  # the schema (mdac/config/) conf/config.yaml is composed onto, and its resolvers
 
@@ -44,7 +44,7 @@ def main(cfg: DictConfig) -> dict:
 def _remove_if_empty(run_dir: Path) -> None:
     """Hydra makes the run directory (and its train.log) before the job runs: a job refused
     before it wrote anything (its lock aside) leaves no empty run directory behind."""
-    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {"train.log", LOCK_FILE}:
+    if RunDirectory(run_dir).is_empty():
         shutil.rmtree(run_dir, ignore_errors=True)
 
 

@@ -14,6 +14,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from mdac.config import ConfigError, RunConfig, omegaconf_message
+from mdac.record.layout import HYDRA_CONFIG, HYDRA_HYDRA, HYDRA_OVERRIDES
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
 
@@ -85,10 +86,8 @@ def hydra_files(cfg: DictConfig, hydra_cfg: DictConfig | None) -> dict[str, str]
     """Hydra's own record of a job (``.hydra/config.yaml``, ``hydra.yaml``,
     ``overrides.yaml``) as texts, for the run to write once its settings are accepted
     (conf/config.yaml stops Hydra writing them itself: ``hydra.output_subdir: null``)."""
-    files = {"config.yaml": OmegaConf.to_yaml(without_hydra(cfg))}
+    files = {HYDRA_CONFIG: OmegaConf.to_yaml(without_hydra(cfg))}
     if hydra_cfg is not None:
-        files["hydra.yaml"] = OmegaConf.to_yaml(OmegaConf.create({"hydra": hydra_cfg}))
-        files["overrides.yaml"] = OmegaConf.to_yaml(
-            OmegaConf.create(list(hydra_cfg.overrides.task))
-        )
+        files[HYDRA_HYDRA] = OmegaConf.to_yaml(OmegaConf.create({"hydra": hydra_cfg}))
+        files[HYDRA_OVERRIDES] = OmegaConf.to_yaml(OmegaConf.create(list(hydra_cfg.overrides.task)))
     return files

@@ -26,7 +26,7 @@ import time
 import torch
 
 from mdac.config import RunConfig, make_config
-from mdac.training import train
+from mdac.training import run_job
 
 EAGER = ("train.compile_update=false", "train.compile_physics=false")
 PATHS = {
@@ -45,7 +45,7 @@ FAST = "fused+compiled"
 
 def run(settings: RunConfig) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
-        return train(settings, tmp)
+        return run_job(settings, tmp)
 
 
 def fps(base: tuple[str, ...], frames: int, warmup: int) -> float:

@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from mdac.record.layout import EPISODES, EVALS
+
 SHORT = (
     "train.episodes=12",
     "eval.interval=3",
@@ -64,7 +66,7 @@ def cases() -> dict[str, tuple[str, ...]]:
 
 def digests(run_dir: Path) -> dict[str, str]:
     found = {}
-    for name in ("episodes.csv", "eval.csv"):
+    for name in (EPISODES, EVALS):
         for path in sorted(run_dir.rglob(name)):
             found[str(path.relative_to(run_dir))] = hashlib.sha256(path.read_bytes()).hexdigest()
     return found

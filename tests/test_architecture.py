@@ -12,7 +12,7 @@ LAYERS = [
     ["envs"],
     ["mdac.methods"],
     ["mdac.config"],
-    ["mdac.composition", "mdac.compat"],
+    ["mdac.composition", "mdac.record"],
     ["mdac.agents"],
     ["mdac.training"],
     ["mdac.analysis"],
@@ -57,3 +57,41 @@ def test_imports_point_from_the_commands_down_to_the_world_never_back_up():
 def test_the_world_knows_nothing_of_agents():
     for path in (ROOT / "envs").rglob("*.py"):
         assert not [n for n in imports(path) if n == "mdac" or n.startswith("mdac.")], path
+
+
+def _string_literals(path: Path) -> list[tuple[int, str]]:
+    """The string constants of a module that are not docstrings, with their lines."""
+    tree = ast.parse(path.read_text())
+    docstrings = {
+        id(node.body[0].value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef)
+        and node.body
+        and isinstance(node.body[0], ast.Expr)
+        and isinstance(node.body[0].value, ast.Constant)
+    }
+    return [
+        (node.lineno, node.value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Constant)
+        and isinstance(node.value, str)
+        and id(node) not in docstrings
+    ]
+
+
+def test_the_run_directory_file_names_are_written_once():
+    from mdac.record import layout
+
+    names = {
+        value for key, value in vars(layout).items() if key.isupper() and isinstance(value, str)
+    }
+    assert {"summary.json", "config.yaml", "checkpoint.pt", "episodes.csv"} <= names
+    owner = ROOT / "mdac" / "record" / "layout.py"
+    elsewhere = [
+        f"{path.relative_to(ROOT)}:{line}: {value!r}"
+        for path in sorted([*(ROOT / "mdac").rglob("*.py"), ROOT / "train.py"])
+        if path != owner
+        for line, value in _string_literals(path)
+        if value in names
+    ]
+    assert elsewhere == []

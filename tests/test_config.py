@@ -167,7 +167,7 @@ def test_what_a_resume_must_share_is_marked_in_the_schema():
 
 
 def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema():
-    from mdac.compat import stored_config
+    from mdac.record.upgrade import stored_config
 
     old = {
         "maze": "maze3",

@@ -24,7 +24,7 @@ from envs.layout import layout_digest
 from mdac.analysis.evaluate import load_run
 from mdac.export import ObservationWidthError, load_exported
 from mdac.export import main as export_main
-from mdac.training import train
+from mdac.training import run_job
 from mdac.training.greedy import greedy_episodes
 
 REPO = Path(__file__).resolve().parents[1]
@@ -86,7 +86,7 @@ def runs(tmp_path_factory):
     def get(name: str) -> Path:
         if name not in done:
             run_dir = root / name
-            train(config(*overrides(name)), run_dir)
+            run_job(config(*overrides(name)), run_dir)
             done[name] = run_dir
         return done[name]
 
@@ -264,7 +264,7 @@ def test_ddpg_exports_steer_only_and_double_ddpg_keeps_its_gate_open(exported):
 
 def test_one_seed_of_a_seed_batched_run_exports_that_seed(tmp_path):
     run_dir = tmp_path / "batched"
-    train(config("method=ddpg", "seeds=2", *TINY), run_dir)
+    run_job(config("method=ddpg", "seeds=2", *TINY), run_dir)
     out = tmp_path / "seed1.pt2"
     export_main([str(run_dir / "seed1"), "--out", str(out)])
     obs = torch.rand(100, 25, generator=torch.Generator().manual_seed(0))

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 import torch
-from configs import config
+from configs import config, resumed
 from jobs import rows
 from omegaconf import OmegaConf
 
@@ -19,7 +19,7 @@ from envs.layout import ROBOT_RADIUS, geodesic_field, resolve_layout
 from mdac.agents import make_agent
 from mdac.composition import compose, without_hydra
 from mdac.config import ConfigError
-from mdac.training import train as train_run
+from mdac.training import run_job
 
 SWITCHES = {
     "worker=td3": ["worker=td3"],
@@ -132,11 +132,11 @@ def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, 
     """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
     counts and the weights of 16 straight ones (a few hundred frames)."""
     args = ("method=mdac", f"train.fused_update={fused}", "checkpoint.interval=3", *AS_KEYS[switch])
-    first = train_run(config(*args, "train.episodes=8"), tmp_path / "split")
-    resumed = train_run(config(*args, "train.episodes=16"), tmp_path / "split", resume=True)
-    straight = train_run(config(*args, "train.episodes=16"), tmp_path / "straight")
-    assert first["episodes"] == 8 and resumed["episodes"] == 16
-    assert resumed["frames"] >= 200 and resumed["updates"] == straight["updates"]
+    first = run_job(config(*args, "train.episodes=8"), tmp_path / "split")
+    continued = run_job(resumed(config(*args, "train.episodes=16")), tmp_path / "split")
+    straight = run_job(config(*args, "train.episodes=16"), tmp_path / "straight")
+    assert first["episodes"] == 8 and continued["episodes"] == 16
+    assert continued["frames"] >= 200 and continued["updates"] == straight["updates"]
     assert rows(tmp_path / "split" / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
     a, b = (
         weights(torch.load(d / "checkpoint.pt", weights_only=False)["agent"])

@@ -15,7 +15,7 @@ from mdac.agents.reference import ReferenceAgent
 from mdac.agents.stacked import StackedAgent
 from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
 from mdac.methods import get_method
-from mdac.training import train
+from mdac.training import run_job
 
 NOISE = {
     m: dict(sigma_init=0.5, sigma_end=0.0, anneal_episodes=10)
@@ -268,8 +268,8 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
     the update counts and the trained weights. 600 frames into memories of 256: past the
     ring's end, so every memory of seed 2 has overwritten its oldest transitions."""
     common = (f"method={method}", "train.frames=600", "eval.interval=4", "learner.buffer_size=256")
-    batched = train(config("seed=0", "seeds=3", *common), tmp_path / "batched")
-    single = train(config("seed=2", *common), tmp_path / "single")
+    batched = run_job(config("seed=0", "seeds=3", *common), tmp_path / "batched")
+    single = run_job(config("seed=2", *common), tmp_path / "single")
     seed2 = tmp_path / "batched" / "seed2"
     for name in ("episodes.csv", "eval.csv", "greedy_episode.csv"):
         assert rows(seed2 / name) == rows(tmp_path / "single" / name), name
@@ -313,7 +313,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
         "network.hidden=[32,16]",
         f"network.activation={activation}",
     )
-    summary = train(s, tmp_path)
+    summary = run_job(s, tmp_path)
     state = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
     pop = make_agent(s, state["obs_dim"])
     pop.load_state_dict(state["agent"])

@@ -20,7 +20,7 @@ from envs.layout import LayoutError, layout_digest, layout_to_dict, load_layout,
 from mdac.analysis import metrics
 from mdac.analysis.metrics import METRICS, stable_episode
 from mdac.analysis.statistics import mean_ci, mean_difference
-from mdac.compat import shipped_turns
+from mdac.record.upgrade import shipped_turns
 
 ROOT = Path(__file__).resolve().parents[1]
 EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]

@@ -18,14 +18,15 @@ from pathlib import Path
 import pytest
 import torch
 import yaml
-from configs import config
+from configs import config, resumed
 from hydra.errors import HydraException
 from jobs import EAGER, train_job
 
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.analysis.report import main as report_main
-from mdac.training import train
-from mdac.training.runlock import LOCK_FILE, RunDirectoryBusy, run_lock
+from mdac.record.layout import LOCK
+from mdac.record.lock import RunDirectoryBusy, run_lock
+from mdac.training import run_job
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = config("method=ddpg", "train.episodes=3")
@@ -37,7 +38,7 @@ def snapshot(run_dir: Path) -> dict[str, bytes]:
     return {
         str(p.relative_to(run_dir)): p.read_bytes()
         for p in sorted(run_dir.rglob("*"))
-        if p.is_file() and p.name not in ("train.log", LOCK_FILE)
+        if p.is_file() and p.name not in ("train.log", LOCK)
     }
 
 
@@ -138,7 +139,7 @@ def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
         [
             sys.executable,
             "-c",
-            "import sys, time; from mdac.training.runlock import run_lock\n"
+            "import sys, time; from mdac.record.lock import run_lock\n"
             f"with run_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(60)",
         ],
         cwd=ROOT,
@@ -150,20 +151,21 @@ def test_a_second_process_cannot_write_a_run_directory_in_use(tmp_path):
         with pytest.raises(
             RunDirectoryBusy, match=rf"in use by another training process \(pid {holder.pid}\)"
         ):
-            train(TINY, tmp_path)
+            run_job(TINY, tmp_path)
         with pytest.raises(RunDirectoryBusy, match=f"pid {holder.pid}"):  # train.py's job
             train_job(tmp_path, "method=ddpg", "train.episodes=2", "resume=true")
         assert not (tmp_path / "episodes.csv").exists()
     finally:
         holder.send_signal(signal.SIGKILL)  # a killed holder leaves a stale lock file...
         holder.wait()
-    assert (tmp_path / LOCK_FILE).exists()
-    assert train(TINY, tmp_path)["episodes"] == 3  # ... which does not block
+    assert (tmp_path / LOCK).exists()
+    assert run_job(TINY, tmp_path)["episodes"] == 3  # ... which does not block
 
 
-def test_the_run_lock_is_reentrant_within_a_process(tmp_path):
-    with run_lock(tmp_path), run_lock(tmp_path):
-        pass
+def test_a_run_started_twice_in_one_process_is_refused(tmp_path):
+    with run_lock(tmp_path):
+        with pytest.raises(RunDirectoryBusy, match=r"in use by this process"):
+            run_job(TINY, tmp_path)
     with run_lock(tmp_path):  # released: can be taken again
         pass
 
@@ -185,18 +187,18 @@ def test_a_torn_last_row_is_dropped_on_resume(tmp_path):
 
 
 def test_resuming_a_finished_run_leaves_its_summary_alone(tmp_path):
-    train(TINY, tmp_path)
+    run_job(TINY, tmp_path)
     before = snapshot(tmp_path)
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["seconds"] > 0 and summary["frames_per_second"] > 0
-    train(TINY, tmp_path, resume=True)
+    run_job(resumed(TINY), tmp_path)
     assert snapshot(tmp_path) == before
 
 
 def test_a_resumed_run_reports_the_time_of_all_its_processes(tmp_path):
     settings = config("method=ddpg", "train.episodes=6", "checkpoint.interval=3")
-    first = train(config("method=ddpg", "train.episodes=3", "checkpoint.interval=3"), tmp_path)
-    second = train(settings, tmp_path, resume=True)
+    first = run_job(config("method=ddpg", "train.episodes=3", "checkpoint.interval=3"), tmp_path)
+    second = run_job(resumed(settings), tmp_path)
     assert second["seconds"] > first["seconds"]
     assert second["frames_per_second"] == pytest.approx(second["frames"] / second["seconds"], 0.01)
 
@@ -219,4 +221,4 @@ def test_a_directory_with_no_run_is_named_without_a_traceback(tmp_path, capsys):
 
 def test_the_lock_file_names_its_holder(tmp_path):
     with run_lock(tmp_path):
-        assert (tmp_path / LOCK_FILE).read_text() == str(os.getpid())
+        assert (tmp_path / LOCK).read_text() == str(os.getpid())

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import pytest
 import torch
-from configs import config
+from configs import config, resumed
 from jobs import EAGER, rows, train_job
 
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.composition import compose
-from mdac.training.records import EPISODE_FIELDS, EVAL_FIELDS
+from mdac.record.files import EPISODE_FIELDS, EVAL_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -53,7 +53,7 @@ def test_each_method_trains_through_train_py(method_run, method, modules):
     assert noise[0] == 0.5 and noise[-1] < noise[0]  # annealing per episode
     evals = rows(tmp_path / "eval.csv")
     assert list(evals[0]) == EVAL_FIELDS and int(evals[0]["episode"]) == 5
-    assert ckpt["kind"] == "StackedAgent"  # the fast path is the default
+    assert "params" in ckpt["agent"]  # the fast path (StackedAgent's state) is the default
     assert ckpt["counters"]["seeds"][0]["frames"] >= frames
     assert ckpt["config"]["method"]["name"] == method
     summary = json.loads((tmp_path / "summary.json").read_text())
@@ -128,8 +128,8 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches
     for scalars in (tmp_path / "straight" / "logs").glob("*/scalars"):
         for path in scalars.rglob("*.csv"):
             rel = path.relative_to(scalars)
-            (resumed,) = (killed / "logs").glob(f"*/scalars/{rel}")
-            steps = [int(line.split(",")[0]) for line in resumed.read_text().splitlines()]
+            (continued,) = (killed / "logs").glob(f"*/scalars/{rel}")
+            steps = [int(line.split(",")[0]) for line in continued.read_text().splitlines()]
             assert steps == sorted(set(steps)), rel  # each episode once, in order
             straight = [line.split(",")[0] for line in path.read_text().splitlines()]
             assert [str(s) for s in steps] == straight, rel
@@ -229,21 +229,21 @@ def test_unknown_logger_backend_lists_the_choices(tmp_path):
 
 
 def test_resuming_with_other_settings_is_refused(tmp_path):
-    from mdac.training import train
+    from mdac.training import run_job
 
-    train(config("method=ddpg", "train.episodes=3"), tmp_path)
+    run_job(config("method=ddpg", "train.episodes=3"), tmp_path)
     changed = r"differ from the checkpoint's: .*method\.name: 'ddpg' -> 'double_ddpg'"
     with pytest.raises(ValueError, match=changed):
-        train(config("method=double_ddpg", "train.episodes=3"), tmp_path, resume=True)
+        run_job(resumed(config("method=double_ddpg", "train.episodes=3")), tmp_path)
 
 
 def test_resuming_a_finished_run_changes_nothing(tmp_path):
-    from mdac.training import train
+    from mdac.training import run_job
 
     settings = config("method=ddpg", "train.episodes=4")
-    first = train(settings, tmp_path)
+    first = run_job(settings, tmp_path)
     before = rows(tmp_path / "episodes.csv")
-    again = train(settings, tmp_path, resume=True)
+    again = run_job(resumed(settings), tmp_path)
     assert (again["episodes"], again["frames"]) == (first["episodes"], first["frames"])
     assert again["updates"] == first["updates"]
     assert rows(tmp_path / "episodes.csv") == before
@@ -274,15 +274,15 @@ def test_seed_batched_run_through_train_py_writes_each_seed_like_a_run(tmp_path,
 def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
     """Its noise streams, TorchRL buffers, optimizers and RNG come back: 3 + 3 episodes give
     the rows of 6 straight ones."""
-    from mdac.training import train
+    from mdac.training import run_job
 
     args = ("method=mdac", "train.fused_update=false", "checkpoint.interval=3")
     settings = config(*args, "train.episodes=6")
-    first = train(config(*args, "train.episodes=3"), tmp_path / "split")
+    first = run_job(config(*args, "train.episodes=3"), tmp_path / "split")
     assert first["episodes"] == 3
-    resumed = train(settings, tmp_path / "split", resume=True)
-    straight = train(settings, tmp_path / "straight")
-    assert resumed["episodes"] == 6 and resumed["updates"] == straight["updates"]
+    continued = run_job(resumed(settings), tmp_path / "split")
+    straight = run_job(settings, tmp_path / "straight")
+    assert continued["episodes"] == 6 and continued["updates"] == straight["updates"]
     split_rows = rows(tmp_path / "split" / "episodes.csv")
     assert [int(r["episode"]) for r in split_rows] == list(range(1, 7))
     assert split_rows == rows(tmp_path / "straight" / "episodes.csv")
@@ -295,11 +295,11 @@ def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, fused):
     """Resuming a finished run with a larger train.episodes continues it as if it had been
     asked for the larger budget from the start (the fast path once kept its seed frozen
     and drove on without learning)."""
-    from mdac.training import train
+    from mdac.training import run_job
 
     args = ("method=ddpg", f"train.fused_update={fused}", "checkpoint.interval=3")
-    train(config(*args, "train.episodes=3"), tmp_path / "split")
-    resumed = train(config(*args, "train.episodes=6"), tmp_path / "split", resume=True)
-    straight = train(config(*args, "train.episodes=6"), tmp_path / "straight")
-    assert resumed["updates"] == straight["updates"] and resumed["frames"] == straight["frames"]
+    run_job(config(*args, "train.episodes=3"), tmp_path / "split")
+    continued = run_job(resumed(config(*args, "train.episodes=6")), tmp_path / "split")
+    straight = run_job(config(*args, "train.episodes=6"), tmp_path / "straight")
+    assert continued["updates"] == straight["updates"] and continued["frames"] == straight["frames"]
     assert rows(tmp_path / "split" / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")

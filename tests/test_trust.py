@@ -6,23 +6,22 @@ from __future__ import annotations
 
 import os
 import shutil
-import time
 from pathlib import Path
 
 import gymnasium
 import pytest
 import torch
 import yaml
-from configs import config
+from configs import config, resumed
 
 from envs import LayoutError, MazeEnv
 from envs.layout import LAYOUT_DIR, load_layout
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
 from mdac.export.exporter import main as export_main
-from mdac.training import train
+from mdac.record.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
+from mdac.training import run_job
 from mdac.training.builders import make_layout
-from mdac.training.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 
 OLD_RUN = Path(__file__).parent / "data" / "run_7407ec7_stacked"
 
@@ -57,12 +56,16 @@ def test_a_checkpoint_that_would_run_code_is_refused_and_runs_nothing(shared_run
         export_main([str(shared_run), "--out", str(shared_run / "policy.pt2")])
     assert not marker.exists()
     with pytest.raises(CheckpointError, match=r"checkpoint.pt is refused.*run code"):
-        train(
-            config(
-                "method=mdac", "learner.buffer_size=64", "network.hidden=[8]", "train.episodes=5"
+        run_job(
+            resumed(
+                config(
+                    "method=mdac",
+                    "learner.buffer_size=64",
+                    "network.hidden=[8]",
+                    "train.episodes=5",
+                )
             ),
             shared_run,
-            resume=True,
         )
     assert not marker.exists()
 
@@ -107,13 +110,18 @@ def test_a_layout_whose_start_lies_inside_the_target_is_refused(tmp_path):
         load_layout(path)
 
 
-def test_a_layout_of_too_many_vertices_is_refused_before_any_quadratic_work(tmp_path):
+def test_a_layout_of_too_many_vertices_is_refused_before_any_quadratic_work(tmp_path, monkeypatch):
+    import envs.layout
+
+    def never(*args):  # the polygons' parsing and the all-pairs crossing test (23 s here)
+        raise AssertionError("a layout of too many vertices reached the work it costs")
+
+    monkeypatch.setattr(envs.layout, "_ring", never)
+    monkeypatch.setattr(envs.layout, "_segments_touch", never)
     ring = [[20 + 0.05 * i, 20] for i in range(5000)] + [[300, 20], [300, 200], [20, 200], [20, 20]]
     path = write(tmp_path, "big.yaml", walls=[ring])
-    start = time.perf_counter()
     with pytest.raises(LayoutError, match=r"5004 vertices in all; at most 1000"):
         load_layout(path)
-    assert time.perf_counter() - start < 2  # refused on counting, not after 23 s
 
 
 def test_a_non_utf8_file_or_a_directory_given_as_layout_is_named(tmp_path):
@@ -172,25 +180,26 @@ def test_gymnasium_keyword_arguments_of_the_wrong_type_are_refused(kwargs, name)
 def test_a_resume_that_would_change_the_noise_schedule_is_refused_by_key(tmp_path):
     """On 7407ec7 this ran on silently: noise_scale jumped from 0.4988 to 0.2989 at episode
     4 and config.yaml then said 0.3 for the whole run."""
-    train(config("train.episodes=3"), tmp_path)
+    run_job(config("train.episodes=3"), tmp_path)
     with pytest.raises(
         ValueError,
         match=r"noise.per_module.manager.sigma_init: None -> 0.1, "
         r"noise.sigma_init: 0.5 -> 0.3",
     ):
-        train(
-            config(
-                "train.episodes=6",
-                "noise.sigma_init=0.3",
-                "noise.per_module.manager.sigma_init=0.1",
+        run_job(
+            resumed(
+                config(
+                    "train.episodes=6",
+                    "noise.sigma_init=0.3",
+                    "noise.per_module.manager.sigma_init=0.1",
+                )
             ),
             tmp_path,
-            resume=True,
         )
     for changed in ("train.updates_per_step=2", "obs.target=true"):
         with pytest.raises(ValueError, match=changed.split("=")[0]):
-            train(config("train.episodes=6", changed), tmp_path, resume=True)
-    summary = train(config("train.episodes=4", "eval.interval=2"), tmp_path, resume=True)
+            run_job(resumed(config("train.episodes=6", changed)), tmp_path)
+    summary = run_job(resumed(config("train.episodes=4", "eval.interval=2")), tmp_path)
     assert summary["episodes"] == 4  # budgets and intervals may change
 
 
@@ -250,7 +259,7 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
     from jobs import recorded_overrides, train_job
 
     from mdac.analysis.report import report
-    from mdac.training.provenance import code_version
+    from mdac.record.provenance import code_version
 
     overrides = [
         *recorded_overrides(shared_run, "train.episodes"),

@@ -41,9 +41,9 @@ from mdac.agents.networks import make_actors, make_networks
 from mdac.agents.policy import make_policy
 from mdac.agents.stacked_update import Params, StackedModule, StackedUpdate, stack_parameters
 from mdac.agents.storage import stored_steps
-from mdac.compat import stacked_state
 from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
 from mdac.methods import ACTION_KEYS, Method
+from mdac.record.upgrade import stacked_state
 
 _SAMPLE_SALT = 2000  # salt of the batch-index stream (noise streams: mdac.agents.exploration)
 _SMOOTHING_SALT = 3000  # salt of TD3's target-smoothing noise stream

@@ -31,12 +31,13 @@ from envs.generation import CorridorFamily
 from envs.layout import MazeLayout, layout_digest, resolve_layout
 from envs.levels import INFINITE, LevelSet
 from mdac.agents import make_agent
-from mdac.compat import stored_config
 from mdac.methods import get_method
-from mdac.training.builders import make_env, seed_dirs
-from mdac.training.checkpoint import CHECKPOINT, read_checkpoint
+from mdac.record.checkpoint import counters_of, read_checkpoint
+from mdac.record.layout import EVALUATIONS, RunDirectory, checkpoint_of
+from mdac.record.provenance import world_from_record
+from mdac.record.upgrade import stored_config
+from mdac.training.builders import make_env
 from mdac.training.greedy import evaluate, greedy_episodes, summarize
-from mdac.training.provenance import world_from_record
 
 log = logging.getLogger(__name__)
 
@@ -48,20 +49,12 @@ def load_run(run_dir: str | Path, device: str | None = None):
     seed-batched run (its checkpoint is in ``<run>``).
     """
     run_dir = Path(run_dir)
-    path = run_dir / CHECKPOINT
-    if not path.exists() and (run_dir.parent / CHECKPOINT).exists():
-        path = run_dir.parent / CHECKPOINT
-    if not path.exists():
-        raise FileNotFoundError(f"no {CHECKPOINT} in {run_dir}: is it a training run directory?")
+    path = checkpoint_of(run_dir)
     state = read_checkpoint(path)  # data only; copied to the device below
     settings = stored_config(state["settings"])
     settings.device = device or settings.device
     settings.train.compile_physics = settings.train.compile_update = False
-    dirs = seed_dirs(settings, path.parent)
-    if run_dir not in dirs:
-        seeds = ", ".join(str(d) for d in dirs)
-        raise ValueError(f"{run_dir} holds {settings.seeds} seeds: evaluate one of {seeds}")
-    i = dirs.index(run_dir)
+    i = RunDirectory.of(path.parent, settings.seed_list).seed_index(run_dir)
     agent = make_agent(settings, state["obs_dim"])
     agent.load_state_dict(state["agent"])
     # The world the run trained in, as it stored it (not what the layout file says today).
@@ -70,7 +63,7 @@ def load_run(run_dir: str | Path, device: str | None = None):
         env = one_seed_env(settings, layout.replace(draw_mode="fixed"), streams=[0])
     else:
         env = one_seed_env(settings, layout)
-    return settings, agent.single_policy(i), env, state["counters"]["seeds"][i]
+    return settings, agent.single_policy(i), env, counters_of(state).seeds[i]
 
 
 def one_seed_env(settings, layout, batch: int = 1, streams: list[int] | None = None):
@@ -213,11 +206,11 @@ def main(argv: list[str] | None = None) -> dict:
     except (FileNotFoundError, ValueError) as err:
         parser.error(str(err))
     method = get_method(settings.method)
-    out = Path(args.out) if args.out else Path(args.run_dir) / "eval"
+    out = Path(args.out) if args.out else Path(args.run_dir) / EVALUATIONS
     out.mkdir(parents=True, exist_ok=True)
     report = {
         "run_dir": str(args.run_dir),
-        "trained_episodes": counters["episodes"],
+        "trained_episodes": counters.episodes,
         "settings": dataclasses.asdict(settings),
     }
     if sets:  # generated levels: the figures per set, the gap, a route per set

@@ -25,9 +25,10 @@ import numpy as np
 
 from envs.levels import INFINITE, LevelSet
 from mdac.analysis.metrics import corner_speeds
-from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
+from mdac.analysis.runs import RunRecord
 from mdac.analysis.statistics import holm, mean_ci, stratified_difference, welch_p
-from mdac.training.records import greedy_columns
+from mdac.record.files import UnreadableRun, greedy_columns, read_json, write_json
+from mdac.record.layout import CHECKPOINT, LEVELS_EVAL
 
 log = logging.getLogger(__name__)
 
@@ -77,11 +78,17 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
     episode's corner speeds; cached in the seed's folder, and evaluated again where the
     checkpoint, the number of levels or what the evaluation holds (``_evaluated``) changed."""
     from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_env
-    from mdac.training.checkpoint import CHECKPOINT
     from mdac.training.greedy import evaluate
 
-    checkpoint, cache = run.job / CHECKPOINT, run.path / LEVELS_EVAL
-    saved = json.loads(cache.read_text()) if cache.exists() else None
+    checkpoint, cache = run.job / CHECKPOINT, run.files.levels_eval
+    try:
+        saved = read_json(cache)
+    except UnreadableRun as err:  # a damaged cache is no result: evaluated again below
+        log.warning("generalization: %s", err)
+        saved = None
+    if saved is not None and not isinstance(saved, dict):
+        log.warning("generalization: %s is not an evaluation; evaluated again", cache)
+        saved = None
     current = (
         saved is not None
         and saved.get("levels") == levels
@@ -139,7 +146,7 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
     for maze in _evaluated(run)[2:]:
         result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
         out[maze] = {k: result[k] for k in FIGURES}
-    cache.write_text(json.dumps(out))
+    write_json(cache, out, indent=None)
     return out
 
 
@@ -378,7 +385,7 @@ def generalization(
     if not any(is_level_run(r) for r in runs):
         return None
     runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
-    unfinished = [r for r in runs if not (r.path / "summary.json").exists()]
+    unfinished = [r for r in runs if not r.files.summary.exists()]
     for r in unfinished:  # a policy still training is no result yet
         log.warning(
             "generalization: leaving out %s (still training: %d episodes so far)",

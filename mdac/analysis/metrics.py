@@ -14,7 +14,7 @@ import dataclasses
 
 import numpy as np
 
-from mdac.analysis.runs import RunRecord, _greedy_success
+from mdac.analysis.runs import RunRecord
 
 LAST = 100  # episodes at the end of a run that "final" figures average over
 STABLE_WINDOW, STABLE_LEVEL = 50, 0.9
@@ -236,7 +236,7 @@ def run_metrics(run: RunRecord) -> dict[str, float]:
         "steps_to_target": float(steps_ok.mean()) if len(steps_ok) else np.nan,
         "mean_speed": float(ep["mean_speed"][tail].mean()),
         "speed_worker_fraction": float(ep["speed_worker_fraction"][tail].mean()),
-        **corner_speeds(run.layout.turns, run.greedy if _greedy_success(run) else None),
+        **corner_speeds(run.layout.turns, run.greedy if run.final_greedy_success else None),
     }
     if set(values) != {m.name for m in METRICS}:  # a metric declared but not computed, or
         raise RuntimeError(  # computed but not declared

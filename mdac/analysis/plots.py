@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from mdac.analysis.metrics import CORNER_RADIUS
-from mdac.analysis.runs import _greedy_success
 from mdac.analysis.statistics import _band, _smooth
 
 
@@ -163,7 +162,7 @@ def plot_routes(groups: dict, path: Path, title: str):
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):
             if r.greedy is None:
                 continue
-            ok = _greedy_success(r)
+            ok = r.final_greedy_success
             label = f"seed {r.seed}" + ("" if ok else " (fails)")
             ax.plot(
                 r.greedy["x"],
@@ -211,7 +210,7 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
         norm = plt.Normalize(0.4 * v0, 1.4 * v0)
         shown = 0
         for r in runs:
-            if r.greedy is None or not _greedy_success(r):
+            if r.greedy is None or not r.final_greedy_success:
                 continue
             xy = np.column_stack([r.greedy["x"], r.greedy["y"]])
             lines = LineCollection(

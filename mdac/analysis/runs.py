@@ -16,12 +16,13 @@ from omegaconf.errors import OmegaConfBaseException
 
 from envs.layout import LayoutError
 from envs.levels import is_level_set
+from mdac.record import upgrade
+from mdac.record.files import UnreadableRun, commits_of, read_columns, read_config, read_summary
+from mdac.record.layout import CONFIG, SEED_FILES, SeedDirectory, job_of, seed_record_dirs
+from mdac.record.provenance import world_from_record
 from mdac.training.builders import greedy_level
-from mdac.training.records import complete_rows
 
 log = logging.getLogger(__name__)
-# A seed's evaluation on held-out levels (mdac.analysis.generalization), kept with its CSVs.
-LEVELS_EVAL = "levels_eval.json"
 
 
 @dataclasses.dataclass
@@ -46,6 +47,17 @@ class RunRecord:
     @property
     def condition(self) -> tuple[str, str, float, str]:
         return (self.maze, self.method, self.v0, self.variant)
+
+    @property
+    def final_greedy_success(self) -> bool:
+        """Whether the run's final greedy episode reached the target (its summary says)."""
+        summary = read_summary(self.files.summary) or {}
+        return bool(summary.get("final_greedy", {}).get("success"))
+
+    @property
+    def files(self) -> SeedDirectory:
+        """The seed's files (``mdac.record.layout``)."""
+        return SeedDirectory(self.path, self.seed)
 
 
 # Config keys that do not make a different condition: the seed, where and how a job ran
@@ -120,68 +132,19 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
     }
 
 
-class UnreadableRun(ValueError):
-    """A run whose files cannot be read: the report skips it, naming the file."""
-
-
-def _read_csv(path: Path) -> dict[str, np.ndarray]:
-    _, rows = complete_rows(path)  # a run still writing (or killed) may have a torn last row
-    if not rows:
-        return {}
-    try:
-        return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
-    except ValueError as err:
-        raise UnreadableRun(f"{path}: {err}") from None
-
-
-def _commits(summary: dict | None, config: dict) -> tuple[str, ...]:
-    """The code that trained a run, from its history (summary.json, else config.yaml), as
-    ``<commit>`` or ``<commit>+dirty`` (uncommitted changes); a run of code that kept no
-    history names the one commit it recorded."""
-    history = (summary or {}).get("history") or config.get("history")
-    if not history:
-        history = [(summary or {}).get("code") or config.get("code") or {}]
-    names = [f"{h.get('commit')}{'+dirty' if h.get('dirty') else ''}" for h in history]
-    return tuple(dict.fromkeys(names))  # in order, each once
-
-
-def _summary(path: Path) -> dict | None:
-    if not path.exists():
-        return None
-    try:
-        summary = json.loads(path.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise UnreadableRun(f"{path}: not valid JSON ({err})") from None
-    if not isinstance(summary, dict):
-        raise UnreadableRun(f"{path}: not a run's summary")
-    return summary
-
-
-def _job_dir(path: Path, root: Path) -> Path:
-    for parent in [path, *path.parents]:
-        if (parent / "config.yaml").exists():
-            return parent
-        if parent == root:
-            break
-    raise FileNotFoundError(f"no config.yaml for the run in {path} (looked up to {root})")
-
-
 def _run_world(cfg, job: Path):
     """The world a job trained in, with its turns: its recorded world (runs record it since
-    the turn rate became a setting; older runs are read by ``mdac.compat``), its turns those
-    of the shipped layout of the same walls where the record lists none (recorded before
-    layouts carried them)."""
-    from mdac import compat
-    from mdac.training.provenance import world_from_record
-
+    the turn rate became a setting; older runs are read by ``mdac.record.upgrade``), its
+    turns those of the shipped layout of the same walls where the record lists none
+    (recorded before layouts carried them)."""
     if cfg.get("world") is not None:
         layout = world_from_record(OmegaConf.to_container(cfg.world))
     else:
-        layout = compat.world_of_unrecorded_run(cfg, job)
+        layout = upgrade.world_of_unrecorded_run(cfg, job)
     if is_level_set(layout):  # each seed's level is its own (find_runs)
         return layout
     if layout.turns is None:
-        layout = dataclasses.replace(layout, turns=compat.shipped_turns(layout))
+        layout = dataclasses.replace(layout, turns=upgrade.shipped_turns(layout))
     return layout
 
 
@@ -191,18 +154,17 @@ def find_runs(root: str | Path) -> list[RunRecord]:
     runs, seen = [], {}
     # Shallowest first: a run and its copies below (``report/runs/`` of --keep-runs) are one
     # run, identified by what it recorded (its job's config and its seed), not by its path.
-    found = sorted(root.rglob("episodes.csv"), key=lambda p: (len(p.parts), p))
     jobs: dict[Path, tuple] = {}  # a job's config and world, read (and validated) once
-    for episodes_csv in found:
-        path = episodes_csv.parent
+    for path in seed_record_dirs(root):
+        files = SeedDirectory(path)
         try:
-            job = _job_dir(path, root)
+            job = job_of(path, root)
             if job not in jobs:
-                recorded = (job / "config.yaml").read_text()
+                recorded = read_config(job / CONFIG)
                 cfg = OmegaConf.create(recorded)
                 jobs[job] = (recorded, cfg, OmegaConf.to_container(cfg), _run_world(cfg, job))
             recorded, cfg, config, layout = jobs[job]
-            summary = _summary(path / "summary.json")
+            summary = read_summary(files.summary)
             seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
             if is_level_set(layout):  # the level of the seed's greedy episodes (training's)
                 layout = layout.layout(greedy_level(layout, seed))
@@ -210,8 +172,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
             if identity in seen:
                 log.info("%s: a copy of the run in %s, counted once", path, seen[identity])
                 continue
-            greedy = path / "greedy_episode.csv"
-            episodes = _read_csv(episodes_csv)
+            episodes = read_columns(files.episodes)
             if not episodes:
                 log.warning("skipping %s: no episodes yet", path)
                 continue
@@ -223,10 +184,10 @@ def find_runs(root: str | Path) -> list[RunRecord]:
                 path=path,
                 job=job,
                 episodes=episodes,
-                evals=_read_csv(path / "eval.csv"),
-                greedy=_read_csv(greedy) if greedy.exists() else None,
+                evals=read_columns(files.evals),
+                greedy=read_columns(files.greedy) if files.greedy.exists() else None,
                 layout=layout,
-                commits=_commits(summary, config),
+                commits=commits_of(summary, config),
                 config=config,
             )
         except (UnreadableRun, LayoutError, OmegaConfBaseException, KeyError, TypeError) as err:
@@ -243,24 +204,10 @@ def find_runs(root: str | Path) -> list[RunRecord]:
     return runs
 
 
-def _greedy_success(run: RunRecord) -> bool:
-    """Whether the run's final greedy episode reached the target (its summary says)."""
-    summary = run.path / "summary.json"
-    if summary.exists():
-        return bool((_summary(summary) or {}).get("final_greedy", {}).get("success"))
-    return False
-
-
 def keep_runs(runs: list[RunRecord], root: Path, out: Path) -> None:
     """Copy each run's small files (and its job's config.yaml) to ``out`` (same layout)."""
     for run in runs:
-        for src_dir, names in (
-            (run.job, ["config.yaml"]),
-            (
-                run.path,
-                ["episodes.csv", "eval.csv", "greedy_episode.csv", "summary.json", LEVELS_EVAL],
-            ),
-        ):
+        for src_dir, names in ((run.job, [CONFIG]), (run.path, SEED_FILES)):
             dst_dir = out / src_dir.relative_to(root)
             dst_dir.mkdir(parents=True, exist_ok=True)
             for name in names:

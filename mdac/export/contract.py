@@ -28,8 +28,8 @@ from envs.physics import (
 )
 from envs.registration import CORRIDOR_ID, GYM_IDS
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
-from mdac.training.builders import seed_dirs
-from mdac.training.checkpoint import CHECKPOINT, read_checkpoint
+from mdac.record.checkpoint import read_checkpoint
+from mdac.record.layout import RunDirectory, checkpoint_of
 
 log = logging.getLogger(__name__)
 
@@ -200,17 +200,12 @@ def weights_digest(policy: torch.nn.Module) -> str:
     return h.hexdigest()[:16]
 
 
-def _checkpoint_path(run_dir: Path) -> Path:
-    # As ``load_run`` finds it: a seed's directory of a seed-batched run reads <run>/.
-    path = run_dir / CHECKPOINT
-    return path if path.exists() else run_dir.parent / CHECKPOINT
-
-
 def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
     """The JSON beside the file: the input and outputs, the world and the run it came from."""
     method = get_method(settings.method)
     layout = env.layout  # of a level set: its first level (the settings are the set's)
-    record = read_checkpoint(_checkpoint_path(run_dir), mmap=True)  # data only, as evaluate
+    checkpoint = checkpoint_of(run_dir)  # as ``load_run`` finds it
+    record = read_checkpoint(checkpoint, mmap=True)  # data only, as evaluate
     digest = layout_digest(layout) if env.levels is None else env.levels.record()["digest"]
     recorded = record.get("world", {}).get("digest")
     if recorded is not None and recorded != digest:
@@ -219,8 +214,8 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         )
     width = env.observation_spec["observation"].shape[-1]
     outputs = action_contract(method.name, layout.settings.v0)
-    dirs = seed_dirs(settings, _checkpoint_path(run_dir).parent)
-    seed = settings.seed_list[dirs.index(run_dir)] if run_dir in dirs else settings.seed
+    seeds = RunDirectory.of(checkpoint.parent, settings.seed_list).seed_dirs()
+    seed = next((d.seed for d in seeds if d.path == run_dir), settings.seed)
     world_settings = dataclasses.asdict(layout.settings)
     return {
         "contract_version": CONTRACT_VERSION,
@@ -252,7 +247,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         "run": {
             "run_dir": str(run_dir.resolve()),
             "seed": seed,
-            "trained_episodes": counters["episodes"],
+            "trained_episodes": counters.episodes,
             "worker": settings.worker.name,
             "reward": settings.reward.name,
             "code": record.get("code"),  # the commit the run trained from, and a dirty flag

@@ -1,6 +1,6 @@
-"""Training: the loop, the run's counters and records, checkpoints and resume, loggers, and
-the job ``train.py`` runs (``run_job``)."""
+"""Training: the job ``train.py`` runs (``run_job``), starting a run (``start_run``), the
+loop (``train``), the run's state between its steps, loggers."""
 
-from mdac.training.loop import train
+from mdac.training.job import run_job
 
-__all__ = ["train"]
+__all__ = ["run_job"]

@@ -1,10 +1,8 @@
-"""The builders of a run's parts from its typed config: its world, its env, where each
-seed's records go. (The agent's builder, the one place that picks the update path, is
-``mdac.agents.make_agent``.)"""
+"""The builders of a run's parts from its typed config: its world and its env. (Where each
+seed's records go is the run record's, ``mdac.record.layout``; the agent's builder, the one
+place that picks the update path, is ``mdac.agents.make_agent``.)"""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 import torch
 
@@ -76,9 +74,3 @@ def make_env(
         target_in_obs=config.obs.target,
         progress=any(config.reward.weights().values()),  # a module is rewarded for it
     )
-
-
-def seed_dirs(config: RunConfig, run_dir: Path) -> list[Path]:
-    """Where each seed's CSVs go: the run directory itself for one seed, else ``seed<k>/``."""
-    run_dir = Path(run_dir)
-    return [run_dir] if config.seeds == 1 else [run_dir / f"seed{k}" for k in config.seed_list]

@@ -9,23 +9,26 @@ from pathlib import Path
 from torchrl.record.loggers import CSVLogger, Logger
 
 from mdac.config import LOGGER_BACKENDS, WANDB_MODES
-from mdac.training.records import write_atomic
+from mdac.record.files import write_atomic
+from mdac.record.layout import RunDirectory
 
 
 def make_logger(
     backend: str,
-    run_dir: str | Path,
+    run_dir: RunDirectory | str | Path,
     exp_name: str,
     project: str = "mdac",
     group: str | None = None,
     mode: str = "offline",
     config: dict | None = None,
 ) -> Logger | None:
-    run_dir = Path(run_dir)
+    """``run_dir``: the run's directory (its ``logs/`` get the CSV and TensorBoard files,
+    wandb its own ``wandb/``)."""
+    directory = run_dir if isinstance(run_dir, RunDirectory) else RunDirectory(Path(run_dir))
     if backend == "none":
         return None
     if backend == "csv":
-        logger = CSVLogger(exp_name, log_dir=str(run_dir / "logs"))
+        logger = CSVLogger(exp_name, log_dir=str(directory.logs))
     elif backend == "wandb":
         if mode not in WANDB_MODES:
             raise ValueError(f"logger.mode={mode!r}: expected one of {WANDB_MODES}")
@@ -35,7 +38,7 @@ def make_logger(
         logger = WandbLogger(
             exp_name,
             offline=mode == "offline",
-            save_dir=str(run_dir),
+            save_dir=str(directory.path),
             project=project,
             group=group,
             mode=mode,
@@ -51,7 +54,7 @@ def make_logger(
             )
         from torchrl.record.loggers.tensorboard import TensorboardLogger
 
-        logger = TensorboardLogger(exp_name, log_dir=str(run_dir / "logs"))
+        logger = TensorboardLogger(exp_name, log_dir=str(directory.logs))
     else:
         raise ValueError(f"logger.backend={backend!r}: expected one of {LOGGER_BACKENDS}")
     if config is not None:

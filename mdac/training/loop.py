@@ -16,73 +16,35 @@ One training step, for every robot of the batched env:
 from __future__ import annotations
 
 import logging
-from pathlib import Path
-from typing import NamedTuple
 
 from torchrl.collectors import Collector
 
-from envs.layout import MazeLayout
-from envs.levels import LevelSet
 from mdac.agents import make_agent
-from mdac.config import RunConfig
-from mdac.training.builders import greedy_levels, make_env, make_layout
-from mdac.training.checkpoint import load_resume_point, seed_everything, set_rng_state
+from mdac.record.files import seed_summary
+from mdac.training.builders import greedy_levels, make_env
 from mdac.training.greedy import greedy_episodes
-from mdac.training.provenance import code_version, world_record
-from mdac.training.records import write_summaries
-from mdac.training.run import TrainingRun, finished_summary
-from mdac.training.runlock import run_lock
+from mdac.training.rng import seed_everything, set_rng_state
+from mdac.training.run import TrainingRun
+from mdac.training.start import RunStart
 
 log = logging.getLogger(__name__)
 
 
-class RunStart(NamedTuple):
-    """Where a run starts from, all checked before anything of it is written."""
+def train(start: RunStart, logger=None, resolved: dict | None = None) -> dict:
+    """Train one method for ``config.seeds`` seeds from ``start`` (``start_run``: the run
+    checked, locked and not finished); each seed's directory gets episodes.csv, eval.csv,
+    greedy_episode.csv and summary.json, the run directory checkpoint.pt.
 
-    layout: MazeLayout | LevelSet  # its world: one layout, or a family's training levels
-    world: dict  # ... as the run records it
-    code: dict  # the code this process runs
-    restored: dict | None  # the checkpoint it continues (None: a fresh run)
-    finished: dict | None  # the summary of a run that has finished its budget, else None
-
-
-def run_start(config: RunConfig, run_dir: Path, resume: bool) -> RunStart:
-    """The world, and the checkpoint to continue from once it is known to be the same run in
-    the same world (``load_resume_point``); read once per process (``run_job`` hands it on)."""
-    layout = make_layout(config)
-    world = world_record(layout)
-    restored = load_resume_point(run_dir, config, world, resume)
-    return RunStart(
-        layout, world, code_version(), restored, finished_summary(config, run_dir, restored)
-    )
-
-
-def train(
-    config: RunConfig,
-    run_dir: str | Path,
-    logger=None,
-    resume: bool = False,
-    resolved: dict | None = None,
-    start: RunStart | None = None,
-) -> dict:
-    """Train one method for ``config.seeds`` seeds; each seed's directory gets episodes.csv,
-    eval.csv, greedy_episode.csv and summary.json, the run directory checkpoint.pt.
-
-    ``resolved`` (the run's resolved config, as config.yaml holds it) is saved in the
-    checkpoint beside the typed settings; ``start``: the ``run_start`` a caller already
-    checked under the run's lock. Returns a summary of the run.
+    ``resolved``: the run's resolved config as config.yaml holds it (saved in the checkpoint
+    beside the typed settings; None: no config.yaml). Returns a summary of the run.
     """
-    config.check()
-    run_dir = Path(run_dir)
-    with run_lock(run_dir):
-        start = start or run_start(config, run_dir, resume)
-        if start.finished is not None:  # resuming a finished run changes nothing
-            return start.finished
-        return _train(config, run_dir, logger, start, resolved)
-
-
-def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: dict | None):
-    layout, world, code, restored = start.layout, start.world, start.code, start.restored
+    config, layout, world, code, restored = (
+        start.config,
+        start.layout,
+        start.world,
+        start.code,
+        start.restored,
+    )
 
     # Env (every robot of every seed in one batch), agent, the run's records, collector.
     seed_everything(config.seed)
@@ -92,7 +54,8 @@ def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: 
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(config, obs_dim)
     record = {"config": resolved, "world": world, "code": code, "obs_dim": obs_dim}
-    run = TrainingRun(config, run_dir, agent, eval_env, logger, restored, record, env)
+    run = TrainingRun(start, agent, eval_env, logger, record, env)
+    run.open()
     if restored is not None and env.levels is not None:  # each robot's next level, as if
         env.set_level_episodes(run.level_episodes())  # the run had not stopped
     collector = Collector(
@@ -131,8 +94,13 @@ def _train(config: RunConfig, run_dir: Path, logger, start: RunStart, resolved: 
     provenance = {
         "world": {k: world[k] for k in ("name", "digest", "settings")},
         "code": code,
-        "history": run.counters["history"],
+        "history": run.counters.history_dicts(),
     }
-    summary = write_summaries(config, agent, final, run_dir, run.counters, provenance)
+    seconds = run.counters.seconds
+    per_seed = [
+        seed_summary(seed, c, seconds, final[i], agent.module_updates(i), provenance)
+        for i, (seed, c) in enumerate(zip(config.seed_list, run.counters.seeds, strict=True))
+    ]
+    summary = run.writer.summaries(per_seed, final, provenance)
     log.info("finished: %s", summary)
     return summary

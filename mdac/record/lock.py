@@ -4,7 +4,8 @@ Two processes appending to one run's CSVs and overwriting each other's checkpoin
 a record that looks fine and is wrong (episodes twice, interleaved). ``fcntl.flock`` is
 released by the kernel when its holder exits in any way, SIGKILL included, so a lock left
 by a killed run never blocks the next one; the pid in the file is only for the message.
-Re-entrant within a process, so ``train.py`` and ``train()`` can both hold it.
+Not re-entrant: a run is started in one place (``mdac.training.start.start_run``), and a
+second take of the lock, in this process or another, is refused.
 """
 
 from __future__ import annotations
@@ -14,9 +15,7 @@ import fcntl
 import os
 from pathlib import Path
 
-LOCK_FILE = ".run.lock"
-
-_held: dict[Path, list] = {}  # resolved run dir -> [open lock file, depth]
+from mdac.record.layout import LOCK
 
 
 class RunDirectoryBusy(RuntimeError):
@@ -26,41 +25,31 @@ class RunDirectoryBusy(RuntimeError):
 @contextlib.contextmanager
 def run_lock(run_dir: str | Path):
     run_dir = Path(run_dir).resolve()
-    if run_dir in _held:
-        _held[run_dir][1] += 1
-        try:
-            yield
-        finally:
-            _held[run_dir][1] -= 1
-        return
     created = not run_dir.exists()
     run_dir.mkdir(parents=True, exist_ok=True)
-    f = (run_dir / LOCK_FILE).open("a+")
+    f = (run_dir / LOCK).open("a+")
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
         f.seek(0)
         holder = f.read().strip() or "unknown"
         f.close()
+        who = "this process" if holder == str(os.getpid()) else "another training process"
         raise RunDirectoryBusy(
-            f"{run_dir} is in use by another training process (pid {holder}); wait for it to "
-            "finish or stop it, or choose another directory with hydra.run.dir=..."
+            f"{run_dir} is in use by {who} (pid {holder}); wait for it to finish or stop it, "
+            "or choose another directory with hydra.run.dir=..."
         ) from None
     f.seek(0)
     f.truncate()
     f.write(str(os.getpid()))
     f.flush()
-    _held[run_dir] = [f, 1]
     try:
         yield
     finally:
-        _held[run_dir][1] -= 1
-        if _held[run_dir][1] == 0:
-            del _held[run_dir]
-            fcntl.flock(f, fcntl.LOCK_UN)
-            f.close()
-            # A job refused under the lock (a bad layout, a resume of another run) leaves
-            # no directory behind that it made only to hold the lock.
-            if created and {p.name for p in run_dir.iterdir()} == {LOCK_FILE}:
-                (run_dir / LOCK_FILE).unlink(missing_ok=True)
-                run_dir.rmdir()
+        fcntl.flock(f, fcntl.LOCK_UN)
+        f.close()
+        # A job refused under the lock (a bad layout, a resume of another run) leaves no
+        # directory behind that it made only to hold the lock.
+        if created and {p.name for p in run_dir.iterdir()} == {LOCK}:
+            (run_dir / LOCK).unlink(missing_ok=True)
+            run_dir.rmdir()

@@ -6,9 +6,7 @@ every setting, the turn rate included) and, ideally, the same code. Both go into
 different worlds unnoticed, a resume can refuse a changed one, and evaluation can rebuild
 exactly the world of the run rather than whatever the layout file says today.
 
-A run trained by several processes (stopped and resumed, maybe over several commits) keeps
-its ``history``: one entry per process, appended, never rewritten: the commit it ran and
-the episodes and frames of each seed it started and ended at (``history_entry``).
+A run trained by several processes keeps its ``history`` of them: ``mdac.record.counters``.
 """
 
 from __future__ import annotations
@@ -42,41 +40,6 @@ def code_version() -> dict:
         return {"commit": None, "dirty": None}
     status = git("status", "--porcelain", "--untracked-files=no")
     return {"commit": commit.strip(), "dirty": None if status is None else bool(status.strip())}
-
-
-def _position(counters: dict) -> dict:
-    seeds = counters["seeds"]
-    return {"episodes": [c["episodes"] for c in seeds], "frames": [c["frames"] for c in seeds]}
-
-
-def history_entry(code: dict, counters: dict) -> dict:
-    """A process that trains a run, from where it starts (its end moves with each checkpoint:
-    ``advance_history``)."""
-    at = _position(counters)
-    return {"commit": code["commit"], "dirty": code["dirty"], "started": at, "ended": dict(at)}
-
-
-def advance_history(history: list[dict], counters: dict) -> None:
-    history[-1]["ended"] = _position(counters)
-
-
-def history_of(restored: dict | None) -> list[dict]:
-    """The history a checkpoint carries; of a checkpoint written before runs kept one, one
-    entry of its last writer's commit, whose start was not recorded (None)."""
-    if restored is None:
-        return []
-    counters = restored["counters"]
-    if "history" in counters:
-        return counters["history"]
-    code = restored.get("code") or {"commit": None, "dirty": None}
-    return [
-        {
-            "commit": code["commit"],
-            "dirty": code["dirty"],
-            "started": None,
-            "ended": _position(counters),
-        }
-    ]
 
 
 def world_record(layout: MazeLayout | LevelSet) -> dict:
