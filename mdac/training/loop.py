@@ -20,87 +20,70 @@ import logging
 from torchrl.collectors import Collector
 
 from mdac.agents import make_agent
-from mdac.record.files import seed_summary
+from mdac.agents.seed_slices import concat_seeds
 from mdac.training.builders import greedy_levels, make_env
-from mdac.training.greedy import greedy_episodes
 from mdac.training.rng import seed_everything, set_rng_state
-from mdac.training.run import TrainingRun
-from mdac.training.start import RunStart
+from mdac.training.run import Job, TrainingRun
 
 log = logging.getLogger(__name__)
 
 
-def train(start: RunStart, logger=None, resolved: dict | None = None) -> dict:
-    """Train one method for ``config.seeds`` seeds from ``start`` (``start_run``: the run
-    checked, locked and not finished); each seed's directory gets episodes.csv, eval.csv,
-    greedy_episode.csv and summary.json, the run directory checkpoint.pt.
+def train(jobs: list[Job]) -> list[dict]:
+    """Train the ``jobs`` (each started by ``start_run``: checked, locked, not finished) in
+    one stack: one job, or a group whose configs differ only in values
+    (``mdac.config.members``). Each job's seed directories get episodes.csv, eval.csv,
+    greedy_episode.csv and summary.json, its run directory checkpoint.pt, exactly as if it
+    trained alone. Returns each job's summary."""
+    starts = [job.start for job in jobs]
+    configs = [s.config for s in starts]
+    first, layout = configs[0], starts[0].layout
+    restored = [s.restored for s in starts]
+    members = configs[0] if len(configs) == 1 else configs  # TEMP until make_env takes lists
 
-    ``resolved``: the run's resolved config as config.yaml holds it (saved in the checkpoint
-    beside the typed settings; None: no config.yaml). Returns a summary of the run.
-    """
-    config, layout, world, code, restored = (
-        start.config,
-        start.layout,
-        start.world,
-        start.code,
-        start.restored,
-    )
-
-    # Env (every robot of every seed in one batch), agent, the run's records, collector.
-    seed_everything(config.seed)
-    env = make_env(config, layout=layout)
-    greedy_world, greedy_streams = greedy_levels(layout, config)  # an evaluation slot a seed
-    eval_env = make_env(config, batch=config.seeds, layout=greedy_world, streams=greedy_streams)
+    # Env (every robot of every seed of every job in one batch), agent, records, collector.
+    seed_everything(first.seed)
+    env = make_env(members, layout=layout)
+    greedy_world, greedy_streams = greedy_levels(layout, members)  # an evaluation slot a seed
+    seeds = sum(c.seeds for c in configs)
+    eval_env = make_env(members, batch=seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
-    agent = make_agent(config, obs_dim)
-    record = {"config": resolved, "world": world, "code": code, "obs_dim": obs_dim}
-    run = TrainingRun(start, agent, eval_env, logger, record, env)
+    agent = make_agent(members, obs_dim)
+    records = [
+        {"config": j.resolved, "world": s.world, "code": s.code, "obs_dim": obs_dim}
+        for j, s in zip(jobs, starts, strict=True)
+    ]
+    run = TrainingRun(jobs, agent, eval_env, records, env)
     run.open()
-    if restored is not None and env.levels is not None:  # each robot's next level, as if
+    resumed = [r for r in restored if r is not None]
+    if resumed and env.levels is not None:  # each robot's next level, as if
         env.set_level_episodes(run.level_episodes())  # the run had not stopped
     collector = Collector(
         env,
         agent.policy,
-        frames_per_batch=config.seeds * config.train.num_envs,  # one env step of every robot
+        frames_per_batch=seeds * first.train.num_envs,  # one env step of every robot
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
         track_traj_ids=False,
     )
-    if restored is not None:  # after the collector: its construction runs the policy once
-        agent.load_state_dict(restored["agent"])  # (which draws exploration noise)
-        set_rng_state(restored["rng"])
+    if resumed:  # after the collector: its construction runs the policy once
+        # (which draws exploration noise); jobs resume together from one step (start_group)
+        states = [r["agent"] for r in restored]
+        agent.load_state_dict(concat_seeds(states, [c.seeds for c in configs]))
+        set_rng_state(resumed[0]["rng"])
     run.freeze_spent()
+    run.finish_spent()  # a job killed after its last checkpoint, before its summaries
 
     # The loop: one env step of every robot, then store, learn, record.
     try:
-        for data in collector if not run.finished() else ():  # a finished run stays so
+        for data in collector if not run.finished() else ():
             steps = data.reshape(-1)  # seed after seed, robot after robot
             losses = run.learn(steps)
-            run.record_episodes(steps, losses)
+            run.record_episodes(steps, losses)  # a job whose seeds are all done ends here
             if run.finished():
                 break
             run.checkpoint_if_due()
     finally:
-        run.bar.close()
+        run.close()
         collector.shutdown()
-    run.checkpoint()  # counts the loop's time; the final greedy episode and summaries are not in it
-    run.close()
-
-    # Each seed's final greedy episode and summary.
-    for i in range(config.seeds):
-        agent.snapshot(i, i)
-    final = greedy_episodes(agent.eval_policy, eval_env)
-    provenance = {
-        "world": {k: world[k] for k in ("name", "digest", "settings")},
-        "code": code,
-        "history": run.counters.history_dicts(),
-    }
-    seconds = run.counters.seconds
-    per_seed = [
-        seed_summary(seed, c, seconds, final[i], agent.module_updates(i), provenance)
-        for i, (seed, c) in enumerate(zip(config.seed_list, run.counters.seeds, strict=True))
-    ]
-    summary = run.writer.summaries(per_seed, final, provenance)
-    log.info("finished: %s", summary)
-    return summary
+    return [j.summary for j in run.jobs]

@@ -1,10 +1,14 @@
-"""One training run's state between the steps of the loop: the counters and budget of each
-seed, its CSV records and logger scalars, the evaluation slots, the checkpoint.
+"""The state of training between the steps of the loop: each job's counters, budget and
+records, the logger scalars, the evaluation slots, the checkpoints.
 
-Each seed of a seed-batched run has its own episodes, frames, budget and evaluations; a
-seed that has spent its budget is frozen while the others go on. Greedy evaluations wait
+What trains together is a group of jobs (one job alone: ``train.py`` without the batched
+launcher): the seeds of every job are slots of one stack, job after job, each job's seeds
+in order. Each seed has its own episodes, frames, budget and evaluations; a seed that has
+spent its budget is frozen while the others go on, and a job whose seeds have all spent
+theirs is finished then and there: its final checkpoint, greedy episode and summaries are
+written, and its directory holds what a run of it alone would hold. Greedy evaluations wait
 in slots (a snapshot of the seed's actors each) and run as one batched rollout when every
-slot is taken, before a checkpoint and at the end.
+slot is taken, before a checkpoint and at a job's end.
 """
 
 from __future__ import annotations
@@ -18,8 +22,10 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from mdac.agents.agent import Losses, TrainingAgent, losses_of
+from mdac.agents.seed_slices import slice_seeds
 from mdac.record.checkpoint import checkpoint_payload, counters_of
-from mdac.record.counters import RunCounters
+from mdac.record.counters import RunCounters, SeedCounters
+from mdac.record.files import seed_summary
 from mdac.record.writer import RunWriter
 from mdac.training.greedy import greedy_episodes, summarize
 from mdac.training.loggers import rewind_logger
@@ -30,87 +36,131 @@ from mdac.training.tracker import EpisodeTracker
 log = logging.getLogger(__name__)
 
 
-class TrainingRun:
-    """What the steps of the training loop share: counters per seed, the run's records and
-    the logger, the evaluation slots, the checkpoint. One method per step of the loop.
+@dataclasses.dataclass
+class Job:
+    """One job of what trains together: where it starts (``start_run``), its logger and
+    its resolved config as config.yaml holds it (None: no config.yaml)."""
 
-    Made without writing anything; ``open`` writes config.yaml and cuts the CSVs back to
-    the checkpoint (``mdac.record.writer.RunWriter``).
-    """
+    start: RunStart
+    logger: object = None
+    resolved: dict | None = None
 
-    def __init__(
-        self,
-        start: RunStart,
-        agent: TrainingAgent,
-        eval_env,
-        logger,
-        record: dict,
-        env=None,
-    ):
-        config = start.config
-        self.config, self.agent, self.eval_env, self.logger = config, agent, eval_env, logger
-        # A level set's training env: each checkpoint records the episodes each robot has
-        # finished, which (with its stream) decides the levels it plays next.
-        self.level_env = env if env is not None and env.levels is not None else None
+
+class JobState:
+    """One job's counters, records and logger, and where its seeds lie in the stack."""
+
+    def __init__(self, job: Job, offset: int, record: dict):
+        start = job.start
+        self.config, self.directory, self.logger = start.config, start.directory, job.logger
+        self.offset, self.n = offset, start.config.seeds  # its seeds: slots offset .. + n
         self.record = record  # config, world, code, obs_dim: saved with every checkpoint
-        restored = start.restored
-        if restored is None:
-            self.counters = RunCounters.fresh(config.seeds)
+        self.restored = start.restored
+        if self.restored is None:
+            self.counters = RunCounters.fresh(self.n)
         else:
-            self.counters = counters_of(restored)
-            log.info("resuming from %s at step %d", start.directory.checkpoint, self.counters.steps)
+            self.counters = counters_of(self.restored)
+            log.info("resuming %s at step %d", self.directory.checkpoint, self.counters.steps)
         # This process joins the run's history (config.yaml, summary.json and the checkpoint
         # all carry it): what trained the run, appended, never rewritten.
         self.counters.join(record["code"])
-        self.writer = RunWriter(start.directory, self.counters, record.get("config"))
-        self.per_seed = self.counters.seeds
+        self.writer = RunWriter(self.directory, self.counters, record.get("config"))
+        config = self.config
         self.prefix = [""] if config.seeds == 1 else [f"seed{k}/" for k in config.seed_list]
+        self.seconds_before = self.counters.seconds
+        self.summary: dict | None = None  # set when the job has finished
+
+    def spent(self, k: int) -> bool:
+        return spent(self.config, self.counters.seeds[k])
+
+    def finished(self) -> bool:
+        return all(self.spent(k) for k in range(self.n))
+
+    @property
+    def seeds(self) -> range:
+        """Its slots in the stack."""
+        return range(self.offset, self.offset + self.n)
+
+
+class TrainingRun:
+    """What the steps of the training loop share. One method per step of the loop.
+
+    Made without writing anything; ``open`` writes each job's config.yaml and cuts its CSVs
+    back to its checkpoint (``mdac.record.writer.RunWriter``).
+    """
+
+    def __init__(self, jobs: list[Job], agent: TrainingAgent, eval_env, records: list[dict], env):
+        self.agent, self.eval_env = agent, eval_env
+        self.jobs: list[JobState] = []
+        for job, record in zip(jobs, records, strict=True):
+            offset = sum(j.n for j in self.jobs)
+            self.jobs.append(JobState(job, offset, record))
+        self.slots = [(j, k) for j in self.jobs for k in range(j.n)]  # stack slot -> seed
+        first = self.jobs[0].config
+        self.robots = first.train.num_envs  # per seed, the same in a group
+        # A level set's training env: each checkpoint records the episodes each robot has
+        # finished, which (with its stream) decides the levels it plays next.
+        self.level_env = env if env.levels is not None else None
         # With per-module schedules the logger gets each module's noise scale.
-        apart = any(config.noise.own(m) for m in agent.method.modules)
-        self.noise_modules = list(agent.method.modules) if apart else []
-        self.resumed = restored is not None
-        self.tracker = EpisodeTracker(config.seeds * config.train.num_envs, config.device)
+        modules = agent.method.modules
+        self.noise_modules = {
+            id(j): list(modules) if any(j.config.noise.own(m) for m in modules) else []
+            for j in self.jobs
+        }
+        self.tracker = EpisodeTracker(len(self.slots) * self.robots, first.device)
         self.recent = deque(maxlen=50)  # training successes, for the progress bar
-        # Greedy evaluations wait in slots (a snapshot of the seed's actors each) and run as
-        # one batched rollout when every slot is taken, before a checkpoint and at the end.
-        self.pending: list[tuple[int, int, int]] = []  # (seed index, episode, frames) per slot
+        # Greedy evaluations wait in slots, seed i's in slot i of the evaluation env (its
+        # level and speed), a snapshot of its actors each, and run as one batched rollout
+        # when every live seed's slot is taken, before a checkpoint and at a job's end.
+        self.pending: dict[int, tuple[int, int]] = {}  # stack slot -> (episode, frames)
         self.bar = None
-        # Training time over all the processes of a run (a resumed run adds its own).
-        self.started, self.seconds_before = time.perf_counter(), self.counters.seconds
+        self.started = time.perf_counter()  # training time; a resumed run adds its own
         self.episodes_at_checkpoint = self.episodes()
 
     def open(self) -> None:
-        """Write config.yaml, cut the records (and the logger's) back to the checkpoint,
-        and show the progress bar."""
-        self.writer.open()
-        if self.resumed:  # the logger's record is cut back to the checkpoint, as the CSVs
-            names = [p.rstrip("/") for p in self.prefix]
-            counts = [c.episodes for c in self.per_seed]
-            rewind_logger(self.logger, dict(zip(names, counts, strict=True)))
-        config = self.config
+        """Write each job's config.yaml, cut its records (and its logger's) back to its
+        checkpoint, and show the progress bar (naming the jobs of a group)."""
+        for j in self.jobs:
+            j.writer.open()
+            if j.restored is not None:  # the logger's record is cut back, as the CSVs
+                names = [p.rstrip("/") for p in j.prefix]
+                counts = [c.episodes for c in j.counters.seeds]
+                rewind_logger(j.logger, dict(zip(names, counts, strict=True)))
+        first = self.jobs[0].config
+        desc = f"{self.agent.method.name} {first.maze.name}"
+        if len(self.jobs) > 1:
+            desc += f" [{len(self.jobs)} jobs: " + ", ".join(
+                j.directory.path.name for j in self.jobs
+            )
+            desc += "]"
         self.bar = tqdm(
-            total=config.seeds * config.train.episodes,
+            total=sum(j.n * j.config.train.episodes for j in self.jobs),
             initial=self.episodes(),
-            disable=not config.train.progress,
+            disable=not first.train.progress,
             unit="ep",
-            desc=f"{self.agent.method.name} {config.maze.name}",
+            desc=desc,
         )
 
     def level_episodes(self) -> list[int]:
-        """The episodes each robot of a level set had finished at the checkpoint."""
-        return self.counters.level_episodes
+        """The episodes each robot of a level set had finished at its job's checkpoint."""
+        return [e for j in self.jobs for e in j.counters.level_episodes]
 
     def episodes(self) -> int:
-        return self.counters.episodes
+        return sum(j.counters.episodes for j in self.jobs)
+
+    def seed(self, i: int) -> tuple[JobState, SeedCounters, int]:
+        """Stack slot i: its job, its counters, its index within the job."""
+        job, k = self.slots[i]
+        return job, job.counters.seeds[k], k
 
     def spent(self, i: int) -> bool:
-        return spent(self.config, self.per_seed[i])
+        job, _, k = self.seed(i)
+        return job.spent(k)
 
     def finished(self) -> bool:
-        return all(self.spent(i) for i in range(self.config.seeds))
+        return all(j.summary is not None for j in self.jobs)
 
     def freeze_spent(self) -> None:
-        for i in range(self.config.seeds):
+        for i in range(len(self.slots)):
             if self.spent(i):
                 self.agent.freeze(i)
 
@@ -118,44 +168,57 @@ class TrainingRun:
 
     def learn(self, steps) -> Losses:
         """Count the env step, let every module store its transitions, and update."""
-        self.counters.steps += 1
-        for i, c in enumerate(self.per_seed):
+        for j in self.jobs:
+            if j.summary is None:
+                j.counters.steps += 1
+        for i in range(len(self.slots)):
+            _, c, _ = self.seed(i)
             if not self.spent(i):
-                c.frames += self.config.train.num_envs
+                c.frames += self.robots
         self.agent.store(steps)
         losses = {}
-        for _ in range(self.config.train.updates_per_step):
+        for _ in range(self.jobs[0].config.train.updates_per_step):
             losses = self.agent.update()
         return losses
 
     def record_episodes(self, steps, losses: Losses) -> None:
         """Each episode that ended: its CSV row and logger scalars, the noise annealing, its
-        evaluation slot; then seeds that spent their budget are frozen."""
+        evaluation slot; then seeds that spent their budget are frozen, and jobs whose seeds
+        all have are finished."""
         for row in self.tracker.add(steps):
-            i = row.pop("robot") // self.config.train.num_envs
-            c = self.per_seed[i]
+            i = row.pop("robot") // self.robots
+            job, c, k = self.seed(i)
             if self.spent(i):  # a finished seed's robots drive on; nothing is recorded
                 continue
             c.episodes += 1
             episode = c.episodes
             row.update(episode=episode, frames=c.frames, noise_scale=self.agent.noise_scale(i))
-            self.writer.episode(i, row)
+            job.writer.episode(k, row)
             self.agent.anneal(i)
             self.recent.append(row["success"])
-            self._log_episode(i, row, losses)
-            if self.config.eval.interval and episode % self.config.eval.interval == 0:
-                self.agent.snapshot(i, len(self.pending))
-                self.pending.append((i, episode, c.frames))
-                if len(self.pending) == self.config.seeds:
+            self._log_episode(job, k, i, row, losses)
+            interval = job.config.eval.interval
+            if interval and episode % interval == 0:
+                if i in self.pending:  # its slot still waits: the waiting ones run first
+                    self.run_evaluations()
+                self.agent.snapshot(i, i)
+                self.pending[i] = (episode, c.frames)
+                if all(n in self.pending or self.spent(n) for n in range(len(self.slots))):
                     self.run_evaluations()
             self.bar.update(1)
             self.bar.set_postfix(success=f"{np.mean(self.recent):.2f}", ret=f"{row['return']:.3f}")
         self.freeze_spent()
+        self.finish_spent()
 
-    def _log_episode(self, i: int, row: dict, losses: Losses) -> None:
-        if self.logger is None:
+    def finish_spent(self) -> None:
+        for j in self.jobs:
+            if j.summary is None and j.finished():
+                self.finish(j)
+
+    def _log_episode(self, job: JobState, k: int, i: int, row: dict, losses: Losses) -> None:
+        if job.logger is None:
             return
-        prefix, episode = self.prefix[i], row["episode"]
+        prefix, episode, logger = job.prefix[k], row["episode"], job.logger
         for key in (
             "return",
             "steps",
@@ -165,56 +228,86 @@ class TrainingRun:
             "speed_worker_fraction",
             "noise_scale",
         ):
-            self.logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
-        for m in self.noise_modules:
-            self.logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m), step=episode)
+            logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
+        for m in self.noise_modules[id(job)]:
+            logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m), step=episode)
         for name, values in losses_of(losses, i).items():
             for key, value in values.items():
-                self.logger.log_scalar(f"{prefix}{name}/{key}", value, step=episode)
+                logger.log_scalar(f"{prefix}{name}/{key}", value, step=episode)
 
     def run_evaluations(self) -> None:
         """The greedy episodes of every taken slot, as one batched rollout; their rows."""
         if not self.pending:
             return
-        config = self.config
-        runs = [
-            greedy_episodes(self.agent.eval_policy, self.eval_env)
-            for _ in range(config.eval.episodes)
-        ]
-        for slot, (i, episode, frames) in enumerate(self.pending):
-            result = summarize([run[slot] for run in runs])
-            self.writer.evaluation(i, {**result, "episode": episode, "frames": frames})
-            if result["success_rate"] > 0 and self.per_seed[i].first_greedy_success is None:
-                self.per_seed[i].first_greedy_success = episode
-            if self.logger is not None:
+        episodes = self.jobs[0].config.eval.episodes
+        runs = [greedy_episodes(self.agent.eval_policy, self.eval_env) for _ in range(episodes)]
+        for i, (episode, frames) in sorted(self.pending.items()):
+            job, c, k = self.seed(i)
+            result = summarize([run[i] for run in runs])
+            job.writer.evaluation(k, {**result, "episode": episode, "frames": frames})
+            if result["success_rate"] > 0 and c.first_greedy_success is None:
+                c.first_greedy_success = episode
+            if job.logger is not None:
                 for key in ("success_rate", "mean_steps", "mean_return", "mean_speed"):
-                    self.logger.log_scalar(f"{self.prefix[i]}eval/{key}", result[key], step=episode)
+                    job.logger.log_scalar(f"{job.prefix[k]}eval/{key}", result[key], step=episode)
         self.pending.clear()
 
-    # -- checkpoints ---------------------------------------------------------------------
+    # -- checkpoints and a job's end -------------------------------------------------------
 
     def checkpoint_if_due(self) -> None:
-        """A checkpoint each ``checkpoint.interval`` episodes (per seed, on average)."""
-        interval = self.config.checkpoint.interval * self.config.seeds
+        """A checkpoint of every unfinished job each ``checkpoint.interval`` episodes (per
+        seed, on average), all at the same step (a group resumes together)."""
+        live = [j for j in self.jobs if j.summary is None]
+        interval = self.jobs[0].config.checkpoint.interval * sum(j.n for j in live)
         finished = self.episodes()
         if interval and finished // interval > self.episodes_at_checkpoint // interval:
-            self.checkpoint()
+            self.checkpoint(live)
         self.episodes_at_checkpoint = finished
 
-    def checkpoint(self) -> None:
-        self.run_evaluations()  # their rows belong to episodes the checkpoint has counted
-        self.counters.seconds = self.seconds_before + time.perf_counter() - self.started
-        self.counters.advance()
-        if self.level_env is not None:  # every robot is inside an episode it began: not done
-            self.counters.level_episodes = (self.level_env.level_episodes - 1).tolist()
-        payload = checkpoint_payload(
-            agent=self.agent.state_dict(),
-            counters=self.counters,
-            rng=rng_state(),
-            settings=dataclasses.asdict(self.config),
-            record=self.record,
-        )
-        self.writer.checkpoint(payload)
+    def checkpoint(self, jobs: list[JobState]) -> None:
+        self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
+        agent, rng = self.agent.state_dict(), rng_state()
+        for j in jobs:
+            j.counters.seconds = j.seconds_before + time.perf_counter() - self.started
+            j.counters.advance()
+            if self.level_env is not None:  # every robot is inside an episode it began
+                robots = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
+                j.counters.level_episodes = (self.level_env.level_episodes[robots] - 1).tolist()
+            payload = checkpoint_payload(
+                agent=slice_seeds(agent, j.offset, j.n, len(self.slots)),
+                counters=j.counters,
+                rng=rng,
+                settings=dataclasses.asdict(j.config),
+                record=j.record,
+            )
+            j.writer.checkpoint(payload)
+
+    def finish(self, job: JobState) -> None:
+        """A job's end: its final checkpoint (its time counts training only), then each of
+        its seeds' final greedy episode and summary."""
+        self.checkpoint([job])
+        job.writer.close()
+        for i in job.seeds:
+            self.agent.snapshot(i, i)
+        episodes = greedy_episodes(self.agent.eval_policy, self.eval_env)
+        final = [episodes[i] for i in job.seeds]
+        world = job.record["world"]
+        provenance = {
+            "world": {key: world[key] for key in ("name", "digest", "settings")},
+            "code": job.record["code"],
+            "history": job.counters.history_dicts(),
+        }
+        seconds = job.counters.seconds
+        per_seed = [
+            seed_summary(seed, c, seconds, final[k], self.agent.module_updates(i), provenance)
+            for k, (seed, c, i) in enumerate(
+                zip(job.config.seed_list, job.counters.seeds, job.seeds, strict=True)
+            )
+        ]
+        job.summary = job.writer.summaries(per_seed, final, provenance)
+        log.info("finished %s: %s", job.directory.path, job.summary)
 
     def close(self) -> None:
-        self.writer.close()
+        self.bar.close()
+        for j in self.jobs:
+            j.writer.close()
