@@ -15,12 +15,19 @@ defaults:
   - logger: csv
   - _self_
 
+# A run's directory names its maze, method, variant, speed and seed; a run that sets any other
+# key that changes what it is (learner.gamma=0.99, maze.settings.step_reward=0, ...) gets one
+# more folder before the seed's, named by those overrides (Hydra's override_dirname, without
+# the keys mdac.composition.dirname_excluded lists: docs/sweeps.md).
 hydra:
   run:
-    dir: outputs/${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+    dir: outputs/${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}${overrides_tag:${hydra.job.override_dirname}}/${seed_tag:${seed},${seeds}}
   sweep:
     dir: multirun/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+    subdir: ${maze.name}${levels_tag:${maze.levels}}/${method.name}${variant_tag:${worker.name},${reward.name},${obs.target}}/v0_${speed_tag:${speed}}${overrides_tag:${hydra.job.override_dirname}}/${seed_tag:${seed},${seeds}}
   job:
     chdir: false     # never change the working directory: outputs go to the run dir
+    config:
+      override_dirname:
+        exclude_keys: ${dirname_excluded:}
   output_subdir: null  # train.py writes .hydra/ itself, once the run's settings are accepted

@@ -8,12 +8,14 @@ exactly what ``python train.py <overrides>`` composes.
 
 from __future__ import annotations
 
+import hashlib
+import re
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
-from mdac.config import ConfigError, RunConfig, omegaconf_message
+from mdac.config import ConfigError, RunConfig, free_keys, omegaconf_message
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
 
@@ -26,6 +28,54 @@ def _variant_tag(worker: str, reward: str, target: bool) -> str:
     return "/" + "-".join([worker, reward] + (["target"] if target else []))
 
 
+# The keys the run directory's template names (conf/config.yaml: maze and its levels,
+# method, variant, speed, seed) and the groups whose options set only such keys
+# (conf/variant/, conf/arm/; an experiment preset names its sweep's folder itself).
+NAMED_BY_PATH = (
+    "maze",
+    "maze.name",
+    "maze.levels",
+    "method",
+    "worker",
+    "worker.name",
+    "reward",
+    "reward.name",
+    "obs.target",
+    "speed",
+    "seed",
+    "seeds",
+    "variant",
+    "arm",
+)
+# A directory name stays readable and portable: these characters as typed, any other
+# (a layout's path's '/', a list's brackets, quotes, spaces) becomes '_', and so does a
+# name longer than OVERRIDES_MAX cut short; either way a digest of the overrides as typed
+# follows, so two jobs still get two directories.
+SAFE = re.compile(r"[^A-Za-z0-9._,=+-]")
+OVERRIDES_MAX = 120
+
+
+def dirname_excluded() -> list[str]:
+    """The keys left out of ``hydra.job.override_dirname`` (conf/config.yaml sets Hydra's
+    ``exclude_keys`` to this): those the template names, and those that do not change what a
+    run is (``mdac.config.free_keys``: budgets, intervals, how it runs), so that a resume
+    with a larger ``train.episodes`` finds the run it continues."""
+    return sorted(set(NAMED_BY_PATH) | set(free_keys()))
+
+
+def _overrides_tag(dirname: str) -> str:
+    """ "" for a run with no override beyond those the path names, else its directory of
+    its own, "/learner.gamma=0.99,network.activation=tanh" (Hydra's override_dirname:
+    ``key=value`` as typed, sorted, comma-separated), made a safe file name."""
+    if not dirname:
+        return ""
+    name = SAFE.sub("_", dirname)
+    if name != dirname or len(name) > OVERRIDES_MAX:
+        digest = hashlib.sha256(dirname.encode()).hexdigest()[:8]
+        name = f"{name[: OVERRIDES_MAX - len(digest) - 1]}-{digest}"
+    return "/" + name
+
+
 RESOLVERS = {
     # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
     "speed_tag": lambda v: "default" if v is None else f"{v:g}",
@@ -35,6 +85,10 @@ RESOLVERS = {
     "seed_tag": lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
     # corridor_levels200, corridor_levelsinfinite: a level set's size names its runs' folder
     "levels_tag": lambda levels: "" if levels is None else f"_levels{levels}",
+    # learner.gamma=0.99 for a job that sets a key the rest of the path does not name
+    "overrides_tag": _overrides_tag,
+    # Hydra's override_dirname.exclude_keys, derived from the schema (not a second list)
+    "dirname_excluded": dirname_excluded,
 }
 
 

@@ -17,7 +17,7 @@ noise:
 hydra:
   sweep:
     dir: multirun/${experiment}
-    subdir: ${maze.name}/${method.name}/${worker.name}-${reward.name}-target_${obs.target}/v0_${speed_tag:${speed}}/${seed_tag:${seed},${seeds}}
+    subdir: ${maze.name}/${method.name}/${worker.name}-${reward.name}-target_${obs.target}/v0_${speed_tag:${speed}}${overrides_tag:${hydra.job.override_dirname}}/${seed_tag:${seed},${seeds}}
   sweeper:
     params:
       maze: maze2,maze3

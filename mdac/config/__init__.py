@@ -15,12 +15,14 @@ run that wrote the checkpoint (``identity_keys``). Everything that shapes the tr
 far is (the world, method, network, learner, worker, reward, observation, exploration noise,
 update ratio, update path, robots, seeds); only budgets (episodes, frames) and intervals
 (evaluation, checkpoints), and how the run is executed (device, threads, compilation,
-progress bar, logger), may change.
+progress bar, logger), may change (``free_keys``): they do not name a run's directory
+either (``mdac.composition``).
 """
 
 from mdac.config.run import (
     RunConfig,
     config_from_dict,
+    free_keys,
     identity_keys,
     make_config,
     omegaconf_message,
@@ -73,6 +75,7 @@ __all__ = [
     "TrainConfig",
     "WorkerConfig",
     "config_from_dict",
+    "free_keys",
     "identity_keys",
     "make_config",
     "omegaconf_message",

@@ -33,6 +33,11 @@ from mdac.config.sections import (
 from mdac.methods import METHODS, Method
 
 FLOAT32_TINY = float(np.finfo(np.float32).tiny)  # below it a value rounds to 0 in float32
+# The run's keys whose null takes the maze's value: the run's key -> the maze's.
+MAZE_DEFAULTS = {
+    "train.episodes": "maze.episodes",
+    "noise.anneal_episodes": "maze.noise_anneal_episodes",
+}
 
 
 @dataclasses.dataclass
@@ -59,10 +64,10 @@ class RunConfig:
 
     def __post_init__(self):
         # The maze's budgets are the defaults of the run's (null: take the maze's).
-        if self.train.episodes is None:
-            self.train.episodes = self.maze.episodes
-        if self.noise.anneal_episodes is None:
-            self.noise.anneal_episodes = self.maze.noise_anneal_episodes
+        for key, maze_key in MAZE_DEFAULTS.items():
+            section, name = key.split(".")
+            if getattr(getattr(self, section), name) is None:
+                setattr(getattr(self, section), name, getattr(self.maze, maze_key.split(".")[1]))
 
     @property
     def seed_list(self) -> list[int]:
@@ -228,6 +233,34 @@ def identity_keys(cls=RunConfig, prefix: str = "") -> list[str]:
         elif isinstance(f.default_factory, type) and dataclasses.is_dataclass(f.default_factory):
             keys += identity_keys(f.default_factory, key + ".")
     return keys
+
+
+def free_keys() -> list[str]:
+    """The dotted keys a resumed run may change, what ``identity_keys`` leaves: budgets,
+    intervals and how the run is executed (a section all of whose keys are free counts as a
+    whole too, ``eval``). A maze key that is the default of an identity key
+    (``maze.noise_anneal_episodes``, ``noise.anneal_episodes``'s) is not free."""
+    identity = identity_keys()
+    fed = [m for k, m in MAZE_DEFAULTS.items() if any(_within(k, i) for i in identity)]
+    bound = identity + fed
+    return [
+        k for k in _all_keys(RunConfig) if not any(_within(b, k) or _within(k, b) for b in bound)
+    ]
+
+
+def _all_keys(cls, prefix: str = "") -> list[str]:
+    """Every dotted key of a config class, its sections and theirs included."""
+    keys = []
+    for f in dataclasses.fields(cls):
+        key = prefix + f.name
+        keys.append(key)
+        if isinstance(f.default_factory, type) and dataclasses.is_dataclass(f.default_factory):
+            keys += _all_keys(f.default_factory, key + ".")
+    return keys
+
+
+def _within(key: str, section: str) -> bool:
+    return key == section or key.startswith(section + ".")
 
 
 def select(node: dict, key: str):
