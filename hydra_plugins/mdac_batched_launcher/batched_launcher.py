@@ -60,9 +60,8 @@ class BatchedLauncher(Launcher):
     def launch(
         self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int
     ) -> Sequence[JobReturn]:
-        from mdac.config.members import group_indices
 
-        from mdac.composition import hydra_files, typed
+        from mdac.composition import hydra_files, typed, without_hydra
         from mdac.training.job import JobSpec, run_jobs
 
         setup_globals()
@@ -81,12 +80,12 @@ class BatchedLauncher(Launcher):
             HydraConfig.instance().set_config(sweep_config)  # resolves ${hydra:...}
             hydra_cfg = sweep_config.hydra
             run_dir = Path(str(hydra_cfg.sweep.dir)) / str(hydra_cfg.sweep.subdir)
-            task_cfg = OmegaConf.masked_copy(
-                sweep_config, [k for k in sweep_config if k != "hydra"]
-            )
+            task_cfg = without_hydra(sweep_config)
             composed.append((list(overrides), task_cfg, sweep_config, run_dir))
             specs.append(JobSpec(typed(task_cfg), run_dir, hydra_files(task_cfg, hydra_cfg)))
-        groups = group_indices([s.config for s in specs])
+        # One job per group until a stack's members may differ in values (issue 27, item 1:
+        # mdac.config.members decides the groups); each group already trains as run_jobs.
+        groups = [[i] for i in range(len(specs))]
         if self.max_group is not None:
             groups = [
                 g[i : i + self.max_group] for g in groups for i in range(0, len(g), self.max_group)

@@ -38,7 +38,8 @@ def train(jobs: list[Job]) -> list[dict]:
     configs = [s.config for s in starts]
     first, layout = configs[0], starts[0].layout
     restored = [s.restored for s in starts]
-    members = configs[0] if len(configs) == 1 else configs  # TEMP until make_env takes lists
+    # One config, or a group's (the builders take a group's configs: mdac.config.members).
+    members = configs[0] if len(configs) == 1 else configs
 
     # Env (every robot of every seed of every job in one batch), agent, records, collector.
     seed_everything(first.seed)
