@@ -242,6 +242,10 @@ def test_runs_that_differ_in_a_setting_are_separate_conditions_never_pooled():
     both["b"]["maze"]["settings"]["step_reward"] = 0.0
     assert _variants(both)["b"] == "maze.settings.step_reward=0.0"
     assert _variants(both)["a"] == "maze.settings.step_reward=None"
+    today = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "x")}
+    today["a"]["maze"]["settings"] = {}  # today's record of a mapping none of whose keys is set
+    today["b"]["maze"]["settings"] = {"step_reward": 0.0}
+    assert _variants(today) == _variants(both)
     older = {"a": config(0, 0.9, "mdac", "x"), "b": config(0, 0.9, "mdac", "y")}
     older["b"]["network"] = {"activation": "relu"}  # a key the older job did not have yet
     assert _variants(older) == {"a": "", "b": ""}

@@ -16,6 +16,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from envs.layout import LayoutError
 from envs.levels import is_level_set
+from mdac.config import mapping_keys
 from mdac.training.builders import greedy_level
 from mdac.training.records import complete_rows
 
@@ -98,6 +99,12 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
         groups.setdefault(named, []).append(job)
     keys = sorted({k for f in flat.values() for k in f})
     keys = [k for k in keys if not any(k == n or k.startswith(n + ".") for n in NOT_A_CONDITION)]
+    # A job that records a mapping (maze.settings) without a key another job set in it left
+    # that key at its default (null), which differs: not a key its code did not know.
+    for job, f in flat.items():
+        for k in keys:
+            if k not in f and any(_within_recorded(configs[job], m, k) for m in mapping_keys()):
+                f[k] = "null"
     # A key some jobs lack (written by code older than the setting) counts only where the
     # jobs that have it disagree: those jobs ran with the default of their time.
     differing = [
@@ -118,6 +125,18 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
         job: ", ".join(f"{label(k)}={json.loads(f[k])}" for k in differing if k in f)
         for job, f in flat.items()
     }
+
+
+def _within_recorded(config: dict, mapping: str, key: str) -> bool:
+    """Is ``key`` inside ``mapping``, and the mapping recorded in ``config``?"""
+    if not key.startswith(mapping + "."):
+        return False
+    node = config
+    for part in mapping.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return False
+        node = node[part]
+    return isinstance(node, dict)
 
 
 class UnreadableRun(ValueError):

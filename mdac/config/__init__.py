@@ -25,6 +25,7 @@ from mdac.config.run import (
     free_keys,
     identity_keys,
     make_config,
+    mapping_keys,
     omegaconf_message,
     select,
 )
@@ -78,6 +79,7 @@ __all__ = [
     "free_keys",
     "identity_keys",
     "make_config",
+    "mapping_keys",
     "omegaconf_message",
     "select",
     "worker_algorithms",

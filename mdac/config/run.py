@@ -248,15 +248,23 @@ def free_keys() -> list[str]:
     ]
 
 
-def _all_keys(cls, prefix: str = "") -> list[str]:
-    """Every dotted key of a config class, its sections and theirs included."""
-    keys = []
+def mapping_keys() -> list[str]:
+    """The dotted keys of the config's free-form mappings (``maze.settings``): a key a run
+    does not set in one is not recorded, its value the default (null: the layout's own)."""
+    return [prefix + f.name for prefix, f in _all_fields(RunConfig) if f.default_factory is dict]
+
+
+def _all_fields(cls, prefix: str = ""):
+    """(prefix, field) of every field of a config class, its sections' included."""
     for f in dataclasses.fields(cls):
-        key = prefix + f.name
-        keys.append(key)
+        yield prefix, f
         if isinstance(f.default_factory, type) and dataclasses.is_dataclass(f.default_factory):
-            keys += _all_keys(f.default_factory, key + ".")
-    return keys
+            yield from _all_fields(f.default_factory, prefix + f.name + ".")
+
+
+def _all_keys(cls) -> list[str]:
+    """Every dotted key of a config class, its sections and theirs included."""
+    return [prefix + f.name for prefix, f in _all_fields(cls)]
 
 
 def _within(key: str, section: str) -> bool:
