@@ -16,6 +16,7 @@ with seeds > 1 each seed's CSVs and summary go to <run dir>/seed<k>/.
 
 from __future__ import annotations
 
+import logging
 import shutil
 from pathlib import Path
 
@@ -26,7 +27,9 @@ from omegaconf import DictConfig
 from mdac.composition import hydra_files, register, typed
 from mdac.record.layout import RunDirectory
 from mdac.training.job import run_job
+from mdac.training.stop import Stopped
 
+log = logging.getLogger("train")
 register()  # the schema (mdac/config/) conf/config.yaml is composed onto, and its resolvers
 
 
@@ -36,6 +39,9 @@ def main(cfg: DictConfig) -> dict:
     run_dir = Path(hydra_cfg.runtime.output_dir)
     try:
         return run_job(typed(cfg), run_dir, hydra_files(cfg, hydra_cfg))
+    except Stopped as stop:  # SIGTERM / Ctrl-C: checkpointed; the shell's code for the signal
+        log.error("%s", stop)
+        raise SystemExit(128 + stop.signum) from None
     except BaseException:
         _remove_if_empty(run_dir)
         raise

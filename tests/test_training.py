@@ -135,6 +135,40 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches
             assert [str(s) for s in steps] == straight, rel
 
 
+@pytest.mark.parametrize(
+    "signum", [signal.SIGTERM, pytest.param(signal.SIGINT, marks=pytest.mark.slow)]
+)
+def test_a_signalled_run_checkpoints_its_last_step_and_resumes_to_a_straight_run(tmp_path, signum):
+    """SIGTERM (a scheduler's preemption) or Ctrl-C: ``python train.py`` checkpoints at the
+    next step, exits with the shell's code for the signal, and loses nothing since its last
+    periodic checkpoint; resumed, its rows are a straight run's."""
+    from mdac.record.checkpoint import counters_of, read_checkpoint
+
+    args = ["method=double_ddpg", "train.episodes=40", "checkpoint.interval=10", "eval.interval=5"]
+    train_job(tmp_path / "straight", *args)
+    stopped = tmp_path / "stopped"
+    cmd = [sys.executable, "train.py", f"hydra.run.dir={stopped}", *EAGER, *args]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        path = stopped / "episodes.csv"
+        if path.exists() and len(rows(path)) >= 25:  # past the checkpoint at 20, before 30
+            proc.send_signal(signum)
+            break
+        time.sleep(0.02)
+    output = proc.communicate(timeout=300)[0].decode()
+    assert proc.returncode == 128 + signum, output[-2000:]
+    assert "resume=true continues it" in output and "Traceback" not in output
+    recorded = len(rows(stopped / "episodes.csv"))
+    assert 25 <= recorded < 40
+    state = read_checkpoint(stopped / "checkpoint.pt")
+    assert counters_of(state).episodes == recorded  # every recorded episode is in it
+
+    train_job(stopped, *args, "resume=true")
+    assert rows(stopped / "episodes.csv") == rows(tmp_path / "straight" / "episodes.csv")
+    assert rows(stopped / "eval.csv") == rows(tmp_path / "straight" / "eval.csv")
+
+
 def test_wandb_offline_run_records_the_metrics(tmp_path):
     import wandb
 

@@ -63,6 +63,7 @@ class BatchedLauncher(Launcher):
 
         from mdac.composition import hydra_files, typed, without_hydra
         from mdac.training.job import JobSpec, run_jobs
+        from mdac.training.stop import Stopped
 
         setup_globals()
         assert self.config is not None and self.hydra_context is not None
@@ -100,6 +101,9 @@ class BatchedLauncher(Launcher):
             try:
                 results = run_jobs([specs[i] for i in group])
                 status = JobStatus.COMPLETED
+            except Stopped as stop:  # checkpointed: the sweep stops, as train.py would
+                log.error("%s", stop)
+                raise SystemExit(128 + stop.signum) from None
             except Exception as err:  # the group's jobs fail together; the sweeper decides
                 results, status = [err] * len(group), JobStatus.FAILED
             for i, result in zip(group, results, strict=True):

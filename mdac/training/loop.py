@@ -24,6 +24,7 @@ from mdac.agents.seed_slices import concat_seeds
 from mdac.training.builders import greedy_levels, make_env
 from mdac.training.rng import seed_everything, set_rng_state
 from mdac.training.run import Job, TrainingRun
+from mdac.training.stop import Stopped, stop_requests
 
 log = logging.getLogger(__name__)
 
@@ -77,13 +78,18 @@ def train(jobs: list[Job]) -> list[dict]:
 
     # The loop: one env step of every robot, then store, learn, record.
     try:
-        for data in collector if not run.finished() else ():
-            steps = data.reshape(-1)  # seed after seed, robot after robot
-            losses = run.learn(steps)
-            run.record_episodes(steps, losses)  # a job whose seeds are all done ends here
-            if run.finished():
-                break
-            run.checkpoint_if_due()
+        with stop_requests() as stop:
+            for data in collector if not run.finished() else ():
+                steps = data.reshape(-1)  # seed after seed, robot after robot
+                losses = run.learn(steps)
+                run.record_episodes(steps, losses)  # a job whose seeds are all done ends here
+                if run.finished():
+                    break
+                if stop:  # SIGTERM or Ctrl-C: keep everything up to this step, then leave
+                    live = run.unfinished()
+                    run.checkpoint(live)
+                    raise Stopped(stop[0], [j.directory.path for j in live])
+                run.checkpoint_if_due()
     finally:
         run.close()
         collector.shutdown()

@@ -159,6 +159,9 @@ class TrainingRun:
     def finished(self) -> bool:
         return all(j.summary is not None for j in self.jobs)
 
+    def unfinished(self) -> list[JobState]:
+        return [j for j in self.jobs if j.summary is None]
+
     def freeze_spent(self) -> None:
         for i in range(len(self.slots)):
             if self.spent(i):
@@ -257,7 +260,7 @@ class TrainingRun:
     def checkpoint_if_due(self) -> None:
         """A checkpoint of every unfinished job each ``checkpoint.interval`` episodes (per
         seed, on average), all at the same step (a group resumes together)."""
-        live = [j for j in self.jobs if j.summary is None]
+        live = self.unfinished()
         interval = self.jobs[0].config.checkpoint.interval * sum(j.n for j in live)
         finished = self.episodes()
         if interval and finished // interval > self.episodes_at_checkpoint // interval:
