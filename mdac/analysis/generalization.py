@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.levels import INFINITE, LevelSet
+from mdac.analysis.formatting import contrast_cell, levels_cell, p_value
 from mdac.analysis.metrics import corner_speeds
 from mdac.analysis.runs import LEVELS_EVAL, RunRecord, UnreadableRun
 from mdac.analysis.statistics import holm, mean_ci, stratified_difference, welch_p
@@ -318,27 +319,13 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
         "|" + "---|" * (4 + len(CONTRASTED)),
     ]
     for d in out:
-        figures = " | ".join(_signed(d[k], digits) for k, _, digits in CONTRASTED)
-        p_text = [
-            f"{d[k]:.3f}" if np.isfinite(d[k]) else "–"
-            for k in ("welch_p_test_success", "holm_p_test_success")
-        ]
+        figures = " | ".join(contrast_cell(d[k], digits) for k, _, digits in CONTRASTED)
+        p_text = [p_value(d[k]) for k in ("welch_p_test_success", "holm_p_test_success")]
         lines.append(
             f"| {d['first']} - {d['second']} | {d['levels']} | {figures} | "
             f"{p_text[0]} | {p_text[1]} |"
         )
     return out, ("\n".join(lines) + "\n" if out else "")
-
-
-def _signed(stat: dict, digits: int) -> str:
-    """+0.27 [0.05, 0.49], bold where the interval excludes 0; "n = 1, no CI" with one seed."""
-    if not np.isfinite(stat["mean"]):
-        return "–"
-    text = f"{stat['mean']:+.{digits}f}"
-    if not np.isfinite(stat["low"]):
-        return f"{text} (n = {stat['n']}, no CI)"
-    text += f" [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
-    return f"**{text}**" if stat["low"] > 0 or stat["high"] < 0 else text
 
 
 def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
@@ -353,18 +340,9 @@ def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
         stats = {key: mean_ci([s[key] for s in seeds]) for key, _, _ in COLUMNS}
         out.append({"arm": name, "levels": levels, "seeds": len(seeds), **stats})
 
-        def fmt(stat, digits):
-            if stat["n"] == 0 or not np.isfinite(stat["mean"]):
-                return "–"
-            if stat["n"] == 1 or not np.isfinite(stat["low"]):
-                return f"{stat['mean']:.{digits}f} (n = {stat['n']})"
-            return (
-                f"{stat['mean']:.{digits}f} [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
-            )
-
         lines.append(
             f"| {name} | {levels} | {len(seeds)} | "
-            + " | ".join(fmt(stats[k], d) for k, _, d in COLUMNS)
+            + " | ".join(levels_cell(stats[k], d) for k, _, d in COLUMNS)
             + " |"
         )
     return out, "\n".join(lines) + "\n"

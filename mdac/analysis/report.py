@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from mdac.analysis import metrics
+from mdac.analysis.formatting import table_cell
 from mdac.analysis.generalization import TEST_LEVELS, generalization
 from mdac.analysis.plots import (
     _label,
@@ -62,18 +63,6 @@ log = logging.getLogger(__name__)
 def _short(code: str) -> str:
     commit, dirty, _ = code.partition("+")
     return commit[:7] + (f"+{_}" if dirty else "")
-
-
-def _fmt(stat: dict, digits: int) -> str:
-    if stat["n"] == 0:
-        return "–"
-    if np.isnan(stat["low"]) and np.isnan(stat["high"]):  # one seed (mean_difference)
-        text = f"{stat['mean']:.{digits}f} (n = {stat['n']}, no CI)"
-    elif stat["low"] == stat["high"]:
-        text = f"{stat['mean']:.{digits}f}"
-    else:
-        text = f"{stat['mean']:.{digits}f} [{stat['low']:.{digits}f}, {stat['high']:.{digits}f}]"
-    return text if stat["n"] == stat["of"] else f"{text} ({stat['n']}/{stat['of']})"
 
 
 def table(groups: dict) -> tuple[list[dict], str]:
@@ -104,7 +93,7 @@ def table(groups: dict) -> tuple[list[dict], str]:
     header = "| condition | seeds | " + " | ".join(m.header for m in metrics.METRICS) + " |"
     lines = [header, "|" + "---|" * (len(metrics.METRICS) + 2)]
     for row in rows:
-        cells = [_fmt(row["stats"][m.name], m.digits) for m in metrics.METRICS]
+        cells = [table_cell(row["stats"][m.name], m.digits) for m in metrics.METRICS]
         name = names[(row["maze"], row["method"], row["v0"], row["variant"])]
         lines.append(f"| {name} | {len(row['seeds'])} | " + " | ".join(cells) + " |")
     notes = [
@@ -158,7 +147,7 @@ def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
         "|" + "---|" * (len(compared) + 2),
     ]
     for row in out:
-        cells = [_fmt(row["stats"][m.name], m.digits) for m in compared]
+        cells = [table_cell(row["stats"][m.name], m.digits) for m in compared]
         pair = " - ".join(row["methods"])
         lines.append(f"| {row['label']} | {pair} | " + " | ".join(cells) + " |")
     lines += [
