@@ -42,7 +42,10 @@ COPIED = [
     "tests/configs.py",
     "tests/jobs.py",
     "tests/data/run_7407ec7_stacked",
-    "scripts/check_docs_numbers.py",
+    "scripts/render_docs.py",
+    "scripts/docs_figures.py",
+    "scripts/docs_runs.py",
+    "docs/templates",
 ]
 THREADS = os.environ.get("OMP_NUM_THREADS", "1")  # one torch thread, here and in the tests
 SHIMS = "trust_base_shims"  # written to the base's tests/: names the base did not have
@@ -103,21 +106,6 @@ MOVED = [  # (file, a line today (an import but one), the base's line(s), why)
         f"from {SHIMS} import METRICS, sustained_episode",
         "METRICS from mdac.report; sustained_episode: not in base, a stub raising AssertionError "
         "(the missing metric is the defect)",
-    ),
-    (
-        "scripts/check_docs_numbers.py",
-        "from mdac.analysis.statistics import mean_difference",
-        "from mdac.report import mean_difference",
-        "moved",
-    ),
-    (
-        "scripts/check_docs_numbers.py",
-        'return json.loads((_folder(report) / "results.json").read_text())',
-        'raw = json.loads((_folder(report) / "results.json").read_text())\n'
-        'for c in raw["conditions"] + raw.setdefault("differences", []):\n'
-        '    c.setdefault("variant", "")\nreturn raw',
-        "not an import: the base's older results.json leave out an empty variant (the paper's) "
-        "and, before there were variants, the differences; read as today's empty ones",
     ),
 ]
 SHIMS_TEXT = '''"""The base commit's counterparts of names the trust tests import and it lacked

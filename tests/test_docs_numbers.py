@@ -1,11 +1,12 @@
-"""The reproduction docs say what their data show (issue 21): the sustained-success metric
-on hand-made runs, and scripts/check_docs_numbers.py, which checks every figure the docs
-quote against the committed results.json files and kept runs, passing on the docs and
-failing on a copy with a figure changed. Reads JSON and CSV only: no training."""
+"""The docs say what their data show: the sustained-success metric on hand-made runs, and
+scripts/render_docs.py, which renders every doc that quotes results from its template
+(docs/templates/) and the committed results, and fails, naming the doc, its line and the
+figure, where a doc and its rendering differ: a figure edited by hand in a doc, or a figure
+changed in the results. Reads JSON and CSV only: no training."""
 
 from __future__ import annotations
 
-import importlib.util
+import json
 import shutil
 import sys
 from pathlib import Path
@@ -17,19 +18,6 @@ from mdac.analysis import metrics
 from mdac.analysis.metrics import METRICS, sustained_episode
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location(
-        "check_docs_numbers", ROOT / "scripts" / "check_docs_numbers.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
-
-
-check = _script()
 
 
 def run(success) -> dict[str, np.ndarray]:
@@ -107,67 +95,169 @@ def test_every_committed_report_carries_the_sustained_column_and_its_definition(
 # -- the docs' figures
 
 
-def test_every_figure_the_docs_quote_is_the_one_the_results_give(capsys):
-    assert check.main([]) == 0
-    out = capsys.readouterr().out
-    assert "FAIL" not in out and f"{len(check.CHECKS)} of {len(check.CHECKS)} checks pass" in out
+@pytest.fixture(scope="module")
+def render_docs():
+    """scripts/render_docs.py as a module (it imports its sibling docs_figures.py)."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import render_docs
+
+    return render_docs
 
 
-# The items of issue 21, each with the checks that hold its figures.
-ITEMS = {
-    "maze 3: successes after the noise has annealed": "after it {7} of the 10 seeds",
-    "maze 3: the bursts": "mdac in two phases, episodes 200-1800",
-    "maze 3: the crawl, per seed": "crawl at {1}-{2} on average",
-    "6deg: 4 of 5 seeds stable at v0 25": "at 25, which never reaches the target",
-    "extensions: the not robust interval": "(not robust)",
-    "extensions: the bold intervals are robust": "| **{0}** |",
-    "extensions: 6 conditions with a switch on": "maze x variant conditions",
-    "maze1_speeds: what happens at 37": "At 37, {0} of 10 seeds",
-    "reward check: the dead run": "is a dead run",
-    "reward check: the training times": "training time {0} s",
-    "sustained: mdac's convergence in maze 1": "at v0 60 {0} of 10 seeds",
-    "sustained: the table columns": "| {0} | {1} | {2} | {3} |",
+@pytest.fixture(scope="module")
+def rendered(render_docs) -> dict[str, list]:
+    """Every template rendered from the committed results, by doc name."""
+    names = render_docs.docs_figures.context(ROOT / "docs")
+    return {t.name: render_docs.render(t, names) for t in render_docs.templates()}
+
+
+def test_every_doc_that_quotes_results_has_a_template(render_docs):
+    names = {t.name for t in render_docs.templates()}
+    assert {"reproduction.md", "extensions.md", "generalization.md", "world-notes.md"} <= names
+    for name in names:
+        assert (ROOT / "docs" / name).read_text().startswith("<!-- Generated from docs/templates/")
+
+
+def test_the_committed_docs_are_their_templates_rendered_from_the_committed_results(
+    render_docs, capsys
+):
+    assert render_docs.main(["--check"]) == 0
+    assert "0 problems" in capsys.readouterr().out
+
+
+def _results_copy(tmp_path: Path, changed: str) -> Path:
+    """A folder like docs/ for ``--results``: results/ and results-turn6deg/ linked entry by
+    entry to the committed ones, except ``changed`` (a file under docs/): a copy to edit."""
+    docs, out = ROOT / "docs", tmp_path / "docs"
+    out.mkdir()
+    for name in ("results", "results-turn6deg"):
+        (out / name).symlink_to(docs / name)
+    for folder in [*reversed(Path(changed).parents[:-1]), Path(changed)]:  # top down
+        (out / folder).unlink()
+        if folder == Path(changed):
+            shutil.copy(docs / folder, out / folder)
+            continue
+        (out / folder).mkdir()
+        for entry in (docs / folder).iterdir():
+            (out / folder / entry.name).symlink_to(entry)
+    return out
+
+
+def _condition(results: dict, method: str, v0: float) -> dict:
+    (found,) = [c for c in results["conditions"] if (c["method"], c["v0"]) == (method, v0)]
+    return found
+
+
+def _levels_row(levels: dict, arm: str, n) -> dict:
+    (found,) = [r for r in levels["table"] if (r["arm"], r["levels"]) == (arm, n)]
+    return found
+
+
+CHANGES = {  # a committed results file, one figure changed, and a doc that quotes it
+    "results/maze1_methods/results.json": (
+        lambda d: _condition(d, "mdac", 60)["stats"]["sustained_episode"].update(mean=600.0),
+        "reproduction.md",
+        'maze1_methods("mdac", 60).sustained_episode.ci',
+    ),
+    "results/generalization/generalization.json": (
+        lambda d: _levels_row(d, "mdac", 100)["test_success"].update(mean=0.5),
+        "generalization.md",
+        'generalization.row("mdac", 100).test_success.ci',
+    ),
 }
 
 
-@pytest.mark.parametrize("item", ITEMS)
-def test_each_item_of_the_issue_is_checked(item):
-    checks = [c for c in check.CHECKS if ITEMS[item] in c.text]
-    assert checks, item
-    assert check.run_checks(ROOT / "docs", checks) == []
+@pytest.mark.parametrize("changed", CHANGES)
+def test_a_figure_changed_in_the_committed_results_fails_the_check_naming_the_doc(
+    render_docs, tmp_path, capsys, changed
+):
+    change, doc, placeholder = CHANGES[changed]
+    results = _results_copy(tmp_path, changed)
+    data = json.loads((results / changed).read_text())
+    change(data)
+    (results / changed).write_text(json.dumps(data))
+    assert render_docs.main(["--check", "--results", str(results)]) == 1
+    out = capsys.readouterr().out
+    assert f"docs/{doc}:" in out and f"{{{{ {placeholder} }}}}" in out
 
 
-MUTATIONS = [  # (doc, a figure as the doc gives it, the same figure changed)
+EDITS = [  # (doc, a figure as the doc gives it, the same figure changed)
     (
         "reproduction.md",
         "| 10 | 94 [54, 145] | 717 [262, 949] (3/10) |",
         "| 10 | 94 [54, 145] | 635 [262, 949] (6/10) |",
     ),
     ("reproduction.md", "mdac seed 4 167 times", "mdac seed 4 166 times"),
+    ("reproduction.md", "1100 of 1511", "1100 of 1512"),
+    ("reproduction.md", "crawl at 16.0-18.9 on average", "crawl at 16.0-19.9 on average"),
+    (
+        "reproduction.md",
+        "which never reaches the target: 4/5 there",
+        "which never reaches the target: 5/5 there",
+    ),
+    ("reproduction.md", "At 37, 9 of 10 seeds", "At 37, 8 of 10 seeds"),
+    ("reproduction.md", "seed 3, is a dead run", "seed 2, is a dead run"),
     ("reproduction.md", "training time 1102 s", "training time 1500 s"),
     ("reproduction.md", "double_ddpg seed 2: 31.0", "double_ddpg seed 2: 19.0"),
+    ("reproduction.md", "at v0 60 9 of 10 seeds", "at v0 60 8 of 10 seeds"),
     ("extensions.md", "every one of the 6 maze x variant", "every one of the 8 maze x variant"),
     ("extensions.md", "| -0.29 [-0.54, -0.01] (not robust) |", "| **-0.29 [-0.54, -0.01]** |"),
+    ("extensions.md", "| **+17.9 [7.2, 29.2]** |", "| +17.9 [7.2, 29.2] |"),
     ("generalization.md", "**160 of the 200 have a turn", "**170 of the 200 have a turn"),
     ("generalization.md", "+0.28 [0.20, 0.36]", "+0.38 [0.20, 0.36]"),
+    ("world-notes.md", "0.93 / 0.87 / 0.83", "0.93 / 0.88 / 0.83"),
 ]
 
 
-@pytest.mark.parametrize(("doc", "before", "after"), MUTATIONS)
-def test_a_doc_with_a_figure_changed_fails_the_check(tmp_path, capsys, doc, before, after):
-    for name in ("reproduction.md", "extensions.md", "generalization.md"):
-        shutil.copy(ROOT / "docs" / name, tmp_path / name)
-    text = (tmp_path / doc).read_text()
+@pytest.mark.parametrize(("doc", "before", "after"), EDITS)
+def test_a_figure_edited_by_hand_fails_the_check_naming_the_doc_line_and_figure(
+    render_docs, rendered, doc, before, after
+):
+    text = (ROOT / "docs" / doc).read_text()
     assert text.count(before) == 1
-    (tmp_path / doc).write_text(text.replace(before, after))
-    assert check.main(["--docs", str(tmp_path)]) == 1
-    assert "FAIL" in capsys.readouterr().out
+    lines = text.replace(before, after).splitlines()
+    (problem,) = render_docs.compare(f"docs/{doc}", rendered[doc], lines)
+    line = next(k for k, x in enumerate(lines, 1) if after in x)
+    assert problem.startswith(f"docs/{doc}:{line}: {{{{ ") and f"docs/templates/{doc}:" in problem
 
 
-def test_a_bold_interval_that_is_not_robust_is_flagged():
-    source = check.difference("extensions", "maze2", check.PAPER, "final_success", robust=True)
-    assert "NOT ROBUST" in source.get()
-    assert (
-        "NOT ROBUST"
-        not in check.difference("extensions", "maze2", check.PAPER, "mean_speed", robust=True).get()
-    )
+def test_a_line_added_or_taken_out_by_hand_fails_the_check(render_docs, rendered):
+    lines = (ROOT / "docs" / "extensions.md").read_text().splitlines()
+    added = lines[:10] + ["a line of my own"] + lines[10:]
+    assert render_docs.compare("docs/extensions.md", rendered["extensions.md"], added) == [
+        "docs/extensions.md:11: not in its template: a line of my own"
+    ]
+    (problem,) = render_docs.compare("docs/extensions.md", rendered["extensions.md"], lines[1:])
+    assert problem.startswith("docs/extensions.md:1: lacks header")
+
+
+@pytest.mark.parametrize(
+    ("placeholder", "message"),
+    [
+        ('maze1_methods("mdac", 40).sustained_epsiode.n', "has no attribute 'sustained_epsiode'"),
+        ('maze1_methods("mdac", 45).sustained_episode.n', "0 conditions mdac, v0 45"),
+        ("no_such_report.x", "'no_such_report' is undefined"),
+        ('corridor_family["no_such_key"]', "no_such_key"),
+        ("corridor_family.lowest_bound", "not text: format it"),
+    ],
+)
+def test_a_template_asking_for_a_figure_the_results_lack_fails_naming_template_and_key(
+    render_docs, tmp_path, placeholder, message
+):
+    template = tmp_path / "broken.md"
+    template.write_text(f"# A doc\n\nThe figure: {{{{ {placeholder} }}}}.\n")
+    names = render_docs.docs_figures.context(ROOT / "docs")
+    with pytest.raises(render_docs.TemplateError) as err:
+        render_docs.render(template, names)
+    (problem,) = err.value.messages
+    assert problem.startswith(f"{template}:3: {{{{ {placeholder} }}}}") and message in problem
+
+
+def test_a_bold_difference_is_robust_to_the_resampling_seed_and_one_that_is_not_says_so(
+    render_docs,
+):
+    extensions = render_docs.docs_figures.context(ROOT / "docs")["extensions"]
+    paper = extensions.difference("maze2", "paper")
+    assert paper.mean_speed.robustly == "**+17.9 [7.2, 29.2]**"
+    assert paper.final_success.robustly == "-0.29 [-0.54, -0.01] (not robust)"
+    assert paper.successes.robustly == "-57 [-224, 119]"  # its interval holds 0: plain

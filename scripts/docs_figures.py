@@ -1,0 +1,321 @@
+"""The names a docs template's placeholders start from (scripts/render_docs.py): the committed
+results, read as they are, each figure formatted by ``mdac.analysis.formatting``.
+
+Reports: every folder of docs/results/ with a results.json by its name (``maze1_speeds``,
+``maze1_methods``, ``maze2_methods``, ``maze3_methods``, ``reward_check``, ``extensions``,
+``generalization``), those of docs/results-turn6deg/ as ``turn6deg.<name>``. A Report:
+
+- ``report(method, v0, variant="", maze=None)``: a condition of its results.json
+  (``variant``: the exact text, or a name of ``VARIANTS``); ``report.conditions``: all;
+- ``report.difference(maze, variant="")``: mdac - double_ddpg of its ``differences``;
+  ``report.differences``: all;
+- ``report.definition(metric)``: the metric's definition as results.json gives it;
+- ``report.run(*parts, seed=k)``, ``report.runs(*parts, seeds=None)``: the kept runs (under
+  ``<report>/runs/``) of the seed(s) whose folder path holds every part, e.g.
+  ``maze3_methods.run("mdac", seed=4)``; ``report.runs()``: every kept run (what they give:
+  scripts/docs_runs.py);
+- generalization.json: ``report.row(arm, levels)`` and ``report.rows`` (its table: a
+  contender at N, or on a paper maze), ``report.on_levels`` (the rows of level-trained
+  runs), ``report.contrast(first, second, levels)`` and ``report.contrasts`` (its
+  differences; ``levels="pooled"``: the row over every N).
+
+A condition (a table row, a contrast, a difference) gives each metric as a Stat: ``.cell``
+(as the report's table prints it: mean [low, high] (n/N)), ``.ci`` (the same without the
+count), ``.signed`` (+mean [low, high]: a difference), ``.bounds`` ([low, high]), ``.mean``
+(the mean at the table's digits), ``.value``, ``.low``, ``.high`` (floats, NaN where
+missing), ``.n``, ``.of``, ``.missing`` (of - n), ``.values`` (the seeds' values that exist),
+``.seed(k)`` (seed k's, formatted; ``.by_seed``: every seed's float). A condition also has
+``.seeds`` (how many), ``.episodes`` (each seed's), ``.variant_name`` and ``.cells`` (its
+row of results.md after the label; ``.cells_up_to(metric)`` for a doc's shorter copy). A
+difference's Stat also has ``.robustly`` (the docs' bold) and ``.resampled_highs``; the
+difference ``.welch_p(metric)``. A row of generalization.json has ``.arm``, ``.levels``,
+``.label``, ``.on_levels``, ``.welch_p``, ``.holm_p``, ``.tested``.
+
+Beside them: ``corridor_family`` (docs/results/corridor_family.json as it is, from
+scripts/family_stats.py), ``metrics`` (``mdac.analysis.metrics``: its settings, e.g.
+``SUSTAINED_WINDOW``), ``fisher_p(a, b)`` (Fisher's exact test on how many seeds of two
+Stats have a value) and ``greedy_after_stable(condition, runs)`` (scripts/docs_runs.py).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+from pathlib import Path
+from types import SimpleNamespace
+
+from docs_runs import Run, Runs, greedy_after_stable
+
+from mdac.analysis import formatting, metrics
+from mdac.analysis.generalization import COLUMNS, CONTRASTED, ZERO_SHOT
+from mdac.analysis.metrics import METRICS
+from mdac.analysis.statistics import mean_difference, welch_p
+
+DIGITS = {m.name: m.digits for m in METRICS} | {k: d for k, _, d in (*COLUMNS, *CONTRASTED)}
+RESAMPLING_SEEDS = range(20)  # the bootstrap seeds a "robust" interval excludes 0 for
+
+# The docs' names for the settings a report's conditions differ in (results.json "variant").
+VARIANTS = {
+    "extensions": {
+        "paper": "obs.target=False, reward=shared, worker=ddpg",
+        "td3": "obs.target=False, reward=shared, worker=td3",
+        "per_module": "obs.target=False, reward=per_module, worker=ddpg",
+        "target": "obs.target=True, reward=shared, worker=ddpg",
+    },
+    "reward_check": {
+        "paper": "learner.gamma=0.9, maze.settings.step_reward=None",
+        "step_reward0": "learner.gamma=0.9, maze.settings.step_reward=0",
+        "gamma0.99": "learner.gamma=0.99, maze.settings.step_reward=None",
+    },
+}
+
+
+class FigureError(LookupError):
+    """A figure the results do not hold as asked (no such condition, two of them, ...)."""
+
+
+def _float(value) -> float:
+    return math.nan if value is None else float(value)
+
+
+def _one(found: list, what: str):
+    if len(found) != 1:
+        raise FigureError(f"{len(found)} {what}, not one")
+    return found[0]
+
+
+class Stat:
+    """One figure over seeds (a ``mdac.analysis.statistics`` dict) at its table's digits."""
+
+    def __init__(self, stat: dict, digits: int, values=(), seeds=(), levels: bool = False):
+        self.stat, self.digits, self._levels = stat, digits, levels
+        self._values, self._seeds = [_float(v) for v in values], list(seeds)
+
+    n = property(lambda self: self.stat["n"])
+    of = property(lambda self: self.stat["of"])
+    missing = property(lambda self: self.stat["of"] - self.stat["n"])
+    value = property(lambda self: _float(self.stat["mean"]))
+    low = property(lambda self: _float(self.stat["low"]))
+    high = property(lambda self: _float(self.stat["high"]))
+    mean = property(lambda self: formatting.number(self.value, self.digits))
+    signed = property(lambda self: formatting.interval(self.stat, self.digits, signed=True))
+    bounds = property(lambda self: formatting.bounds(self.stat, self.digits))
+    values = property(lambda self: [v for v in self._values if math.isfinite(v)])
+
+    @property
+    def cell(self) -> str:
+        if self._levels:
+            return formatting.levels_cell(self.stat, self.digits)
+        return formatting.table_cell(self.stat, self.digits)
+
+    @property
+    def ci(self) -> str:
+        if self._levels:
+            return formatting.levels_cell(self.stat, self.digits)
+        return formatting.table_cell(self.stat, self.digits, counted=False)
+
+    by_seed = property(lambda self: dict(zip(self._seeds, self._values, strict=True)))
+
+    def seed(self, k: int) -> str:
+        return formatting.number(self.by_seed[k], self.digits)
+
+
+class Condition:
+    """A condition of a report's results.json: its metrics as Stats (``condition.<metric>``)."""
+
+    def __init__(self, raw: dict, metrics: list[str]):
+        self.raw, self.metrics = raw, metrics
+        self.maze, self.method, self.v0 = raw["maze"], raw["method"], raw["v0"]
+        self.variant, self.seeds = raw["variant"], len(raw["seeds"])
+        self.episodes = raw["episodes"]  # each seed's, in the order of ``raw["seeds"]``
+
+    def __getattr__(self, metric: str) -> Stat:
+        if metric not in self.raw["stats"]:
+            raise AttributeError(metric)
+        values = [p[metric] for p in self.raw["per_seed"]]
+        return Stat(self.raw["stats"][metric], DIGITS[metric], values, self.raw["seeds"])
+
+    def cells_up_to(self, last: str) -> str:
+        names = self.metrics[: self.metrics.index(last) + 1]
+        return " | ".join([str(self.seeds), *(getattr(self, m).cell for m in names)])
+
+    cells = property(lambda self: self.cells_up_to(self.metrics[-1]))
+
+
+class Difference:
+    """A row of results.json's ``differences``: first - second (its ``methods``)."""
+
+    def __init__(self, raw: dict, first: Condition, second: Condition):
+        self.raw, self.first, self.second = raw, first, second
+        self.maze, self.variant = raw["maze"], raw["variant"]
+
+    def __getattr__(self, metric: str) -> DifferenceStat:
+        if metric not in self.raw["stats"]:
+            raise AttributeError(metric)
+        return DifferenceStat(self, metric)
+
+    def pair(self, metric: str) -> tuple[list[float], list[float]]:
+        """The two conditions' per-seed values of ``metric``."""
+        return tuple(getattr(c, metric).values for c in (self.first, self.second))
+
+    def welch_p(self, metric: str) -> float:
+        """Welch's t-test on the two conditions' per-seed values."""
+        first, second = self.pair(metric)
+        return welch_p([first], [second])
+
+
+class DifferenceStat(Stat):
+    """A difference's figure, with what the docs say of its interval's robustness."""
+
+    def __init__(self, difference: Difference, metric: str):
+        super().__init__(difference.raw["stats"][metric], DIGITS[metric])
+        self.difference, self.metric = difference, metric
+
+    @functools.cached_property
+    def resampled(self) -> list[dict]:
+        """The difference's interval with each of RESAMPLING_SEEDS as the bootstrap's seed."""
+        a, b = self.difference.pair(self.metric)
+        return [mean_difference(a, b, seed=k) for k in RESAMPLING_SEEDS]
+
+    resampled_highs = property(lambda self: [s["high"] for s in self.resampled])
+
+    @property
+    def robustly(self) -> str:
+        """``.signed``, in bold where the interval excludes 0 for every resampling seed, with
+        "(not robust)" where it does so for seed 0 (the report's) but not for every one."""
+        if not formatting.excludes_zero(self.stat):
+            return self.signed
+        if all(formatting.excludes_zero(s) for s in self.resampled):
+            return f"**{self.signed}**"
+        return f"{self.signed} (not robust)"
+
+
+class LevelRow:
+    """A row of generalization.json's ``table`` or ``differences`` (``contrast``)."""
+
+    def __init__(self, raw: dict):
+        self.raw, self.levels = raw, str(raw["levels"])
+        self.on_levels = self.levels not in ZERO_SHOT  # trained on levels (or pooled over N)
+        self.arm, self.seeds = raw.get("arm"), raw.get("seeds")
+        self.first, self.second = raw.get("first"), raw.get("second")
+        self.label = f"{self.arm or f'{self.first} - {self.second}'} at N = {self.levels}"
+        self.welch_p = _float(raw.get("welch_p_test_success"))
+        self.holm_p = _float(raw.get("holm_p_test_success"))
+        self.tested = math.isfinite(self.welch_p)  # a comparison the report made a test of
+
+    def __getattr__(self, key: str) -> Stat:
+        if not isinstance(self.raw.get(key), dict):
+            raise AttributeError(key)
+        return Stat(self.raw[key], DIGITS[key], levels=True)
+
+
+class Report:
+    """A report folder: docs/results/<name>/ (results.json, generalization.json, runs/)."""
+
+    def __init__(self, folder: Path):
+        self.folder, self.name = folder, folder.name
+        self.variants = VARIANTS.get(self.name, {})
+
+    @functools.cached_property
+    def results(self) -> dict:
+        return json.loads((self.folder / "results.json").read_text())
+
+    @functools.cached_property
+    def levels(self) -> dict:
+        return json.loads((self.folder / "generalization.json").read_text())
+
+    @functools.cached_property
+    def conditions(self) -> list[Condition]:
+        metrics = list(self.results["metrics"])
+        return [self._named(Condition(c, metrics)) for c in self.results["conditions"]]
+
+    def _named(self, x):
+        """``x.variant_name``: the docs' name of its variant (``VARIANTS``), else its text."""
+        x.variant_name = {v: k for k, v in self.variants.items()}.get(x.variant, x.variant)
+        return x
+
+    def __call__(self, method: str, v0: float, variant: str = "", maze: str | None = None):
+        variant = self.variants.get(variant, variant)
+        found = [
+            c
+            for c in self.conditions
+            if (c.method, c.v0, c.variant) == (method, v0, variant) and maze in (None, c.maze)
+        ]
+        return _one(found, f"conditions {method}, v0 {v0}, {variant!r}, {maze} in {self.name}")
+
+    @functools.cached_property
+    def differences(self) -> list[Difference]:
+        out = []
+        for d in self.results["differences"]:
+            first, second = (self(m, d["v0"], d["variant"], d["maze"]) for m in d["methods"])
+            out.append(self._named(Difference(d, first, second)))
+        return out
+
+    def difference(self, maze: str, variant: str = "") -> Difference:
+        variant = self.variants.get(variant, variant)
+        found = [d for d in self.differences if (d.maze, d.variant) == (maze, variant)]
+        return _one(found, f"differences {maze} {variant!r} in {self.name}")
+
+    def definition(self, metric: str) -> str:
+        return self.results["metrics"][metric]
+
+    @functools.cached_property
+    def kept(self) -> list[Run]:
+        """Every kept run, by folder and seed."""
+        found = (Run(p.parent) for p in (self.folder / "runs").rglob("seed*/episodes.csv"))
+        return sorted(found, key=lambda r: (str(r.folder.parent), r.seed))
+
+    def runs(self, *parts: str, seeds=None) -> Runs:
+        return Runs(
+            r
+            for r in self.kept
+            if all(p in r.folder.parts for p in parts) and (seeds is None or r.seed in seeds)
+        )
+
+    def run(self, *parts: str, seed: int) -> Run:
+        return _one(self.runs(*parts, seeds=[seed]), f"runs of seed {seed} under {parts}")
+
+    rows = property(lambda self: [LevelRow(r) for r in self.levels["table"]])
+    on_levels = property(lambda self: [r for r in self.rows if r.on_levels])
+    contrasts = property(lambda self: [LevelRow(d) for d in self.levels["differences"]])
+
+    def row(self, arm: str, levels) -> LevelRow:
+        found = [r for r in self.rows if (r.arm, r.levels) == (arm, str(levels))]
+        return _one(found, f"rows {arm} at N = {levels}")
+
+    def contrast(self, first: str, second: str, levels) -> LevelRow:
+        found = [
+            d
+            for d in self.contrasts
+            if (d.first, d.second) == (first, second)
+            and (d.levels == str(levels) or levels == "pooled" == d.levels.split(":")[0])
+        ]
+        return _one(found, f"differences {first} - {second} at N = {levels}")
+
+
+def fisher_p(a: Stat, b: Stat) -> float:
+    """Fisher's exact test (two-sided) on how many of two conditions' seeds have a value."""
+    from scipy.stats import fisher_exact
+
+    return float(fisher_exact([[a.n, a.missing], [b.n, b.missing]]).pvalue)
+
+
+def context(docs: Path) -> dict:
+    """Every name a placeholder may start from, reading the results under ``docs`` (the
+    folder of results/ and results-turn6deg/)."""
+    reports = {
+        name: {
+            p.parent.name: Report(p.parent) for p in sorted((docs / name).glob("*/results.json"))
+        }
+        for name in ("results", "results-turn6deg")
+    }
+    family = json.loads((docs / "results" / "corridor_family.json").read_text())
+    return {
+        **reports["results"],
+        "turn6deg": SimpleNamespace(**reports["results-turn6deg"]),
+        "corridor_family": family,
+        "metrics": metrics,
+        "fisher_p": fisher_p,
+        "greedy_after_stable": greedy_after_stable,
+    }

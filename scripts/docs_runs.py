@@ -1,0 +1,124 @@
+"""The kept runs (``<report>/runs/**/seed<k>/``: episodes.csv, eval.csv, summary.json) as the
+docs' templates read them (scripts/render_docs.py), for the figures no metric of a report
+holds: when a seed reached the target after its noise had annealed, how long a job trained,
+how its last episodes ended. ``Report.run`` and ``Report.runs`` (scripts/docs_figures.py)
+give them.
+
+A Run: ``.seed``; ``.successes`` and ``.greedy_successes`` (Episodes: the training episodes
+that reached the target, the greedy evaluations that did); ``.noise_end`` (the last episode
+with exploration noise) and ``.successes_after_noise``; ``.seconds`` (the job's training
+time, summary.json); ``.final_greedy_success`` (its final greedy episode arrived);
+``.final_successes`` and ``.final_collisions`` (in its last 100 episodes, the report's
+"final"); ``.greedy_rate_from(episode)``. Runs, a list of them: ``.successes`` pooled,
+``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
+evaluations: success.png's curve). Episodes: ``.count``, ``.first``, ``.final``,
+``.after(e)``, ``.before(e)``, ``.between(a, b)`` (bounds excluded).
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from mdac.analysis.metrics import LAST
+
+
+class NoEpisode(LookupError):
+    """A first or last episode asked of none."""
+
+
+class Episodes:
+    """Episode numbers (in order) that reached the target."""
+
+    def __init__(self, episodes):
+        self.episodes = sorted(int(e) for e in episodes)
+
+    def __iter__(self):
+        return iter(self.episodes)
+
+    def __len__(self):
+        return len(self.episodes)
+
+    count = property(len)
+    first = property(lambda self: self._end(0))
+    final = property(lambda self: self._end(-1))
+
+    def _end(self, i: int) -> int:
+        if not self.episodes:
+            raise NoEpisode("no episode reached the target")
+        return self.episodes[i]
+
+    def after(self, e: float) -> Episodes:
+        return Episodes(x for x in self.episodes if x > e)
+
+    def before(self, e: float) -> Episodes:
+        return Episodes(x for x in self.episodes if x < e)
+
+    def between(self, a: float, b: float) -> Episodes:
+        return self.after(a).before(b)
+
+
+@functools.cache
+def _csv(path: Path) -> dict[str, list[float]]:
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+class Run:
+    """One seed's kept folder: episodes.csv, eval.csv, summary.json."""
+
+    def __init__(self, folder: Path):
+        self.folder, self.seed = folder, int(folder.name.removeprefix("seed"))
+
+    episodes = property(lambda self: _csv(self.folder / "episodes.csv"))
+    evals = property(lambda self: _csv(self.folder / "eval.csv"))
+    summary = property(lambda self: json.loads((self.folder / "summary.json").read_text()))
+    seconds = property(lambda self: self.summary["seconds"])
+    final_greedy_success = property(lambda self: bool(self.summary["final_greedy"]["success"]))
+    final_collisions = property(lambda self: int(sum(self.episodes["collision"][-LAST:])))
+    final_successes = property(lambda self: int(sum(self.episodes["success"][-LAST:])))
+
+    def _reached(self, table: dict, key: str) -> Episodes:
+        return Episodes(e for e, s in zip(table["episode"], table[key], strict=True) if s > 0)
+
+    successes = property(lambda self: self._reached(self.episodes, "success"))
+    greedy_successes = property(lambda self: self._reached(self.evals, "success_rate"))
+    noise_end = property(lambda self: self._reached(self.episodes, "noise_scale").final)
+    successes_after_noise = property(lambda self: self.successes.after(self.noise_end))
+
+    def greedy_rate_from(self, episode: float) -> float:
+        rates = [
+            s
+            for e, s in zip(self.evals["episode"], self.evals["success_rate"], strict=True)
+            if e >= episode
+        ]
+        return sum(rates) / len(rates)
+
+
+class Runs(list):
+    """Several seeds' Runs."""
+
+    successes = property(lambda self: Episodes(e for run in self for e in run.successes))
+
+    def __add__(self, other) -> Runs:
+        return Runs([*self, *other])
+
+    def greedy_peak(self, window: int) -> float:
+        rates = np.array([run.evals["success_rate"] for run in self])
+        mean = rates.mean(axis=0)
+        return max(float(mean[max(0, i - window + 1) : i + 1].mean()) for i in range(len(mean)))
+
+
+def greedy_after_stable(condition, runs: Runs) -> float:
+    """The mean, over the seeds of ``condition`` (scripts/docs_figures.py) that reached stable
+    success, of their greedy success rate over the evaluations from their stable episode to
+    the end of the run (their ``runs``)."""
+    stable = condition.stable_episode.by_seed
+    rates = [r.greedy_rate_from(stable[r.seed]) for r in runs if math.isfinite(stable[r.seed])]
+    return sum(rates) / len(rates)
