@@ -197,7 +197,7 @@ EDITS = [  # (doc, a figure as the doc gives it, the same figure changed)
     ),
     ("reproduction.md", "At 37, 9 of 10 seeds", "At 37, 8 of 10 seeds"),
     ("reproduction.md", "seed 3, is a dead run", "seed 2, is a dead run"),
-    ("reproduction.md", "training time 1102 s", "training time 1500 s"),
+    ("reproduction.md", "time 1102 s (gamma 0.99)", "time 1500 s (gamma 0.99)"),
     ("reproduction.md", "double_ddpg seed 2: 31.0", "double_ddpg seed 2: 19.0"),
     ("reproduction.md", "at v0 60 9 of 10 seeds", "at v0 60 8 of 10 seeds"),
     ("extensions.md", "every one of the 6 maze x variant", "every one of the 8 maze x variant"),
