@@ -325,11 +325,16 @@ def test_training_on_five_levels_then_evaluating_on_held_out_ones(tmp_path, caps
     assert report["gap"]["success_rate"] == (
         report["train"]["success_rate"] - report["test"]["success_rate"]
     )
-    saved = json.loads((run / "eval" / "report.json").read_text())
+    saved = json.loads((run / "eval" / "levels-train-test" / "report.json").read_text())
     assert saved["test"] == report["test"]
-    assert (run / "eval" / "test_route.png").exists()
+    assert (run / "eval" / "levels-train-test" / "test_route.png").exists()
     zero_shot = evaluate_main([str(run), "--maze", "maze1"])
     assert zero_shot["world"]["name"] == "maze1" and zero_shot["world"]["settings"]["v0"] == V0
+    # each world its own folder: the zero-shot report did not overwrite the levels' one
+    assert (
+        json.loads((run / "eval" / "maze1" / "report.json").read_text())["world"]["name"] == "maze1"
+    )
+    assert json.loads((run / "eval" / "levels-train-test" / "report.json").read_text()) == saved
     assert "on maze1" in capsys.readouterr().out
     from mdac.export.exporter import main as export_main
 

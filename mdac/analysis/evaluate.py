@@ -33,7 +33,7 @@ from envs.levels import INFINITE, LevelSet
 from mdac.agents import make_agent
 from mdac.methods import get_method
 from mdac.record.checkpoint import counters_of, read_checkpoint
-from mdac.record.layout import EVALUATIONS, RunDirectory, checkpoint_of
+from mdac.record.layout import RunDirectory, checkpoint_of, evaluation_dir
 from mdac.record.provenance import world_from_record
 from mdac.record.upgrade import stored_config
 from mdac.training.builders import make_env
@@ -184,7 +184,11 @@ def main(argv: list[str] | None = None) -> dict:
     )
     parser.add_argument("--video", choices=["gif", "mp4"], help="also save an episode video")
     parser.add_argument("--device", default=None, help="override the run's device")
-    parser.add_argument("--out", default=None, help="output folder (default <run>/eval)")
+    parser.add_argument(
+        "--out",
+        default=None,
+        help="output folder (default <run>/eval, or <run>/eval/<world> for --maze and --levels)",
+    )
     args = parser.parse_args(argv)
     episodes = args.episodes if args.episodes is not None else (100 if args.levels else 1)
     if episodes < 1:
@@ -206,7 +210,8 @@ def main(argv: list[str] | None = None) -> dict:
     except (FileNotFoundError, ValueError) as err:
         parser.error(str(err))
     method = get_method(settings.method)
-    out = Path(args.out) if args.out else Path(args.run_dir) / EVALUATIONS
+    other = args.maze or ("levels-" + "-".join(args.levels) if args.levels else None)
+    out = Path(args.out) if args.out else evaluation_dir(args.run_dir, other)
     out.mkdir(parents=True, exist_ok=True)
     report = {
         "run_dir": str(args.run_dir),

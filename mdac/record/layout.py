@@ -10,7 +10,8 @@ export, the report and the docs (which read it)::
         .run.lock               held by the one process that trains the run
         .hydra/                 Hydra's own record of the job (config, hydra, overrides)
         logs/                   the logger's files (CSV, TensorBoard) or wandb/
-        eval/                   what ``python -m mdac.evaluate`` writes
+        eval/                   what ``python -m mdac.evaluate`` writes: in the run's own
+                                world here, elsewhere in eval/<world>/ (``evaluation_dir``)
         episodes.csv, eval.csv, greedy_episode.csv, summary.json, levels_eval.json
                                 a seed's records: here for one seed, else in seed<k>/
 
@@ -133,6 +134,17 @@ class RunDirectory:
     def is_empty(self) -> bool:
         """Nothing of a run in it: what Hydra or a refused job left (``EMPTY_RUN_FILES``)."""
         return self.path.is_dir() and {p.name for p in self.path.iterdir()} <= EMPTY_RUN_FILES
+
+
+def evaluation_dir(path: str | Path, world: str | None = None) -> Path:
+    """Where ``python -m mdac.evaluate`` writes for the run (or seed) in ``path``: ``eval/``
+    in the run's own world, ``eval/<world>/`` in another (``maze1``, ``levels-train-test``),
+    so that evaluations in different worlds keep their own report.json and pictures."""
+    out = Path(path) / EVALUATIONS
+    if world is None:
+        return out
+    safe = "".join(c if c.isalnum() or c in "._-" else "_" for c in Path(world).stem)
+    return out / safe
 
 
 def checkpoint_of(path: str | Path) -> Path:
