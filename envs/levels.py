@@ -1,11 +1,15 @@
-"""Level sets: which generated levels a robot plays, split into train and test by seed.
+"""Level sets: which generated levels a robot plays, split into train, test and validation
+by seed.
 
 As in Procgen, a level is a seed of a family (``envs.generation``): the training levels are
-seeds [0, N) (or ``infinite``: a new seed nearly every episode), the test levels a disjoint
-range from ``TEST_START``. On each reset a robot draws its next level (``LevelSet.draw``)
-from a counter-based hash of its *stream* and its episode number, not from a generator's
-state: a robot's sequence of levels is the same whether it trains alone or beside other
-seeds, and a resumed run continues it from the episode count alone.
+seeds [0, N) (or ``infinite``: a new seed nearly every episode, always below
+``TEST_START``), the test levels a disjoint range [``TEST_START``, ``VALIDATION_START``), and
+the validation levels, on which a search for a recipe measures its trials (so that no choice
+made sees the test levels), the seeds from ``VALIDATION_START``. On each reset a robot draws
+its next level (``LevelSet.draw``) from a counter-based hash of its *stream* and its episode
+number, not from a generator's state: a robot's sequence of levels is the same whether it
+trains alone or beside other seeds, and a resumed run continues it from the episode count
+alone.
 """
 
 from __future__ import annotations
@@ -22,6 +26,9 @@ from envs.generation import FAMILIES, GENERATOR_VERSION, CorridorFamily
 from envs.layout import LayoutError, MazeLayout, MazeSettings, layout_digest
 
 TEST_START = 1_000_000  # test levels are seeds from here; training seeds stay below it
+VALIDATION_START = 2_000_000  # validation levels are seeds from here; test seeds stay below it
+# Where each split's seeds begin: a set lies inside one split (checked when it is made).
+SPLIT_STARTS = {"train": 0, "test": TEST_START, "validation": VALIDATION_START}
 MEASURED_SEGMENTS = 2000  # sets up to this size are padded to their own largest level
 INFINITE = "infinite"
 DRAWS = ("random", "fixed")  # random: hashed draws from the set; fixed: robot i plays level i
@@ -53,12 +60,15 @@ class LevelSet:
             raise LayoutError("an infinite level set is the training set (start 0)")
         if self.draw_mode not in DRAWS:
             raise LayoutError(f"draw_mode={self.draw_mode!r}: expected one of {DRAWS}")
-        if count is not None and self.start < TEST_START < self.start + count:
-            raise LayoutError(
-                f"levels [{self.start}, {self.start + count}) straddle the "
-                f"test range's start {TEST_START}: training seeds stay below "
-                "it"
-            )
+        if self.start < 0:
+            raise LayoutError(f"levels from seed {self.start}: seeds are >= 0")
+        for below, above in (("training", "test"), ("test", "validation")):
+            start = SPLIT_STARTS[above]
+            if count is not None and self.start < start < self.start + count:
+                raise LayoutError(
+                    f"levels [{self.start}, {self.start + count}) straddle the "
+                    f"{above} range's start {start}: {below} seeds stay below it"
+                )
         if self.settings is None:
             object.__setattr__(self, "settings", MazeSettings(**self.family.settings))
 
@@ -69,6 +79,16 @@ class LevelSet:
     @classmethod
     def test(cls, family: CorridorFamily, levels: int = 100, **kw) -> LevelSet:
         return cls(family, levels, TEST_START, **kw)
+
+    @classmethod
+    def validation(cls, family: CorridorFamily, levels: int = 100, **kw) -> LevelSet:
+        """Levels neither trained on nor tested on: what a search measures its trials on."""
+        return cls(family, levels, VALIDATION_START, **kw)
+
+    @property
+    def split(self) -> str:
+        """Which split the set's seeds belong to: train, test or validation."""
+        return next(s for s, start in reversed(SPLIT_STARTS.items()) if self.start >= start)
 
     @property
     def name(self) -> str:

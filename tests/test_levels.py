@@ -32,7 +32,7 @@ from envs.layout import (
     layout_to_dict,
     parse_layout,
 )
-from envs.levels import INFINITE, TEST_START, LevelSet
+from envs.levels import INFINITE, TEST_START, VALIDATION_START, LevelSet
 from envs.physics import DT, RAY_RANGE, SPEED_RATE_MIN
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
@@ -195,6 +195,33 @@ def test_training_and_test_levels_are_disjoint_and_resets_draw_from_their_own_se
         seen |= set(env.level.tolist())
         td = td_root
     assert seen == set(range(5))
+
+
+def test_validation_levels_are_neither_training_nor_test_levels():
+    """A search measures its trials on the validation levels: no training set (infinite
+    included) and no test set may hold one of them, so the test levels stay unseen by the
+    search and the validation levels unseen by training."""
+    validation = LevelSet.validation(FAMILY, 100)
+    assert validation.split == "validation" and validation.seeds == range(2_000_000, 2_000_100)
+    assert VALIDATION_START == 2 * TEST_START
+    train, infinite = LevelSet.train(FAMILY, TEST_START), LevelSet.train(FAMILY, INFINITE)
+    widest_test = LevelSet.test(FAMILY, VALIDATION_START - TEST_START)
+    assert (train.split, infinite.split, widest_test.split) == ("train", "train", "test")
+    for seed in (VALIDATION_START, VALIDATION_START + 99):
+        assert not train.contains(seed) and not infinite.contains(seed)
+        assert not widest_test.contains(seed) and validation.contains(seed)
+    assert max(widest_test.seeds) < VALIDATION_START <= min(validation.seeds)
+    with pytest.raises(LayoutError, match="straddle the validation range's start 2000000"):
+        LevelSet.test(FAMILY, VALIDATION_START - TEST_START + 1)
+    # An infinite set's draw is ``hash % TEST_START``: below the test (and validation) seeds
+    # for every stream and episode, the largest a run can reach included.
+    streams = torch.tensor([0, 1, 7, 2**20, 2**31 - 2, 2**40]).repeat_interleave(2000)
+    episodes = torch.arange(2000).repeat(6) * 7_777
+    drawn = infinite.draw(streams, episodes)
+    assert int(drawn.min()) >= 0 and int(drawn.max()) < TEST_START
+    assert len(set(drawn.tolist())) > 0.99 * len(drawn)  # spread over the training seeds
+    fixed = validation.replace(draw_mode="fixed").draw(torch.arange(250), torch.zeros(250))
+    assert set(fixed.tolist()) == set(validation.seeds)  # robot i plays level i, cyclically
 
 
 def test_a_robot_plays_the_same_levels_alone_as_beside_others():
