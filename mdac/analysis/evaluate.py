@@ -27,16 +27,20 @@ from pathlib import Path
 
 import numpy as np
 
-from envs.generation import CorridorFamily
-from envs.layout import MazeLayout, layout_digest, resolve_layout
-from envs.levels import INFINITE, LevelSet
+from envs.layout import layout_digest
+from envs.levels import LevelSet
 from mdac.agents import make_agent
 from mdac.methods import get_method
 from mdac.record.checkpoint import counters_of, read_checkpoint
 from mdac.record.layout import EVALUATIONS, RunDirectory, checkpoint_of
 from mdac.record.provenance import world_from_record
 from mdac.record.upgrade import stored_config
-from mdac.training.builders import make_env
+from mdac.training.builders import (
+    check_observation_width,
+    evaluation_levels,
+    make_env,
+    zero_shot_layout,
+)
 from mdac.training.greedy import evaluate, greedy_episodes, summarize
 
 log = logging.getLogger(__name__)
@@ -75,47 +79,20 @@ def one_seed_env(settings, layout, batch: int = 1, streams: list[int] | None = N
     )
 
 
-def level_set(world: MazeLayout | LevelSet, split: str, episodes: int) -> LevelSet:
-    """``episodes`` levels of ``split`` (train or test), each played once by its own robot:
-    the run's own family and settings, or (a run in one maze) the corridor family's levels
-    with the run's speed and turn rate."""
-    if isinstance(world, MazeLayout):
-        if split == "train":
-            raise ValueError(
-                f"--levels train: the run trained in {world.name}, on no level "
-                "set (--levels test evaluates it on held-out levels)"
-            )
-        s = world.settings
-        world = LevelSet.train(CorridorFamily(), INFINITE).with_overrides(
-            v0=s.v0, max_turn_deg=s.max_turn_deg, pose_in_obs=s.pose_in_obs
-        )
-    if split == "train":
-        count = episodes if world.count is None else min(episodes, world.count)
-        return world.replace(count=count, start=0, draw_mode="fixed")
-    return LevelSet.test(world.family, episodes, draw_mode="fixed", settings=world.settings)
-
-
 def zero_shot_env(settings, run_env, maze: str):
     """One robot in ``maze`` with the speed and turn rate of the run's world (``run_env``'s;
     the maze's own rewards and limits), refused unless its observation has the width the
     policy reads."""
     world = run_env.levels if run_env.levels is not None else run_env.layout
-    s = world.settings
-    layout = resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
-    env = one_seed_env(settings, layout)
-    width, wanted = (e.observation_spec["observation"].shape[-1] for e in (env, run_env))
-    if width != wanted:
-        raise ValueError(
-            f"--maze {maze}: its observation has width {width} "
-            f"(pose_in_obs={layout.settings.pose_in_obs}), the policy expects "
-            f"{wanted}"
-        )
+    env = one_seed_env(settings, zero_shot_layout(world, maze))
+    width = run_env.observation_spec["observation"].shape[-1]
+    check_observation_width(env, width, f"--maze {maze}")
     return env
 
 
 def evaluate_levels(settings, policy, world, split: str, episodes: int) -> dict:
-    """One greedy episode on each level of ``level_set(world, split, episodes)``."""
-    levels = level_set(world, split, episodes)
+    """One greedy episode on each level of ``evaluation_levels(world, split, episodes)``."""
+    levels = evaluation_levels(world, split, episodes)
     env = one_seed_env(settings, levels, batch=levels.count, streams=list(range(levels.count)))
     seeds = env.level.tolist()
     result = summarize(greedy_episodes(policy, env))

@@ -46,6 +46,7 @@ from mdac.config.sections import (
     PerModuleNoise,
     RewardConfig,
     TrainConfig,
+    ValidationConfig,
     WorkerConfig,
     worker_algorithms,
 )
@@ -71,6 +72,7 @@ __all__ = [
     "RewardConfig",
     "RunConfig",
     "TrainConfig",
+    "ValidationConfig",
     "WorkerConfig",
     "config_from_dict",
     "identity_keys",

@@ -26,6 +26,7 @@ from mdac.config.sections import (
     ObsConfig,
     RewardConfig,
     TrainConfig,
+    ValidationConfig,
     WorkerConfig,
     _identity,
     _section,
@@ -54,6 +55,7 @@ class RunConfig:
     network: NetworkConfig = _identity(factory=NetworkConfig)  # every actor and critic
     noise: NoiseConfig = _identity(factory=NoiseConfig)  # the exploration it trained with
     eval: EvalConfig = _section(EvalConfig)
+    validation: ValidationConfig = _section(ValidationConfig)  # held-out greedy figures at the end
     checkpoint: CheckpointConfig = _section(CheckpointConfig)
     logger: LoggerConfig = _section(LoggerConfig)
 
@@ -112,6 +114,7 @@ class RunConfig:
             self.worker.check()
             self.network.check()
             self.logger.check()
+            self.validation.check()
         except ValueError as err:
             raise ConfigError(str(err)) from None
         self._check_float32()  # last: the checks above name a nan or inf by their own rule

@@ -258,6 +258,41 @@ class EvalConfig:
 
 
 @dataclasses.dataclass
+class ValidationConfig:
+    """After training, each seed's greedy policy on worlds held out for choosing a recipe (a
+    search's objective, docs/tuning.md): never the test levels, which stay for the result."""
+
+    levels: int = 0  # one greedy episode on each of this many validation levels (0: none)
+    mazes: list[str] = dataclasses.field(default_factory=list)  # and on each of these mazes
+    # objective: success rate + speed_weight x (success x mean speed / v0), mean over worlds
+    speed_weight: float = 0.0
+
+    def check(self) -> None:
+        from envs.layout import available_mazes
+
+        if isinstance(self.levels, bool) or self.levels < 0:
+            raise ValueError(f"validation.levels must be >= 0 (0: none), got {self.levels}")
+        for maze in self.mazes:
+            if maze not in available_mazes() and not (
+                Path(maze).suffix in (".yaml", ".yml") and Path(maze).is_file()
+            ):
+                raise ValueError(
+                    f"validation.mazes: {maze!r} is neither a maze ({available_mazes()}) nor a "
+                    "layout .yaml file"
+                )
+        if len(set(self.mazes)) != len(self.mazes):
+            raise ValueError(f"validation.mazes={list(self.mazes)}: a maze named twice")
+        if not (math.isfinite(self.speed_weight) and self.speed_weight >= 0):
+            raise ValueError(
+                f"validation.speed_weight must be a finite number >= 0, got {self.speed_weight}"
+            )
+
+    @property
+    def enabled(self) -> bool:
+        return self.levels > 0 or bool(self.mazes)
+
+
+@dataclasses.dataclass
 class CheckpointConfig:
     interval: int = 50  # episodes between checkpoints; one is always written at the end
 

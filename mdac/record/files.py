@@ -164,9 +164,12 @@ def seed_summary(
     final_greedy: dict,
     updates: dict[str, int],
     provenance: dict,
+    validation: dict | None = None,
 ) -> dict:
     """A seed's ``summary.json``: its counts, time, final greedy episode and module updates,
-    and where it came from (``provenance``: world, code, history)."""
+    its figures on the validation worlds where the run measured them (``validation``:
+    ``mdac.training.validation``), and where it came from (``provenance``: world, code,
+    history)."""
     return {
         "seed": seed,
         "episodes": counters.episodes,
@@ -176,12 +179,20 @@ def seed_summary(
         "first_greedy_success": counters.first_greedy_success,
         "final_greedy": {k: final_greedy[k] for k in ("success", "steps", "return", "mean_speed")},
         "updates": updates,
+        **({"validation": validation} if validation is not None else {}),
         **provenance,
     }
 
 
-def batched_summary(counters, per_seed: list[dict], seeds: list[int], provenance: dict) -> dict:
-    """A seed-batched run's ``summary.json``: every seed's summary, and the run's rate."""
+def batched_summary(
+    counters,
+    per_seed: list[dict],
+    seeds: list[int],
+    provenance: dict,
+    validation: dict | None = None,
+) -> dict:
+    """A seed-batched run's ``summary.json``: every seed's summary, the run's rate, and its
+    validation figures over the seeds (where it measured them)."""
     seconds = counters.seconds
     return {
         "seeds": seeds,
@@ -189,6 +200,7 @@ def batched_summary(counters, per_seed: list[dict], seeds: list[int], provenance
         "seconds": round(seconds, 2),
         "frames_per_second": round(counters.frames / max(seconds, 1e-9), 1),  # all seeds
         "per_seed": per_seed,
+        **({"validation": validation} if validation is not None else {}),
         **provenance,
     }
 

@@ -59,15 +59,23 @@ class RunWriter:
         self.write_config()
         save_checkpoint(self.directory.checkpoint, payload)
 
-    def summaries(self, per_seed: list[dict], final: list[dict], provenance: dict) -> dict:
+    def summaries(
+        self,
+        per_seed: list[dict],
+        final: list[dict],
+        provenance: dict,
+        validation: dict | None = None,
+    ) -> dict:
         """Each seed's summary.json and final greedy episode; of a seed-batched run also the
-        run's summary.json. Returns the run's summary."""
+        run's summary.json (with ``validation``, the run's figures over its seeds). Returns
+        the run's summary."""
         for d, summary, episode in zip(self.directory.seed_dirs(), per_seed, final, strict=True):
             write_greedy(d.greedy, episode)
             write_json(d.summary, summary)
         if not self.directory.batched:
             return per_seed[0]
-        summary = batched_summary(self.counters, per_seed, list(self.directory.seeds), provenance)
+        seeds = list(self.directory.seeds)
+        summary = batched_summary(self.counters, per_seed, seeds, provenance, validation)
         write_json(self.directory.summary, summary)
         return summary
 

@@ -1,15 +1,16 @@
-"""The builders of a run's parts from its typed config: its world and its env. (Where each
-seed's records go is the run record's, ``mdac.record.layout``; the agent's builder, the one
-place that picks the update path, is ``mdac.agents.make_agent``.)"""
+"""The builders of a run's parts from its typed config: its world and its env, and the
+worlds a trained policy is evaluated in beside its own (level splits, other mazes). (Where
+each seed's records go is the run record's, ``mdac.record.layout``; the agent's builder, the
+one place that picks the update path, is ``mdac.agents.make_agent``.)"""
 
 from __future__ import annotations
 
 import torch
 
 from envs import MazeEnv
-from envs.generation import FAMILIES
+from envs.generation import FAMILIES, CorridorFamily
 from envs.layout import LayoutError, MazeLayout, resolve_layout
-from envs.levels import LevelSet
+from envs.levels import INFINITE, LevelSet
 from mdac.config import RunConfig
 from mdac.methods import get_method
 
@@ -74,3 +75,41 @@ def make_env(
         target_in_obs=config.obs.target,
         progress=any(config.reward.weights().values()),  # a module is rewarded for it
     )
+
+
+def evaluation_levels(world: MazeLayout | LevelSet, split: str, count: int) -> LevelSet:
+    """``count`` levels of ``split`` (train, test or validation), each played once by its own
+    robot (``draw_mode="fixed"``): the run's own family and settings, or (a run in one maze)
+    the corridor family's levels with the run's speed and turn rate."""
+    if isinstance(world, MazeLayout):
+        if split == "train":
+            raise ValueError(
+                f"--levels train: the run trained in {world.name}, on no level "
+                "set (--levels test evaluates it on held-out levels)"
+            )
+        s = world.settings
+        world = LevelSet.train(CorridorFamily(), INFINITE).with_overrides(
+            v0=s.v0, max_turn_deg=s.max_turn_deg, pose_in_obs=s.pose_in_obs
+        )
+    if split == "train":
+        count = count if world.count is None else min(count, world.count)
+        return world.replace(count=count, start=0, draw_mode="fixed")
+    held_out = {"test": LevelSet.test, "validation": LevelSet.validation}[split]
+    return held_out(world.family, count, draw_mode="fixed", settings=world.settings)
+
+
+def zero_shot_layout(world: MazeLayout | LevelSet, maze: str) -> MazeLayout:
+    """``maze`` (a name or a layout file) with the speed and turn rate of the run's world (the
+    maze's own rewards and limits)."""
+    s = world.settings
+    return resolve_layout(maze, s.v0, max_turn_deg=s.max_turn_deg)
+
+
+def check_observation_width(env: MazeEnv, width: int, what: str) -> None:
+    """Refuse an evaluation env whose observation is not the ``width`` the policy reads."""
+    have = env.observation_spec["observation"].shape[-1]
+    if have != width:
+        raise ValueError(
+            f"{what}: its observation has width {have} "
+            f"(pose_in_obs={env.layout.settings.pose_in_obs}), the policy expects {width}"
+        )

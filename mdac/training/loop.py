@@ -26,6 +26,7 @@ from mdac.training.greedy import greedy_episodes
 from mdac.training.rng import seed_everything, set_rng_state
 from mdac.training.run import TrainingRun
 from mdac.training.start import RunStart
+from mdac.training.validation import validate, validation_envs
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +54,7 @@ def train(start: RunStart, logger=None, resolved: dict | None = None) -> dict:
     eval_env = make_env(config, batch=config.seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(config, obs_dim)
+    held_out = validation_envs(config, layout, obs_dim)  # validation.levels / .mazes, or none
     record = {"config": resolved, "world": world, "code": code, "obs_dim": obs_dim}
     run = TrainingRun(start, agent, eval_env, logger, record, env)
     run.open()
@@ -91,6 +93,7 @@ def train(start: RunStart, logger=None, resolved: dict | None = None) -> dict:
     for i in range(config.seeds):
         agent.snapshot(i, i)
     final = greedy_episodes(agent.eval_policy, eval_env)
+    validation, run_validation = validate(agent.eval_policy, held_out, config)
     provenance = {
         "world": {k: world[k] for k in ("name", "digest", "settings")},
         "code": code,
@@ -98,9 +101,9 @@ def train(start: RunStart, logger=None, resolved: dict | None = None) -> dict:
     }
     seconds = run.counters.seconds
     per_seed = [
-        seed_summary(seed, c, seconds, final[i], agent.module_updates(i), provenance)
+        seed_summary(seed, c, seconds, final[i], agent.module_updates(i), provenance, validation[i])
         for i, (seed, c) in enumerate(zip(config.seed_list, run.counters.seeds, strict=True))
     ]
-    summary = run.writer.summaries(per_seed, final, provenance)
+    summary = run.writer.summaries(per_seed, final, provenance, run_validation)
     log.info("finished: %s", summary)
     return summary

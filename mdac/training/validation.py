@@ -1,0 +1,90 @@
+"""The end-of-run validation: every seed's greedy policy on worlds held out for choosing a
+recipe, and the objective a search maximizes (docs/tuning.md).
+
+The worlds are the validation levels (``envs.levels.LevelSet.validation``: seeds from
+2,000,000, never trained on, never the test levels a result is reported on) and the mazes
+``validation.mazes`` names, at the run's speed and turn rate. Each seed plays one greedy
+episode on each of them, all seeds in one batched rollout (``greedy_episodes``, the
+evaluations' own code). The objective, defined here once, is per seed the mean over its
+validation worlds of ``success rate + speed_weight x arrival speed`` (the arrival speed: the
+mean over episodes of success x mean speed / v0, so a robot that crashes fast earns nothing),
+and for the run the mean over its seeds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from envs import MazeEnv
+from envs.layout import MazeLayout
+from envs.levels import LevelSet
+from mdac.config import RunConfig
+from mdac.training.builders import (
+    check_observation_width,
+    evaluation_levels,
+    make_env,
+    zero_shot_layout,
+)
+from mdac.training.greedy import greedy_episodes, summarize
+
+LEVELS = "levels"  # the validation levels' entry in a seed's block (the others: maze names)
+FIGURES = ("success_rate", "mean_speed", "mean_steps", "arrival_speed")
+
+
+def validation_envs(
+    config: RunConfig, world: MazeLayout | LevelSet, obs_dim: int
+) -> dict[str, MazeEnv]:
+    """Every validation world's env, each robot of every seed in it (seed after seed), made
+    before training so that a world the policy cannot read is refused before the run."""
+    v = config.validation
+    eager = dataclasses.replace(
+        config, train=dataclasses.replace(config.train, compile_physics=False)
+    )  # one rollout each: a compile would cost more than it saves
+    envs = {}
+    if v.levels:
+        levels = evaluation_levels(world, "validation", v.levels)
+        assert levels.split == "validation", levels  # never the test levels
+        streams = list(range(levels.count)) * config.seeds  # robot j of each seed: level j
+        envs[LEVELS] = make_env(eager, len(streams), levels, streams)
+    for maze in v.mazes:
+        envs[maze] = make_env(eager, config.seeds, zero_shot_layout(world, maze))
+    for name, env in envs.items():
+        check_observation_width(env, obs_dim, f"validation on {name} (validation.levels / .mazes)")
+    return envs
+
+
+def validate(
+    policy, envs: dict[str, MazeEnv], config: RunConfig
+) -> tuple[list[dict | None], dict | None]:
+    """Each seed's validation block (its figures per world and its objective) and the run's
+    (the objective and each figure, means over the seeds), from one greedy episode of every
+    robot of ``envs`` under ``policy`` (the evaluation slots of every seed); None for each
+    where the run has no validation worlds."""
+    if not envs:
+        return [None] * config.seeds, None
+    per_seed: list[dict] = [{} for _ in range(config.seeds)]
+    for name, env in envs.items():
+        episodes = greedy_episodes(policy, env)
+        n = len(episodes) // config.seeds
+        v0 = env.layout.settings.v0
+        for i, block in enumerate(per_seed):
+            mine = episodes[i * n : (i + 1) * n]
+            figures = {k: v for k, v in summarize(mine).items() if k != "episodes"}
+            arrival = [e["success"] * e["mean_speed"] / v0 for e in mine]
+            block[name] = {**figures, "arrival_speed": math.fsum(arrival) / n, "episodes": n}
+            if env.levels is not None:
+                block[name]["seeds"] = [env.levels.start, env.levels.start + n]
+    weight = config.validation.speed_weight
+    for block in per_seed:
+        block["objective"] = _mean(
+            [block[w]["success_rate"] + weight * block[w]["arrival_speed"] for w in envs]
+        )
+    run = {"objective": _mean([b["objective"] for b in per_seed])}
+    for name in envs:
+        run[name] = {k: _mean([b[name][k] for b in per_seed]) for k in FIGURES}
+    return per_seed, run
+
+
+def _mean(values: list[float]) -> float:
+    return math.fsum(values) / len(values)
