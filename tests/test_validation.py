@@ -1,6 +1,5 @@
-"""The recipe search (docs/tuning.md): the end-of-run validation a search reads its objective
-from, and the Optuna sweeper over a real SQLite study, run through train.py's own command
-line in this process. The sweeper's tests need the `tune` extra: pip install -e ".[tune]"."""
+"""The end-of-run validation a recipe search reads its objective from (docs/tuning.md):
+each seed's greedy figures on validation levels and mazes, never on the test levels."""
 
 from __future__ import annotations
 
@@ -14,8 +13,6 @@ from jobs import train_job
 from mdac.config import ConfigError, make_config
 from mdac.training.builders import make_layout
 from mdac.training.validation import validate, validation_envs
-
-# -- the validation a search measures --------------------------------------------------------
 
 
 def _reactive_then_straight(td):
