@@ -100,6 +100,22 @@ def test_a_search_keeps_its_study_in_the_sweep_dir_and_a_second_run_continues_it
             t.value == summary_of(sweep / f"trial{t.number}")["validation"]["maze1"]["mean_return"]
         )
 
+    # The report: every trial with its value and figures, and Optuna's figures as PNG.
+    sys.path.insert(0, str(ROOT / "scripts"))
+    from tune_report import main as tune_report
+
+    report = tune_report([str(sweep)])
+    out = Path(report["out"])
+    table = rows(out / "trials.csv")
+    assert [float(r["objective"]) for r in table] == [t.value for t in again]
+    assert [float(r["learner.gamma"]) for r in table] == [t.params["learner.gamma"] for t in again]
+    assert {r["maze1 success"] for r in table} == {"0.0"}
+    for name in ("optimization_history.png", "param_importances.png"):
+        assert (out / name).stat().st_size > 0, report["notes"]
+    best = yaml.safe_load((out / "best.yaml").read_text())
+    assert best["trial"] == study_of(sweep).best_trial.number
+    assert f"learner.gamma={again[best['trial']].params['learner.gamma']!r}" in best["overrides"]
+
 
 @needs_optuna
 def test_a_trial_killed_mid_run_is_run_again_into_its_directory_from_its_checkpoint(

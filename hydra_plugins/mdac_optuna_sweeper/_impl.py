@@ -44,6 +44,8 @@ from optuna.distributions import (
 )
 from optuna.trial import TrialState
 
+from hydra_plugins.mdac_optuna_sweeper.overrides import override_text
+
 log = logging.getLogger(__name__)
 
 STUDY_FILE = "study.db"  # the default storage: a SQLite file in the sweep directory
@@ -104,15 +106,6 @@ def search_space(arguments: Sequence[str]) -> tuple[dict[str, BaseDistribution],
         else:
             space[key] = dist
     return space, fixed
-
-
-def override_text(key: str, value: Any) -> str:
-    """A trial's parameter as an override Hydra parses back to the same value."""
-    if isinstance(value, bool):
-        return f"{key}={str(value).lower()}"
-    if isinstance(value, float):
-        return f"{key}={value!r}"
-    return f"{key}={value}"
 
 
 def objective_of(ret: JobReturn, key: str) -> float:
