@@ -4,7 +4,7 @@ tests need the `tune` extra: pip install -e ".[tune]"."""
 
 from __future__ import annotations
 
-import importlib.util
+import importlib
 import json
 import logging
 import runpy
@@ -18,9 +18,18 @@ from jobs import EAGER, rows
 from mdac.composition import typed
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def importable(module: str) -> bool:
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        return False
+    return True
+
+
 needs_optuna = pytest.mark.skipif(
-    importlib.util.find_spec("optuna") is None,
-    reason="needs optuna, the `tune` extra: pip install -e '.[tune]'",
+    not importable("optuna"), reason="needs optuna, the `tune` extra: pip install -e '.[tune]'"
 )
 # A small search on maze1: ddpg, one episode a trial, eager; the objective here a figure
 # that differs between trials (untrained, every trial's validation success is 0).
