@@ -49,6 +49,7 @@ from mdac.config.sections import (
     PerModuleNoise,
     RewardConfig,
     TrainConfig,
+    ValidationConfig,
     WorkerConfig,
     worker_algorithms,
 )
@@ -74,6 +75,7 @@ __all__ = [
     "RewardConfig",
     "RunConfig",
     "TrainConfig",
+    "ValidationConfig",
     "WorkerConfig",
     "config_from_dict",
     "free_keys",

@@ -15,6 +15,7 @@ One training step, for every robot of the batched env:
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 
 from torchrl.collectors import Collector
@@ -25,6 +26,7 @@ from mdac.training.builders import greedy_levels, make_env
 from mdac.training.rng import seed_everything, set_rng_state
 from mdac.training.run import Job, TrainingRun
 from mdac.training.stop import Stopped, stop_requests
+from mdac.training.validation import validation_envs
 
 log = logging.getLogger(__name__)
 
@@ -50,11 +52,13 @@ def train(jobs: list[Job]) -> list[dict]:
     eval_env = make_env(members, batch=seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(members, obs_dim)
+    # validation.levels / .mazes (a group's are one): every slot of the stack in each world
+    held_out = validation_envs(dataclasses.replace(first, seeds=seeds), layout, obs_dim)
     records = [
         {"config": j.resolved, "world": s.world, "code": s.code, "obs_dim": obs_dim}
         for j, s in zip(jobs, starts, strict=True)
     ]
-    run = TrainingRun(jobs, agent, eval_env, records, env)
+    run = TrainingRun(jobs, agent, eval_env, records, env, held_out)
     run.open()
     resumed = [r for r in restored if r is not None]
     if resumed and env.levels is not None:  # each robot's next level, as if

@@ -32,6 +32,7 @@ from mdac.training.loggers import rewind_logger
 from mdac.training.rng import rng_state
 from mdac.training.start import RunStart, spent
 from mdac.training.tracker import EpisodeTracker
+from mdac.training.validation import validate
 
 log = logging.getLogger(__name__)
 
@@ -88,8 +89,17 @@ class TrainingRun:
     back to its checkpoint (``mdac.record.writer.RunWriter``).
     """
 
-    def __init__(self, jobs: list[Job], agent: TrainingAgent, eval_env, records: list[dict], env):
+    def __init__(
+        self,
+        jobs: list[Job],
+        agent: TrainingAgent,
+        eval_env,
+        records: list[dict],
+        env,
+        validation_envs: dict | None = None,
+    ):
         self.agent, self.eval_env = agent, eval_env
+        self.validation_envs = validation_envs or {}  # validation worlds, every slot in each
         self.jobs: list[JobState] = []
         for job, record in zip(jobs, records, strict=True):
             offset = sum(j.n for j in self.jobs)
@@ -294,6 +304,9 @@ class TrainingRun:
             self.agent.snapshot(i, i)
         episodes = greedy_episodes(self.agent.eval_policy, self.eval_env)
         final = [episodes[i] for i in job.seeds]
+        validation, job_validation = validate(
+            self.agent.eval_policy, self.validation_envs, job.config, job.seeds, len(self.slots)
+        )
         world = job.record["world"]
         provenance = {
             "world": {key: world[key] for key in ("name", "digest", "settings")},
@@ -302,12 +315,14 @@ class TrainingRun:
         }
         seconds = job.counters.seconds
         per_seed = [
-            seed_summary(seed, c, seconds, final[k], self.agent.module_updates(i), provenance)
+            seed_summary(
+                seed, c, seconds, final[k], self.agent.module_updates(i), provenance, validation[k]
+            )
             for k, (seed, c, i) in enumerate(
                 zip(job.config.seed_list, job.counters.seeds, job.seeds, strict=True)
             )
         ]
-        job.summary = job.writer.summaries(per_seed, final, provenance)
+        job.summary = job.writer.summaries(per_seed, final, provenance, job_validation)
         log.info("finished %s: %s", job.directory.path, job.summary)
 
     def close(self) -> None:
