@@ -47,7 +47,10 @@ class MazeEnv(EnvBase):
             loaded ``MazeLayout``, or a ``LevelSet`` (``envs.levels``): then every robot has
             a world of its own, and on each of its resets draws its next level from the set.
         batch_size: ``[B]`` for B robots, ``[]`` for a single unbatched robot.
-        speed: the default speed v0 (None: the maze's own).
+        speed: the default speed v0 (None: the maze's own), or one per robot (a sequence
+            or tensor of B speeds): then each robot drives, starts and observes its speed
+            at its own v0, bitwise as a robot of an env of that speed alone (eager, on the
+            CPU); ``layout`` is robot 0's, ``robot_layout(i)`` robot i's.
         speed_control: add the ``speed_cmd``/``speed_on`` actions; off, the speed stays v0.
         device: where the state and the physics live.
         compile_physics: ``torch.compile`` the physics step (much faster at every B once
@@ -73,7 +76,7 @@ class MazeEnv(EnvBase):
         self,
         maze: str | Path | MazeLayout = "maze1",
         batch_size: torch.Size | list[int] | tuple[int, ...] = (),
-        speed: float | None = None,
+        speed: float | list[float] | torch.Tensor | None = None,
         speed_control: bool = False,
         device: torch.device | str | None = None,
         compile_physics: bool = False,
@@ -85,6 +88,12 @@ class MazeEnv(EnvBase):
     ):
         super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
         self.n_robots = self.batch_size.numel()
+        speed, self.speeds = self._robot_speeds(speed)
+        for v in sorted(set(self.speeds or ())):
+            if isinstance(maze, LevelSet):  # each speed checked against the world ("speed=")
+                maze.with_overrides(v, **overrides)
+            else:
+                resolve_layout(maze, v, **overrides)
         self.levels = (
             maze.with_overrides(speed, **overrides) if isinstance(maze, LevelSet) else None
         )
@@ -107,6 +116,8 @@ class MazeEnv(EnvBase):
         self.speed_control = bool(speed_control)
         self.validate_actions = bool(validate_actions)
         self._flat_batch = len(self.batch_size) == 1
+        if self.speeds is not None:
+            per_robot["speeds"] = self.speeds
         self.physics = MazePhysics(
             self.layout, target_in_obs=target_in_obs, progress=progress, **per_robot
         ).to(self.device)
@@ -120,6 +131,16 @@ class MazeEnv(EnvBase):
         if self.levels is not None:
             self._place(list(range(self.n_robots)), self._level.tolist())
         self._make_specs()
+
+    def _robot_speeds(self, speed) -> tuple[float | None, list[float] | None]:
+        """(robot 0's speed, one speed per robot); the second None where every robot drives
+        at one speed (the physics then holds it as a float, as it always has)."""
+        if speed is None or isinstance(speed, (int, float)):
+            return speed, None
+        speeds = torch.as_tensor(speed, dtype=torch.float64).reshape(-1).tolist()
+        if len(speeds) != self.n_robots:
+            raise ValueError(f"speed has {len(speeds)} entries for {self.n_robots} robots")
+        return speeds[0], (None if len(set(speeds)) == 1 else speeds)
 
     # -- specs --------------------------------------------------------------------------
     def _make_specs(self) -> None:
@@ -188,8 +209,11 @@ class MazeEnv(EnvBase):
         self._episodes.copy_(episodes)
 
     def robot_layout(self, index: int) -> MazeLayout:
-        """The layout robot ``index`` drives in now."""
-        return self.layout if self.levels is None else self.levels.layout(int(self._level[index]))
+        """The layout robot ``index`` drives in now (at its own speed)."""
+        layout = self.layout if self.levels is None else self.levels.layout(int(self._level[index]))
+        if self.speeds is None:
+            return layout
+        return resolve_layout(layout, self.speeds[index])
 
     # -- readable state -----------------------------------------------------------------
     @property

@@ -83,10 +83,14 @@ class MazePhysics(nn.Module):
         progress: bool = False,
         robots: int | None = None,
         max_segments: int | None = None,
+        speeds: list[float] | None = None,
     ):
         super().__init__()
         s = layout.settings
         self.v0 = float(s.v0)
+        # v0 / the fastest speed, the pose observation's scale: a Python float (cast to
+        # float32 by each operation), or a float32 tensor of the same values per robot.
+        self.v_scale = SPEED_RATE_MAX * self.v0
         self.step_reward = float(s.step_reward)
         self.collision_reward = float(s.collision_reward)
         self.success_divisor = float(s.success_divisor)
@@ -107,6 +111,7 @@ class MazePhysics(nn.Module):
         # the same for both: it broadcasts over the walls either way.
         self.per_robot = robots is not None
         self.max_segments = max_segments
+        self.per_robot_speed = speeds is not None
         world = self.world_tensors(layout)
         for name, value in world.items():
             if self.per_robot:
@@ -114,6 +119,24 @@ class MazePhysics(nn.Module):
             self.register_buffer(name, value)
         if self.progress:
             self.grid_size = self.geodesic.shape[-2:]
+        # A speed per robot (``speeds``, one per robot): v0 and the pose's scale become
+        # (N,) tensors of the values a single-speed physics holds as floats, each computed
+        # in double and rounded once, as a float is when it meets a float32 tensor; so
+        # robot i steps bitwise as in a physics of its own speed (eager, on the CPU). The
+        # start state and observation then are per robot too.
+        if self.per_robot_speed:
+            speeds = [float(v) for v in speeds]
+            if robots is not None and len(speeds) != robots:
+                raise ValueError(f"{len(speeds)} speeds for {robots} robots")
+            del self.v0, self.v_scale  # plain attributes: buffers take their names
+            self.register_buffer("v0", torch.tensor(speeds, dtype=dtype))
+            self.register_buffer(
+                "v_scale", torch.tensor([SPEED_RATE_MAX * v for v in speeds], dtype=dtype)
+            )
+            if not self.per_robot:
+                self.start_state = self.start_state.expand(len(speeds), -1).clone()
+                self.start_obs = self.start_obs.expand(len(speeds), -1).clone()
+            self._start_own_speed(torch.arange(len(speeds)))
 
     def world_tensors(self, layout: MazeLayout) -> dict[str, torch.Tensor]:
         """The tensors of one layout's world: its walls (as segment starts and edges), its
@@ -122,13 +145,12 @@ class MazePhysics(nn.Module):
         outside the world (a ray is parallel to them, a move never comes near them: they
         change no reading and no collision) and the field to the world's grid."""
         dtype, s = self.dtype, layout.settings
-        if (
-            float(s.v0),
-            int(s.max_steps),
-            math.radians(s.max_turn_deg),
-            float(layout.world_size),
-            bool(s.pose_in_obs),
-        ) != (self.v0, self.max_steps, self.max_turn, self.world_size, self.pose_in_obs):
+        theirs = (int(s.max_steps), math.radians(s.max_turn_deg), float(layout.world_size))
+        theirs += (bool(s.pose_in_obs),)
+        mine = (self.max_steps, self.max_turn, self.world_size, self.pose_in_obs)
+        if not self.per_robot_speed:  # with a speed per robot, the robots' own replace v0
+            theirs, mine = (float(s.v0), *theirs), (self.v0, *mine)
+        if theirs != mine:
             raise LayoutError(
                 f"{layout.source}: its settings differ from the other worlds' "
                 "(one physics steps worlds of one set of settings)"
@@ -174,7 +196,8 @@ class MazePhysics(nn.Module):
             world["geodesic"] = torch.as_tensor(dist, dtype=dtype)
             # in the step's precision: the offset a position is measured from, once, not per step
             world["grid_origin"] = torch.tensor([xs[0], ys[0]], dtype=dtype)
-        world["start_obs"] = self.observe(world["start_state"][None], world)[0]
+        v_scale = SPEED_RATE_MAX * float(s.v0)  # the layout's (a speed per robot: see place)
+        world["start_obs"] = self.observe(world["start_state"][None], world, v_scale)[0]
         return world
 
     def place(self, robots: list[int], worlds: list[dict[str, torch.Tensor]]) -> None:
@@ -188,9 +211,22 @@ class MazePhysics(nn.Module):
             buffer = getattr(self, name)
             rows = torch.stack([w[name] for w in worlds]).to(buffer.device)
             buffer.index_copy_(0, index, rows)
+        if self.per_robot_speed:
+            self._start_own_speed(index)
+
+    def _start_own_speed(self, robots: torch.Tensor) -> None:
+        """The start of ``robots`` at their own speeds: v0 in the state, and the
+        observation of it (the pose's speed is measured against each robot's own v0)."""
+        index = robots.to(self.start_state.device)
+        self.start_state[index, V] = self.v0[index]
+        world = {"wall_a": self.wall_a, "wall_e": self.wall_e, "target_centre": self.target_centre}
+        if self.per_robot:  # each robot's own walls and target
+            world = {k: v[index] for k, v in world.items()}
+        self.start_obs[index] = self.observe(self.start_state[index], world, self.v_scale[index])
 
     def speed_from_command(self, u: torch.Tensor) -> torch.Tensor:
-        """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0)."""
+        """Speed command u in [-1, 1] -> rate 0.4 .. 1.4 of v0 (u = 0.2 keeps v0), each
+        robot's own v0 with a speed per robot."""
         return self.v0 * (SPEED_RATE_MIN + 0.5 * SPEED_RATE_SPAN * (u.clamp(-1, 1) + 1))
 
     def readings(
@@ -244,9 +280,16 @@ class MazePhysics(nn.Module):
         crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
         return torch.where(crossing, 0.0, d2).amin(-1)
 
-    def observe(self, state: torch.Tensor, world: dict[str, torch.Tensor] | None = None):
+    def observe(
+        self,
+        state: torch.Tensor,
+        world: dict[str, torch.Tensor] | None = None,
+        v_scale: float | torch.Tensor | None = None,
+    ):
         """The observation (N, obs_dim) of robots in ``state``, in this physics' worlds or
-        in ``world`` (``world_tensors`` of one layout)."""
+        in ``world`` (``world_tensors`` of one layout; ``v_scale``: the pose's speed scale
+        of those robots, default this physics')."""
+        v_scale = self.v_scale if v_scale is None else v_scale
         walls = None if world is None else (world["wall_a"], world["wall_e"])
         target_centre = self.target_centre if world is None else world["target_centre"]
         obs = self.readings(state[:, X:THETA], state[:, THETA], walls)
@@ -256,7 +299,7 @@ class MazePhysics(nn.Module):
                     state[:, X] / self.world_size,
                     state[:, Y] / self.world_size,
                     state[:, THETA] / TWO_PI,
-                    state[:, V] / (SPEED_RATE_MAX * self.v0),
+                    state[:, V] / v_scale,
                 ],
                 dim=-1,
             )

@@ -378,3 +378,83 @@ def test_a_reset_mask_of_the_wrong_dtype_or_shape_is_refused_by_name(mask, shown
         ValueError, match=rf"_reset must be a bool mask of shape \(4, 1\), got {re.escape(shown)}"
     ):
         env.reset(TensorDict({"_reset": mask}, batch_size=[4]))
+
+
+# -- a speed per robot -------------------------------------------------------------------
+
+SPEEDS = [20.0, 30.0, 40.0, 55.0, 62.5, 35.0]  # cycled over the robots
+
+
+def _rows(td) -> torch.Tensor:
+    nxt = td["next"]
+    keys = ("observation", "pose", "speed", "reward", "done", "success", "collision")
+    keys += ("progress",) if "progress" in nxt.keys() else ()
+    return torch.cat([nxt[k].float() for k in keys], -1)
+
+
+def _lockstep(multi: MazeEnv, singles: list[MazeEnv], steps: int) -> int:
+    """Step the env of many robots and one env per robot with the same random actions
+    (resets as a collector does them); every robot's rows must be equal bitwise. Returns
+    the episodes the robots finished."""
+    g, n = torch.Generator().manual_seed(3), multi.batch_size.numel()
+    td, tds, ended = multi.reset(), [e.reset() for e in singles], 0
+    for i, first in enumerate(tds):  # the start, at each robot's own speed
+        assert torch.equal(td["observation"][i], first["observation"][0]), i
+    for t in range(steps):
+        td["steer"] = torch.rand(n, 1, generator=g) * 2 - 1
+        td["speed_cmd"] = torch.rand(n, 1, generator=g) * 2 - 1
+        td["speed_on"] = torch.rand(n, 1, generator=g) < 0.5
+        out, td = multi.step_and_maybe_reset(td)
+        rows = _rows(out)
+        for i, single in enumerate(singles):
+            mine = tds[i]
+            for key in ("steer", "speed_cmd", "speed_on"):
+                mine[key] = out[key][i : i + 1]
+            alone, tds[i] = single.step_and_maybe_reset(mine)
+            assert torch.equal(rows[i], _rows(alone)[0]), (t, i)
+        ended += int(out["next", "done"].sum())
+    return ended
+
+
+@pytest.mark.parametrize("maze", ["maze1", "maze3"])  # maze3 observes the speed / v0
+def test_robots_at_their_own_speeds_step_bitwise_like_envs_of_one_speed(maze):
+    """Eager: every reading, pose, speed, reward and flag of every step, across resets; 18
+    robots, so the physics' vector kernels and their tails both carry robots."""
+    speeds = [SPEEDS[i % len(SPEEDS)] for i in range(18)]
+    kw = dict(speed_control=True, progress=True)
+    multi = MazeEnv(maze, batch_size=[18], speed=speeds, **kw)
+    singles = [MazeEnv(maze, batch_size=[1], speed=v, **kw) for v in speeds]
+    assert _lockstep(multi, singles, 60) > 6
+    assert [multi.robot_layout(i).settings.v0 for i in range(18)] == speeds
+
+
+def test_robots_in_their_own_levels_at_their_own_speeds_step_like_one_env_each():
+    """Each new level a robot draws starts at the robot's own speed (and observes it)."""
+    from envs.generation import CorridorFamily
+    from envs.levels import LevelSet
+
+    levels = LevelSet.train(CorridorFamily(), 20)
+    kw = dict(speed_control=True, pose_in_obs=True)
+    speeds = SPEEDS[:5]
+    multi = MazeEnv(levels, batch_size=[5], speed=speeds, level_streams=range(5), **kw)
+    singles = [
+        MazeEnv(levels, batch_size=[1], speed=v, level_streams=[i], **kw)
+        for i, v in enumerate(speeds)
+    ]
+    assert _lockstep(multi, singles, 120) > 10
+    assert int(multi.level_episodes.min()) > 1  # every robot has drawn a new level
+    assert multi.robot_layout(3).settings.v0 == speeds[3]
+
+
+def test_one_speed_for_every_robot_is_the_env_of_that_speed():
+    """A list of equal speeds is the single-speed env itself (v0 a float, as always)."""
+    env = MazeEnv("maze3", batch_size=[3], speed=[30.0] * 3)
+    assert not env.physics.per_robot_speed and env.physics.v0 == 30.0
+    assert MazeEnv("maze3", batch_size=[3], speed=[30.0, 31.0, 30.0]).physics.per_robot_speed
+
+
+def test_a_bad_speed_per_robot_is_named():
+    with pytest.raises(ValueError, match="speed has 2 entries for 3 robots"):
+        MazeEnv("maze1", batch_size=[3], speed=[30.0, 40.0])
+    with pytest.raises(Exception, match=r"speed=1e\+06"):
+        MazeEnv("maze1", batch_size=[2], speed=[30.0, 1e6])
