@@ -241,6 +241,42 @@ def test_a_frozen_seed_stores_and_learns_nothing():
     assert all(torch.equal(a, p[1]) for a, p in zip(before, after, strict=True))
 
 
+def test_a_seeds_updates_do_not_depend_on_how_many_seeds_share_the_stack():
+    """Seed 0 alone and beside five others (18 modules: the update's vector kernels and
+    their tails both carry modules), fed the same transitions: bitwise the same weights,
+    targets and Adam moments after 220 rounds (ATen's vector and scalar float32 pow once
+    gave bias corrections that differ in the last bit, first at step 168 of beta 0.999)."""
+    alone, stacked = (
+        StackedAgent(get_method("mdac"), seeds, 25, NetworkConfig(), LearnerConfig(), NOISE)
+        for seeds in ([0], [0, 1, 2, 3, 4, 5])
+    )
+    for r in range(220):
+        data = [transitions(1, 25, 0.5, seed=100 * r + i) for i in range(6)]
+        alone.store(data[0])
+        stacked.store(torch.cat(data))
+        alone.update()
+        stacked.update()
+    assert int(alone.updates.min()) > 170
+    for kind in ("params", "target"):
+        for group, params in getattr(alone, kind).items():
+            for name, p in params.items():
+                assert torch.equal(p[0], getattr(stacked, kind)[group][name][0]), (kind, name)
+    for moment, groups in alone.adam.items():
+        for group, params in groups.items():
+            for name, p in params.items():
+                assert torch.equal(p[0], stacked.adam[moment][group][name][0]), (moment, name)
+
+
+def test_elementwise_pow_gives_each_element_what_it_gets_alone():
+    from mdac.agents.stacked_update import elementwise_pow
+
+    t = torch.arange(1, 3001, dtype=torch.float32)
+    for beta in (0.9, 0.999):
+        base = torch.full_like(t, beta)
+        alone = torch.stack([base[i : i + 1] ** t[i : i + 1] for i in range(len(t))]).flatten()
+        assert torch.equal(elementwise_pow(base, t), alone), beta
+
+
 @pytest.mark.parametrize("steps_before", [0, 5, 8, 13])
 def test_seed_stream_resumes_where_it_stopped(steps_before):
     stream = SeedStream([3, 4], salt=7, shape=(2,), kind="normal", device="cpu", chunk=4)

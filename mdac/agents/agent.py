@@ -67,7 +67,12 @@ class SeedBookkeeping:
     random stream per module and seed) and which seeds still learn (``live``)."""
 
     def __init__(
-        self, method: Method, seeds: list[int], robots_per_seed: int, noise: dict[str, dict], device
+        self,
+        method: Method,
+        seeds: list[int],
+        robots_per_seed: int,
+        noise: dict[str, dict] | list[dict[str, dict]],  # for every seed, or one per seed
+        device,
     ):
         self.method, self.seeds, self.robots = method, list(seeds), robots_per_seed
         self.device = torch.device(device)

@@ -9,7 +9,8 @@ batched run is a separate run of seed k. A single run is the case S = 1.
 
 Sigma decays linearly from ``sigma_init`` to ``sigma_end`` over ``anneal_episodes`` of the
 seed's finished episodes (``sigma_at``, the one annealing formula); each module has its own
-schedule (the same for all by default; ``noise.per_module`` sets them apart).
+schedule (the same for all by default; ``noise.per_module`` sets them apart), and the seeds
+of a stacked group each their member's.
 """
 
 from __future__ import annotations
@@ -87,28 +88,36 @@ class SeedNoise(nn.Module):
 
 
 class Exploration:
-    """The noise of every module of S seeds: per module a schedule, a sigma per seed and a
-    stream. ``schedules``: module -> {sigma_init, sigma_end, anneal_episodes}."""
+    """The noise of every module of S seeds: per module and seed a schedule, a sigma per
+    seed and a stream per module. ``schedules``: module -> {sigma_init, sigma_end,
+    anneal_episodes}, for every seed, or a list of such, one per seed."""
 
     def __init__(
         self,
         action_keys: dict[str, str],
         seeds: list[int],
         robots_per_seed: int,
-        schedules: dict[str, dict],
+        schedules: dict[str, dict] | list[dict[str, dict]],
         device,
     ):
-        self.schedules = {
-            m: (
-                float(schedules[m]["sigma_init"]),
-                float(schedules[m]["sigma_end"]),
-                int(schedules[m]["anneal_episodes"]),
-            )
+        per_seed = [schedules] * len(seeds) if isinstance(schedules, dict) else list(schedules)
+        if len(per_seed) != len(seeds):
+            raise ValueError(f"{len(per_seed)} noise schedules for {len(seeds)} seeds")
+        self.schedules = {  # module -> per seed (sigma_init, sigma_end, anneal_episodes)
+            m: [
+                (
+                    float(seed[m]["sigma_init"]),
+                    float(seed[m]["sigma_end"]),
+                    int(seed[m]["anneal_episodes"]),
+                )
+                for seed in per_seed
+            ]
             for m in action_keys
         }
         self.episodes = [0] * len(seeds)  # each seed's finished episodes
         self.sigma = {
-            m: torch.full((len(seeds),), self.schedules[m][0], device=device) for m in action_keys
+            m: torch.tensor([init for init, _, _ in self.schedules[m]], device=device)
+            for m in action_keys
         }
         self.streams = {
             m: SeedStream(seeds, _NOISE_SALT + k, (robots_per_seed, 1), "normal", device)
@@ -129,7 +138,7 @@ class Exploration:
         """Seed i finished an episode."""
         self.episodes[i] += 1
         for m, sigma in self.sigma.items():
-            sigma[i] = sigma_at(self.episodes[i], *self.schedules[m])
+            sigma[i] = sigma_at(self.episodes[i], *self.schedules[m][i])
 
     def state_dict(self) -> dict:
         return {
@@ -141,6 +150,6 @@ class Exploration:
         self.episodes = list(state["episodes"])
         for i, n in enumerate(self.episodes):
             for m, sigma in self.sigma.items():
-                sigma[i] = sigma_at(n, *self.schedules[m])
+                sigma[i] = sigma_at(n, *self.schedules[m][i])
         for m, stream in self.streams.items():
             stream.load_state_dict(state["streams"][m])

@@ -15,7 +15,17 @@ seed k (tested bitwise on the CPU):
 - every random number (each module's exploration noise, each module's batch indices) comes
   from a per-seed stream (``SeedStream``) indexed by the step, never from a shared generator;
 - each seed has its own episode counter, noise annealing, evaluations and budget; a seed that
-  has spent its budget is frozen (stores and learns nothing) while the others go on.
+  has spent its budget is frozen (stores and learns nothing) while the others go on;
+- no operation gives a seed bits that depend on where it sits in the stack (the Adam bias
+  correction's pow: ``stacked_update.elementwise_pow``).
+
+The seeds of one stack may also be members of different configs (a sweep's conditions):
+every value that changes no tensor's shape (``mdac.config.members.MEMBER_VALUES``) is then
+per seed. The learner's values enter the update as per-module tensors
+(``learner_values``), each seed's noise schedules its exploration, its progress weights the
+reward it stores; the world's speed is the env's, per robot. Seed j of member k equals a
+run of member k alone (tested bitwise on the CPU), and a stack whose members share every
+value equals a seed-batched run of them.
 
 The policy is still the design's hierarchical actor (``make_policy``): manager, steering
 worker and speed worker are each a ``TensorDictModule``, followed by its noise, then the
@@ -39,8 +49,14 @@ from mdac.agents.exploration import SeedStream
 from mdac.agents.memory import StackedMemory
 from mdac.agents.networks import make_actors, make_networks
 from mdac.agents.policy import make_policy
-from mdac.agents.stacked_update import Params, StackedModule, StackedUpdate, stack_parameters
-from mdac.agents.storage import stored_steps
+from mdac.agents.stacked_update import (
+    Params,
+    StackedModule,
+    StackedUpdate,
+    learner_values,
+    stack_parameters,
+)
+from mdac.agents.storage import Weight, stored_steps
 from mdac.compat import stacked_state
 from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
 from mdac.methods import ACTION_KEYS, Method
@@ -82,7 +98,11 @@ class StackedActor(nn.Module):
 
 
 class StackedAgent(SeedBookkeeping):
-    """S agents of one method: stacked modules, memories, noise and one update."""
+    """S agents of one method: stacked modules, memories, noise and one update.
+
+    ``learner``, ``noise`` and ``progress_weights`` are each one value for every seed, or a
+    list of one per seed (the seeds of a group's members); the learners' shapes
+    (``buffer_size``, ``batch_size``) must agree."""
 
     def __init__(
         self,
@@ -90,17 +110,24 @@ class StackedAgent(SeedBookkeeping):
         seeds: list[int],
         obs_dim: int,
         network: NetworkConfig,
-        learner: LearnerConfig,
-        noise: dict[str, dict],  # per module: sigma_init, sigma_end, anneal_episodes
+        learner: LearnerConfig | list[LearnerConfig],
+        noise: dict[str, dict] | list[dict[str, dict]],  # per module: sigma_init, ...
         robots_per_seed: int = 1,
         device: str | torch.device = "cpu",
         compile_update: bool = False,
         worker: WorkerConfig | None = None,
-        progress_weights: dict[str, float] | None = None,
+        progress_weights: dict[str, float] | list[dict[str, float]] | None = None,
     ):
         super().__init__(method, seeds, robots_per_seed, noise, device)
-        self.config, self.worker = learner, worker or WorkerConfig()
-        self.progress_weights = progress_weights or {}
+        learners = _per_seed(learner, len(self.seeds), "learner")
+        for key in ("buffer_size", "batch_size"):
+            if len({getattr(c, key) for c in learners}) > 1:
+                raise ValueError(f"learner.{key} differs between the seeds of one stack")
+        self.config, self.worker = learners[0], worker or WorkerConfig()
+        self.progress_weights = self._robot_weights(
+            _per_seed(progress_weights or {}, len(self.seeds), "progress_weights"),
+            list(method.modules),
+        )
         self.modules = list(method.modules)
         self.network, self.obs_dim = network, obs_dim
         S, K = len(self.seeds), len(self.modules)
@@ -112,16 +139,20 @@ class StackedAgent(SeedBookkeeping):
                 nets.setdefault(group, []).extend(by_module[m].module for m in self.modules)
         # The networks are these modules: the update and the policy call them with stacked
         # parameters; the modules themselves only lend their code (and initial weights).
-        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], learner, self.worker)
+        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], self.worker)
+        # Each module's learner values, (S*K,) as the update sees the modules (seed-major).
+        self.values = {
+            k: v.repeat_interleave(K) for k, v in learner_values(learners, self.device).items()
+        }
         self.groups = ("actor", *self.update_step.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
         self.params = {g: by_seed(stack_parameters(nets[g])) for g in self.groups}  # (S, K, .)
         self.target = _map(self.params, torch.clone)
         self.adam = {k: _map(self.params, torch.zeros_like) for k in ("exp_avg", "exp_avg_sq")}
         self.updates = torch.zeros(S, K, dtype=torch.int64, device=self.device)  # Adam steps
-        self.memory = StackedMemory(S, K, learner.buffer_size, obs_dim, self.device)
+        self.memory = StackedMemory(S, K, self.config.buffer_size, obs_dim, self.device)
 
-        batch_shape = (K, learner.batch_size)
+        batch_shape = (K, self.config.batch_size)
         self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, batch_shape, "uniform", device)}
         if self.worker.policy_noise > 0:  # TD3's target smoothing, drawn per seed
             self.streams["smoothing"] = SeedStream(
@@ -146,6 +177,19 @@ class StackedAgent(SeedBookkeeping):
             "target": {g: flat(self.target[g]) for g in self.groups},
             "adam": {k: {g: flat(v[g]) for g in self.groups} for k, v in self.adam.items()},
         }
+
+    def _robot_weights(self, per_seed: list[dict[str, float]], modules: list[str]):
+        """Per module its progress weight: a float where every seed has the same, else an
+        (S * robots, 1) tensor of each robot's seed's (``mdac.agents.storage.Weight``)."""
+        out: dict[str, Weight] = {}
+        for m in modules:
+            weights = [float(w.get(m, 0.0)) for w in per_seed]
+            if len(set(weights)) == 1:
+                out[m] = weights[0]
+            else:
+                rows = torch.tensor(weights, device=self.device).repeat_interleave(self.robots)
+                out[m] = rows.unsqueeze(-1)
+        return out
 
     def _actor_modules(self, stacked: Params) -> dict[str, TensorDictModule]:
         return {
@@ -197,7 +241,13 @@ class StackedAgent(SeedBookkeeping):
         modules."""
         f = self._flat
         loss_actor, loss_value = self._step(
-            f["live"], f["target"], f["adam"], self.updates.view(-1), active.reshape(-1), batch
+            f["live"],
+            f["target"],
+            f["adam"],
+            self.updates.view(-1),
+            active.reshape(-1),
+            batch,
+            self.values,
         )
         S, K = active.shape
         nan = torch.full_like(loss_actor, float("nan"))
@@ -255,6 +305,15 @@ class StackedAgent(SeedBookkeeping):
         self.exploration.load_state_dict(state["exploration"])
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])
+
+
+def _per_seed(value, seeds: int, name: str) -> list:
+    """One value for every seed, or a list of one per seed, as a list of one per seed."""
+    if not isinstance(value, (list, tuple)):
+        return [value] * seeds
+    if len(value) != seeds:
+        raise ValueError(f"{name}: {len(value)} entries for {seeds} seeds")
+    return list(value)
 
 
 def _map(groups: dict[str, Params], fn) -> dict[str, Params]:

@@ -5,7 +5,8 @@ shared reward, as (s_t, a_t, r_t, s_t+1, terminated); the module a gate gates (M
 worker) stores only the steps on which its gate opened, i.e. on which it acted (MAZES.md,
 "The three methods"; the gate: ``mdac.methods.GATES``). With ``reward=per_module`` a
 module's stored reward is the shared one plus its weight x the env's ``progress`` of that
-step (``module_reward``).
+step (``module_reward``). A module's weight is a float, or (the seeds of a stacked group
+weighting it differently) a tensor of one weight per step's robot.
 
 Both update paths call ``stored_steps`` and only lay its answer out their own way: the
 reference path into one TorchRL ``ReplayBuffer`` per module, the stacked path into one
@@ -30,18 +31,31 @@ class StoredSteps(NamedTuple):
     keep: torch.Tensor | None  # (N,) bool: the steps it stores; None: all of them
 
 
-def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: float):
-    """The shared reward plus this module's own term, ``weight`` x geodesic progress."""
+Weight = float | torch.Tensor  # a float, or (N, 1): each robot's
+
+
+def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: Weight):
+    """The shared reward plus this module's own term, ``weight`` x geodesic progress; with
+    a weight per robot, the shared reward itself where a robot's weight is 0 (as a float
+    weight of 0 leaves it: the same bits)."""
+    if isinstance(weight, torch.Tensor):
+        return torch.where(weight != 0, reward + weight * progress, reward)
     return reward if not weight else reward + weight * progress
 
 
+def weighted(progress_weights: dict[str, Weight]) -> bool:
+    """Does any module learn from progress? (A weight per robot is one that differs between
+    robots, so some robot's is not 0: no look at its values, no device sync per step.)"""
+    return any(isinstance(w, torch.Tensor) or w for w in progress_weights.values())
+
+
 def stored_steps(
-    method: Method, steps: TensorDictBase, progress_weights: dict[str, float]
+    method: Method, steps: TensorDictBase, progress_weights: dict[str, Weight]
 ) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""
     nxt = steps.get("next")
     reward = nxt.get("reward")
-    progress = nxt.get("progress") if any(progress_weights.values()) else None
+    progress = nxt.get("progress") if weighted(progress_weights) else None
     out = {}
     for m in method.modules:
         keep = steps.get(GATE_KEY).reshape(-1) if m == method.gated else None

@@ -1,9 +1,11 @@
 """The builders of a run's parts from its typed config: its world, its env, where each
 seed's records go. (The agent's builder, the one place that picks the update path, is
-``mdac.agents.make_agent``.)"""
+``mdac.agents.make_agent``.) The env's builders also take a group's member configs
+(``mdac.config.members``): one env of every member's robots, each at its member's speed."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import torch
@@ -13,7 +15,14 @@ from envs.generation import FAMILIES
 from envs.layout import LayoutError, MazeLayout, resolve_layout
 from envs.levels import LevelSet
 from mdac.config import RunConfig
+from mdac.config.members import check_group, group_seeds, per_seed
 from mdac.methods import get_method
+
+Members = RunConfig | Sequence[RunConfig]  # one run's config, or a group's member configs
+
+
+def _members(config: Members) -> list[RunConfig]:
+    return check_group([config] if isinstance(config, RunConfig) else config)
 
 
 def make_layout(config: RunConfig) -> MazeLayout | LevelSet:
@@ -30,13 +39,13 @@ def make_layout(config: RunConfig) -> MazeLayout | LevelSet:
     return levels.with_overrides(config.speed, overrides_key="maze.settings", **m.settings)
 
 
-def greedy_levels(world: MazeLayout | LevelSet, config: RunConfig):
+def greedy_levels(world: MazeLayout | LevelSet, config: Members):
     """The world and streams of the training's greedy evaluations, one robot per seed: with a
     level set seed s always drives training level s (cyclically), so that one evaluation
     compares with the next."""
     if not isinstance(world, LevelSet):
         return world, None
-    return world.replace(draw_mode="fixed"), config.seed_list
+    return world.replace(draw_mode="fixed"), group_seeds(_members(config))
 
 
 def greedy_level(world: LevelSet, seed: int) -> int:
@@ -45,15 +54,31 @@ def greedy_level(world: LevelSet, seed: int) -> int:
     return int(fixed.draw(torch.tensor([seed]), torch.tensor([0]))[0])
 
 
-def level_streams(config: RunConfig, batch: int) -> list[int]:
+def level_streams(config: Members, batch: int) -> list[int]:
     """Each robot's stream of level draws: robot j of seed s draws as stream s x num_envs
-    + j, so a seed plays the same levels trained alone or beside other seeds."""
-    n = config.train.num_envs
-    return [(config.seed + i // n) * n + i % n for i in range(batch)]
+    + j, so a seed plays the same levels trained alone or beside other seeds (or members)."""
+    members = _members(config)
+    n, seeds = members[0].train.num_envs, group_seeds(members)
+    if len(members) == 1:  # a run's seeds also count on past seed_list (batch > seeds)
+        return [(members[0].seed + i // n) * n + i % n for i in range(batch)]
+    return [seeds[i // n] * n + i % n for i in range(batch)]
+
+
+def robot_speeds(config: Members, batch: int) -> list[float] | None:
+    """Each robot's v0 (its member's world's), the robots split evenly over the stack's
+    seeds, seed after seed; None for one run (its world's own speed)."""
+    members = _members(config)
+    if len(members) == 1:
+        return None
+    slots = per_seed(members)
+    if batch % len(slots):
+        raise ValueError(f"{batch} robots do not split evenly over {len(slots)} seeds")
+    v0 = {id(c): float(make_layout(c).settings.v0) for c in members}  # each checked by key
+    return [v0[id(slots[i // (batch // len(slots))])] for i in range(batch)]
 
 
 def make_env(
-    config: RunConfig,
+    config: Members,
     batch: int | None = None,
     layout: MazeLayout | LevelSet | None = None,
     streams: list[int] | None = None,
@@ -61,20 +86,25 @@ def make_env(
     """The training env: ``num_envs`` robots per seed, seed after seed (or ``batch`` robots),
     in ``layout`` (already resolved, e.g. the world a run stored) or the config's world.
     With a level set each robot draws its own levels, from ``streams`` (one per robot;
-    default ``level_streams``)."""
-    world = layout or make_layout(config)
-    batch = batch or config.train.num_envs * config.seeds
+    default ``level_streams``). A group's members: every member's seeds, member after
+    member, each robot at its member's speed (``robot_speeds``)."""
+    members = _members(config)
+    first = members[0]
+    world = layout or make_layout(first)
+    batch = batch or first.train.num_envs * len(group_seeds(members))
     if isinstance(world, LevelSet) and streams is None:
-        streams = level_streams(config, batch)
+        streams = level_streams(members, batch)
     return MazeEnv(
         world,
         batch_size=[batch],
+        speed=robot_speeds(members, batch),
         level_streams=streams,
-        speed_control=get_method(config.method).speed_control,
-        device=config.device,
-        compile_physics=config.train.compile_physics,
-        target_in_obs=config.obs.target,
-        progress=any(config.reward.weights().values()),  # a module is rewarded for it
+        speed_control=get_method(first.method).speed_control,
+        device=first.device,
+        compile_physics=first.train.compile_physics,
+        target_in_obs=first.obs.target,
+        # a module is rewarded for it
+        progress=any(w for c in members for w in c.reward.weights().values()),
     )
 
 
