@@ -62,6 +62,7 @@ class BatchedLauncher(Launcher):
     ) -> Sequence[JobReturn]:
 
         from mdac.composition import hydra_files, typed, without_hydra
+        from mdac.config.members import group_indices
         from mdac.training.job import JobSpec, run_jobs
         from mdac.training.stop import Stopped
 
@@ -84,9 +85,7 @@ class BatchedLauncher(Launcher):
             task_cfg = without_hydra(sweep_config)
             composed.append((list(overrides), task_cfg, sweep_config, run_dir))
             specs.append(JobSpec(typed(task_cfg), run_dir, hydra_files(task_cfg, hydra_cfg)))
-        # One job per group until a stack's members may differ in values (issue 27, item 1:
-        # mdac.config.members decides the groups); each group already trains as run_jobs.
-        groups = [[i] for i in range(len(specs))]
+        groups = group_indices([s.config for s in specs])  # mdac.config.members decides
         if self.max_group is not None:
             groups = [
                 g[i : i + self.max_group] for g in groups for i in range(0, len(g), self.max_group)

@@ -15,7 +15,6 @@ One training step, for every robot of the batched env:
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 
 from torchrl.collectors import Collector
@@ -41,19 +40,16 @@ def train(jobs: list[Job]) -> list[dict]:
     configs = [s.config for s in starts]
     first, layout = configs[0], starts[0].layout
     restored = [s.restored for s in starts]
-    # One config, or a group's (the builders take a group's configs: mdac.config.members).
-    members = configs[0] if len(configs) == 1 else configs
 
     # Env (every robot of every seed of every job in one batch), agent, records, collector.
     seed_everything(first.seed)
-    env = make_env(members, layout=layout)
-    greedy_world, greedy_streams = greedy_levels(layout, members)  # an evaluation slot a seed
+    env = make_env(configs, layout=layout)
+    greedy_world, greedy_streams = greedy_levels(layout, configs)  # an evaluation slot a seed
     seeds = sum(c.seeds for c in configs)
-    eval_env = make_env(members, batch=seeds, layout=greedy_world, streams=greedy_streams)
+    eval_env = make_env(configs, batch=seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
-    agent = make_agent(members, obs_dim)
-    # validation.levels / .mazes (a group's are one): every slot of the stack in each world
-    held_out = validation_envs(dataclasses.replace(first, seeds=seeds), layout, obs_dim)
+    agent = make_agent(configs, obs_dim)
+    held_out = validation_envs(configs, layout, obs_dim)  # validation.levels / .mazes, or none
     records = [
         {"config": j.resolved, "world": s.world, "code": s.code, "obs_dim": obs_dim}
         for j, s in zip(jobs, starts, strict=True)

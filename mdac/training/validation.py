@@ -15,11 +15,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 
 from envs import MazeEnv
 from envs.layout import MazeLayout
 from envs.levels import LevelSet
 from mdac.config import RunConfig
+from mdac.config.members import group_seeds
 from mdac.training.builders import (
     check_observation_width,
     evaluation_levels,
@@ -33,22 +35,25 @@ FIGURES = ("success_rate", "mean_speed", "mean_steps", "arrival_speed")
 
 
 def validation_envs(
-    config: RunConfig, world: MazeLayout | LevelSet, obs_dim: int
+    config: RunConfig | Sequence[RunConfig], world: MazeLayout | LevelSet, obs_dim: int
 ) -> dict[str, MazeEnv]:
-    """Every validation world's env, each robot of every seed in it (seed after seed), made
+    """Every validation world's env, each robot of every slot of the stack in it (slot after
+    slot, each at its member's speed: ``config`` is one run's config or a group's), made
     before training so that a world the policy cannot read is refused before the run."""
-    v = config.validation
-    eager = dataclasses.replace(
-        config, train=dataclasses.replace(config.train, compile_physics=False)
-    )  # one rollout each: a compile would cost more than it saves
+    members = [config] if isinstance(config, RunConfig) else list(config)
+    v, slots = members[0].validation, len(group_seeds(members))  # a group shares validation.*
+    eager = [  # one rollout each: a compile would cost more than it saves
+        dataclasses.replace(c, train=dataclasses.replace(c.train, compile_physics=False))
+        for c in members
+    ]
     envs = {}
     if v.levels:
         levels = evaluation_levels(world, "validation", v.levels)
         assert levels.split == "validation", levels  # never the test levels
-        streams = list(range(levels.count)) * config.seeds  # robot j of each seed: level j
+        streams = list(range(levels.count)) * slots  # robot j of each slot: level j
         envs[LEVELS] = make_env(eager, len(streams), levels, streams)
     for maze in v.mazes:
-        envs[maze] = make_env(eager, config.seeds, zero_shot_layout(world, maze))
+        envs[maze] = make_env(eager, slots, zero_shot_layout(world, maze))
     for name, env in envs.items():
         check_observation_width(env, obs_dim, f"validation on {name} (validation.levels / .mazes)")
     return envs
