@@ -1,0 +1,91 @@
+"""``hydra/launcher=batched``: a multirun's jobs that differ only in values trained as one
+stack, each job's directory as if it had run alone."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from jobs import EAGER, ROOT, rows, train_job, train_py
+
+from mdac.record.files import read_summary
+from mdac.record.layout import EPISODES, EVALS
+
+COMMON = (
+    "method=mdac",
+    "train.episodes=8",
+    "eval.interval=2",
+    "checkpoint.interval=3",
+    "threads=1",
+)
+# Two gammas x two speeds x one seed: four jobs of one group (values only).
+SWEEP = ("learner.gamma=0.9,0.99", "speed=30,40")
+JOBS = [  # (overrides of the job alone, its directory in the sweep)
+    (("learner.gamma=0.9", "speed=30"), "maze1/mdac/v0_30/learner.gamma=0.9/seed0"),
+    (("learner.gamma=0.99", "speed=30"), "maze1/mdac/v0_30/learner.gamma=0.99/seed0"),
+    (("learner.gamma=0.9", "speed=40"), "maze1/mdac/v0_40/learner.gamma=0.9/seed0"),
+    (("learner.gamma=0.99", "speed=40"), "maze1/mdac/v0_40/learner.gamma=0.99/seed0"),
+]
+
+
+def _files(run: Path) -> dict[str, str]:
+    return {name: (run / name).read_text() for name in (EPISODES, EVALS)}
+
+
+def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path, capfd):
+    sweep = tmp_path / "sweep"
+    train_py("-m", "hydra/launcher=batched", *EAGER, *COMMON, *SWEEP, f"hydra.sweep.dir={sweep}")
+    assert "4 jobs in 1 group(s)" in "".join(capfd.readouterr())  # Hydra's log, on the console
+    for overrides, where in JOBS:
+        alone = train_job(tmp_path / "alone" / where, *COMMON, *overrides)
+        run = sweep / where
+        assert _files(run) == _files(tmp_path / "alone" / where), where
+        summary = read_summary(run / "summary.json")
+        assert summary["world"] == alone["world"] and summary["updates"] == alone["updates"]
+
+
+def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd):
+    sweep = tmp_path / "sweep"
+    train_py(
+        "-m",
+        "hydra/launcher=batched",
+        *EAGER,
+        *COMMON,
+        "train.episodes=2",
+        "learner.batch_size=16,32",  # a shape: two stacks
+        f"hydra.sweep.dir={sweep}",
+    )
+    log = "".join(capfd.readouterr())
+    assert "2 jobs in 2 group(s)" in log
+    assert "a group of its own (differs from job 0 in learner.batch_size)" in log
+    assert len(list(sweep.rglob("summary.json"))) == 2
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="a checkpoint holds no env state: robots of the other jobs are mid-episode when "
+    "it is written, and a resumed group starts them afresh (issue 27, open)",
+)
+def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tmp_path):
+    """kill -9 of the group's process between two checkpoints, then the same command with
+    resume=true: every job's rows are those of the group that was never stopped."""
+    args = ["-m", "hydra/launcher=batched", *EAGER, *COMMON, "train.episodes=12", *SWEEP]
+    train_py(*args, f"hydra.sweep.dir={tmp_path / 'straight'}")
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "train.py", *args, f"hydra.sweep.dir={killed}"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = killed / JOBS[0][1] / EPISODES
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if first.exists() and len(rows(first)) >= 4:  # past its checkpoint at 3
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.02)
+    assert proc.wait() == -signal.SIGKILL, "the group ended before it could be killed"
+    train_py(*args, "resume=true", f"hydra.sweep.dir={killed}")
+    for _, where in JOBS:
+        assert _files(killed / where) == _files(tmp_path / "straight" / where), where
