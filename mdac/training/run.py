@@ -323,7 +323,7 @@ class TrainingRun:
             )
         ]
         job.summary = job.writer.summaries(per_seed, final, provenance, job_validation)
-        log.info("finished %s: %s", job.directory.path, job.summary)
+        log.info("finished %s: %d seed(s)", job.directory.path, job.n)
 
     def close(self) -> None:
         self.bar.close()
