@@ -130,6 +130,7 @@ class MazeEnv(EnvBase):
         self.register_buffer("_obs", self.physics.start_obs.expand(self.n_robots, -1).clone())
         if self.levels is not None:
             self._place(list(range(self.n_robots)), self._level.tolist())
+        self._resume: dict[str, torch.Tensor] | None = None  # resume_at's, for the next reset
         self._make_specs()
 
     def _robot_speeds(self, speed) -> tuple[float | None, list[float] | None]:
@@ -215,6 +216,31 @@ class MazeEnv(EnvBase):
             return layout
         return resolve_layout(layout, self.speeds[index])
 
+    # -- where the robots are, saved and restored ---------------------------------------
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """Every robot's state, observation and (a level set) level and episode count, as a
+        training checkpoint saves it: mid-episode robots go on from there (``resume_at``)."""
+        out = {"state": self._state.clone(), "observation": self._obs.clone()}
+        if self.levels is not None:
+            out |= {"level": self._level.clone(), "level_episodes": self._episodes.clone()}
+        return out
+
+    def resume_at(self, saved: dict[str, torch.Tensor]) -> None:
+        """The next full reset puts every robot back where ``saved`` (``state_dict``) had it,
+        mid-episode, instead of at the start: what a resumed run's collector resets to."""
+        expected = set(self.state_dict())
+        if set(saved) != expected:
+            raise ValueError(
+                f"a saved env state has keys {sorted(saved)}, expected {sorted(expected)}"
+            )
+        for key, value in saved.items():
+            if value.shape[0] != self.n_robots:
+                raise ValueError(
+                    f"a saved env state's {key!r} is for {value.shape[0]} robots, "
+                    f"not {self.n_robots}"
+                )
+        self._resume = saved
+
     # -- readable state -----------------------------------------------------------------
     @property
     def state(self) -> torch.Tensor:
@@ -290,6 +316,8 @@ class MazeEnv(EnvBase):
                 f"_reset must be a bool mask of shape {(*self.batch_size, 1)}, got "
                 f"{mask.dtype} of shape {tuple(mask.shape)}"
             )
+        if mask is None and self._resume is not None:  # a resumed run: where it stopped
+            return self._reset_to_saved()
         if self.levels is not None:  # every robot that restarts draws its next level
             robots = (
                 range(self.n_robots)
@@ -305,6 +333,10 @@ class MazeEnv(EnvBase):
             rows = mask.reshape(self.n_robots, 1)
             self._state.copy_(torch.where(rows, self.physics.start_state, self._state))
             self._obs.copy_(torch.where(rows, self.physics.start_obs, self._obs))
+        return self._reset_values()
+
+    def _reset_values(self) -> TensorDictBase:
+        """What a reset returns: every robot's observation, pose and speed, nothing done."""
         no = torch.zeros(self.n_robots, 1, dtype=torch.bool, device=self.device)
         values = {
             "observation": self._obs.clone(),
@@ -319,6 +351,17 @@ class MazeEnv(EnvBase):
         if self.physics.progress:
             values["progress"] = torch.zeros(self.n_robots, 1, device=self.device)
         return self._shaped(values)
+
+    def _reset_to_saved(self) -> TensorDictBase:
+        saved, self._resume = self._resume, None
+        if self.levels is not None:
+            self._level.copy_(saved["level"])
+            self._episodes.copy_(saved["level_episodes"])
+            self._place(list(range(self.n_robots)), self._level.tolist())
+            self.layout = self.levels.layout(int(self._level[0]))
+        self._state.copy_(saved["state"])
+        self._obs.copy_(saved["observation"])
+        return self._reset_values()
 
     def _set_seed(self, seed: int | None) -> None:
         # The world is deterministic: a seed changes nothing here (randomness lives in policies).

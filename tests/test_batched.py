@@ -9,7 +9,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
 from jobs import EAGER, ROOT, rows, train_job, train_py
 
 from mdac.record.files import read_summary
@@ -65,11 +64,6 @@ def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd)
     assert len(list(sweep.rglob("summary.json"))) == 2
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a checkpoint holds no env state: robots of the other jobs are mid-episode when "
-    "it is written, and a resumed group starts them afresh (issue 27, open)",
-)
 def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tmp_path):
     """kill -9 of the group's process between two checkpoints, then the same command with
     resume=true: every job's rows are those of the group that was never stopped."""

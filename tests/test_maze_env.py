@@ -458,3 +458,39 @@ def test_a_bad_speed_per_robot_is_named():
         MazeEnv("maze1", batch_size=[3], speed=[30.0, 40.0])
     with pytest.raises(Exception, match=r"speed=1e\+06"):
         MazeEnv("maze1", batch_size=[2], speed=[30.0, 1e6])
+
+
+@pytest.mark.parametrize("world", ["maze3", "levels"])
+def test_an_env_resumed_from_its_saved_state_steps_on_as_if_it_had_not_stopped(world):
+    """What a checkpoint saves of the robots (``state_dict``) and a resumed run's first reset
+    puts back (``resume_at``): mid-episode robots, each in its level, step on bitwise."""
+    from envs.generation import CorridorFamily
+    from envs.levels import LevelSet
+
+    def make():
+        if world == "levels":
+            levels = LevelSet.train(CorridorFamily(), 5)
+            return MazeEnv(levels, batch_size=[6], speed_control=True, level_streams=list(range(6)))
+        return MazeEnv(world, batch_size=[6], speed_control=True)
+
+    gen = torch.Generator().manual_seed(0)
+    straight = make()
+
+    def uniform() -> torch.Tensor:
+        return torch.rand(6, 1, generator=gen) * 2 - 1
+
+    moves = [actions(straight, uniform(), uniform(), uniform() > 0) for _ in range(60)]
+    td = straight.reset()
+    for move in moves[:30]:
+        td = straight.step_and_maybe_reset(td.update(move))[1]
+    saved = straight.state_dict()
+    resumed = make()
+    resumed.resume_at(saved)
+    td_resumed = resumed.reset()
+    assert torch.equal(td_resumed["observation"], td["observation"])
+    for move in moves[30:]:
+        out, td = straight.step_and_maybe_reset(td.update(move))
+        out_r, td_resumed = resumed.step_and_maybe_reset(td_resumed.update(move))
+        assert torch.equal(out["next", "observation"], out_r["next", "observation"])
+        assert torch.equal(out["next", "reward"], out_r["next", "reward"])
+    assert torch.equal(straight.state, resumed.state)

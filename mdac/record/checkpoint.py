@@ -8,8 +8,8 @@ needs more is refused, naming it.
 
 What it holds (``checkpoint_payload``): the agent's state, the run's counters (as
 ``RunCounters.to_dict``), the RNG states, the typed settings (``dataclasses.asdict`` of the
-run's config), and the run's record: the resolved config, the world, the code and the
-observation width.
+run's config), where each robot is mid-episode (``robots``; checkpoints before it held none),
+and the run's record: the resolved config, the world, the code and the observation width.
 """
 
 from __future__ import annotations
@@ -40,14 +40,16 @@ class CheckpointError(ValueError):
 
 
 def checkpoint_payload(
-    agent: dict, counters: RunCounters, rng: dict, settings: dict, record: dict
+    agent: dict, counters: RunCounters, rng: dict, settings: dict, record: dict, robots: dict
 ) -> dict:
-    """``record``: ``config`` (the resolved config, or None), ``world``, ``code``, ``obs_dim``."""
+    """``record``: ``config`` (the resolved config, or None), ``world``, ``code``, ``obs_dim``;
+    ``robots``: where each robot is, mid-episode (the env's state and the episodes' sums)."""
     return {
         "agent": agent,
         "counters": counters.to_dict(),
         "rng": rng,
         "settings": settings,
+        "robots": robots,
         **record,
     }
 

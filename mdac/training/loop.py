@@ -57,8 +57,8 @@ def train(jobs: list[Job]) -> list[dict]:
     run = TrainingRun(jobs, agent, eval_env, records, env, held_out)
     run.open()
     resumed = [r for r in restored if r is not None]
-    if resumed and env.levels is not None:  # each robot's next level, as if
-        env.set_level_episodes(run.level_episodes())  # the run had not stopped
+    if resumed:  # jobs resume together from one step (run_jobs): their robots as they were
+        run.resume_robots()
     collector = Collector(
         env,
         agent.policy,

@@ -19,6 +19,7 @@ import time
 from collections import deque
 
 import numpy as np
+import torch
 from tqdm.auto import tqdm
 
 from mdac.agents.agent import Losses, TrainingAgent, losses_of
@@ -98,7 +99,7 @@ class TrainingRun:
         env,
         validation_envs: dict | None = None,
     ):
-        self.agent, self.eval_env = agent, eval_env
+        self.agent, self.eval_env, self.env = agent, eval_env, env
         self.validation_envs = validation_envs or {}  # validation worlds, every slot in each
         self.jobs: list[JobState] = []
         for job, record in zip(jobs, records, strict=True):
@@ -150,9 +151,23 @@ class TrainingRun:
             desc=desc,
         )
 
-    def level_episodes(self) -> list[int]:
-        """The episodes each robot of a level set had finished at its job's checkpoint."""
-        return [e for j in self.jobs for e in j.counters.level_episodes]
+    def resume_robots(self) -> None:
+        """Every robot as the jobs' checkpoints left it, mid-episode (the env, at the next
+        reset, and the episodes' sums so far); a checkpoint written before they held the
+        robots: each robot begins a new episode (of a level set: its next level)."""
+        saved = [j.restored.get("robots") for j in self.jobs]
+        if all(s is not None for s in saved):
+            robots = {k: torch.cat([s[k] for s in saved]) for k in saved[0]}
+            self.env.resume_at({k: v for k, v in robots.items() if not k.startswith("tracker/")})
+            self.tracker.load_state_dict(
+                {
+                    k.removeprefix("tracker/"): v
+                    for k, v in robots.items()
+                    if k.startswith("tracker/")
+                }
+            )
+        elif self.level_env is not None:  # each robot's next level, as if it had not stopped
+            self.env.set_level_episodes([e for j in self.jobs for e in j.counters.level_episodes])
 
     def episodes(self) -> int:
         return sum(j.counters.episodes for j in self.jobs)
@@ -280,18 +295,23 @@ class TrainingRun:
     def checkpoint(self, jobs: list[JobState]) -> None:
         self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
         agent, rng = self.agent.state_dict(), rng_state()
+        robots = {
+            **self.env.state_dict(),
+            **{f"tracker/{k}": v for k, v in self.tracker.state_dict().items()},
+        }
         for j in jobs:
+            mine = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
             j.counters.seconds = j.seconds_before + time.perf_counter() - self.started
             j.counters.advance()
             if self.level_env is not None:  # every robot is inside an episode it began
-                robots = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
-                j.counters.level_episodes = (self.level_env.level_episodes[robots] - 1).tolist()
+                j.counters.level_episodes = (self.level_env.level_episodes[mine] - 1).tolist()
             payload = checkpoint_payload(
                 agent=slice_seeds(agent, j.offset, j.n, len(self.slots)),
                 counters=j.counters,
                 rng=rng,
                 settings=dataclasses.asdict(j.config),
                 record=j.record,
+                robots={k: v[mine].clone() for k, v in robots.items()},
             )
             j.writer.checkpoint(payload)
 

@@ -16,6 +16,15 @@ class EpisodeTracker:
         zeros = lambda: torch.zeros(n_robots, dtype=torch.float64, device=device)
         self.ret, self.steps, self.speed, self.acted = zeros(), zeros(), zeros(), zeros()
 
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """The sums of the episodes in progress (a checkpoint's: a resumed run finishes them)."""
+        return {"return": self.ret, "steps": self.steps, "speed": self.speed, "acted": self.acted}
+
+    def load_state_dict(self, state: dict[str, torch.Tensor]) -> None:
+        for mine, key in ((self.ret, "return"), (self.steps, "steps"), (self.speed, "speed")):
+            mine.copy_(state[key])
+        self.acted.copy_(state["acted"])
+
     def add(self, steps: TensorDictBase) -> list[dict]:
         """``steps``: one env step of every robot, flat ``[n_robots]``."""
         nxt = steps.get("next")
