@@ -26,7 +26,7 @@ from mdac.agents.agent import Losses, TrainingAgent, losses_of
 from mdac.agents.seed_slices import slice_seeds
 from mdac.record.checkpoint import checkpoint_payload, counters_of
 from mdac.record.counters import RunCounters, SeedCounters
-from mdac.record.files import seed_summary
+from mdac.record.files import EPISODE_FIELDS, seed_summary
 from mdac.record.writer import RunWriter
 from mdac.training.greedy import greedy_episodes, summarize
 from mdac.training.loggers import rewind_logger
@@ -247,16 +247,9 @@ class TrainingRun:
         if job.logger is None:
             return
         prefix, episode, logger = job.prefix[k], row["episode"], job.logger
-        for key in (
-            "return",
-            "steps",
-            "success",
-            "collision",
-            "mean_speed",
-            "speed_worker_fraction",
-            "noise_scale",
-        ):
-            logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
+        for key in EPISODE_FIELDS:  # the CSV row's figures, as the logger's scalars
+            if key not in ("episode", "frames"):
+                logger.log_scalar(f"{prefix}train/{key}", row[key], step=episode)
         for m in self.noise_modules[id(job)]:
             logger.log_scalar(f"{prefix}noise/{m}", self.agent.noise_scale(i, m), step=episode)
         for name, values in losses_of(losses, i).items():
