@@ -3,12 +3,14 @@ stack, each job's directory as if it had run alone."""
 
 from __future__ import annotations
 
+import importlib.util
 import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
+import pytest
 from jobs import EAGER, ROOT, rows, train_job, train_py
 
 from mdac.record.files import read_summary
@@ -83,3 +85,36 @@ def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tm
     train_py(*args, "resume=true", f"hydra.sweep.dir={killed}")
     for _, where in JOBS:
         assert _files(killed / where) == _files(tmp_path / "straight" / where), where
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is None,
+    reason="needs hydra_plugins.hydra_joblib_launcher: pip install -e '.[sweeps]'",
+)
+def test_groups_go_out_through_an_inner_launcher_each_group_one_of_its_jobs(tmp_path):
+    """hydra.launcher.inner=joblib: the two groups (two batch sizes) train in two joblib
+    processes, each as one stack of its two seeds; every job as it would alone."""
+    sweep, alone = tmp_path / "sweep", tmp_path / "alone"
+    args = (*EAGER, *COMMON, "train.episodes=3", "method=ddpg")
+    train_py(
+        "-m",
+        "hydra/launcher=batched",
+        "hydra.launcher.inner=joblib",
+        "+hydra.launcher.inner_params.n_jobs=2",
+        *args,
+        "learner.batch_size=16,32",
+        "seed=0,1",
+        f"hydra.sweep.dir={sweep}",
+    )
+    for batch in (16, 32):
+        for seed in (0, 1):
+            where = f"maze1/ddpg/v0_default/learner.batch_size={batch}/seed{seed}"
+            train_job(
+                alone / where,
+                *COMMON,
+                "train.episodes=3",
+                "method=ddpg",
+                f"learner.batch_size={batch}",
+                f"seed={seed}",
+            )
+            assert _files(sweep / where) == _files(alone / where), where

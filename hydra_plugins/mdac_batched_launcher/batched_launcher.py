@@ -16,10 +16,12 @@ running them. The model it follows is hydra-joblib-launcher's ``launch``.
 # No ``from __future__ import annotations``: Hydra loads plugins outside sys.modules, where
 # a dataclass cannot resolve string annotations.
 import dataclasses
+import functools
 import logging
+import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Optional
+from typing import Any, Dict, Optional  # noqa: UP035 (structured config types)
 
 from hydra.core.config_store import ConfigStore
 from hydra.core.hydra_config import HydraConfig
@@ -36,6 +38,11 @@ class BatchedLauncherConf:
     _target_: str = "hydra_plugins.mdac_batched_launcher.batched_launcher.BatchedLauncher"
     # At most this many jobs in one group (None: as many as can share a stack).
     max_group: Optional[int] = None  # noqa: UP045 (a structured config's type)
+    # Where the groups train: basic (this process, one group after the other) or another
+    # launcher of hydra/launcher (joblib, submitit_local, submitit_slurm, ...), each of its
+    # jobs one group; inner_params: that launcher's settings (n_jobs, partition, ...).
+    inner: str = "basic"
+    inner_params: Dict[str, Any] = dataclasses.field(default_factory=dict)  # noqa: UP006
 
 
 ConfigStore.instance().store(
@@ -43,11 +50,27 @@ ConfigStore.instance().store(
 )
 
 
+GROUP_ENV = "MDAC_BATCHED_GROUP"  # which group an inner launcher's job trains
+
+
+def train_group(groups: list, cfg: DictConfig) -> list:
+    """An inner launcher's job: the group its ``hydra.job.env_set`` names, as one stack."""
+    from mdac.training.job import run_jobs
+
+    return run_jobs(groups[int(os.environ[GROUP_ENV])])
+
+
 class BatchedLauncher(Launcher):
-    def __init__(self, max_group: int | None = None) -> None:
+    def __init__(
+        self,
+        max_group: int | None = None,
+        inner: str = "basic",
+        inner_params: dict | None = None,
+    ) -> None:
         if max_group is not None and max_group < 1:
             raise ValueError(f"hydra.launcher.max_group={max_group}: expected >= 1 or null")
-        self.max_group = max_group
+        self.max_group, self.inner = max_group, inner
+        self.inner_params = dict(inner_params or {})
         self.config: DictConfig | None = None
         self.hydra_context: HydraContext | None = None
         self.task_function: TaskFunction | None = None
@@ -63,8 +86,7 @@ class BatchedLauncher(Launcher):
 
         from mdac.composition import hydra_files, typed, without_hydra
         from mdac.config.members import group_indices
-        from mdac.training.job import JobSpec, run_jobs
-        from mdac.training.stop import Stopped
+        from mdac.training.job import JobSpec
 
         setup_globals()
         assert self.config is not None and self.hydra_context is not None
@@ -91,20 +113,17 @@ class BatchedLauncher(Launcher):
                 g[i : i + self.max_group] for g in groups for i in range(0, len(g), self.max_group)
             ]
         log.info("batched launcher: %d jobs in %d group(s)", len(specs), len(groups))
-        returns: list[JobReturn | None] = [None] * len(specs)
         for group in groups:
             for i in group:
                 log.info(
                     "\t#%d : %s", initial_job_idx + i, " ".join(filter_overrides(composed[i][0]))
                 )
-            try:
-                results = run_jobs([specs[i] for i in group])
-                status = JobStatus.COMPLETED
-            except Stopped as stop:  # checkpointed: the sweep stops, as train.py would
-                log.error("%s", stop)
-                raise SystemExit(128 + stop.signum) from None
-            except Exception as err:  # the group's jobs fail together; the sweeper decides
-                results, status = [err] * len(group), JobStatus.FAILED
+        if self.inner == "basic":
+            outcomes = [self._train_here([specs[i] for i in g]) for g in groups]
+        else:
+            outcomes = self._train_through_inner(groups, specs, composed, initial_job_idx)
+        returns: list[JobReturn | None] = [None] * len(specs)
+        for group, (results, status) in zip(groups, outcomes, strict=True):
             for i, result in zip(group, results, strict=True):
                 overrides, task_cfg, sweep_config, run_dir = composed[i]
                 returns[i] = JobReturn(
@@ -117,3 +136,48 @@ class BatchedLauncher(Launcher):
                     _return_value=result,
                 )
         return returns
+
+    @staticmethod
+    def _train_here(specs: list) -> tuple[list, JobStatus]:
+        """A group in this process: its jobs' summaries, or its error for each."""
+        from mdac.training.job import run_jobs
+        from mdac.training.stop import Stopped
+
+        try:
+            return run_jobs(specs), JobStatus.COMPLETED
+        except Stopped as stop:  # checkpointed: the sweep stops, as train.py would
+            log.error("%s", stop)
+            raise SystemExit(128 + stop.signum) from None
+        except Exception as err:  # the group's jobs fail together; the sweeper decides
+            return [err] * len(specs), JobStatus.FAILED
+
+    def _train_through_inner(self, groups, specs, composed, initial_job_idx) -> list:
+        """Each group as one job of the inner launcher (its first job's overrides, so its
+        Hydra job directory is that job's run directory); each job's summary back."""
+        from hydra.core.plugins import Plugins
+
+        try:
+            node = ConfigStore.instance().load(f"hydra/launcher/{self.inner}.yaml").node
+        except Exception:
+            raise ValueError(
+                f"hydra.launcher.inner={self.inner!r}: no such launcher (hydra/launcher/"
+                f"{self.inner}); joblib and submitit come with pip install -e '.[sweeps]'"
+            ) from None
+        config = self.config.copy()
+        with open_dict(config):
+            config.hydra.launcher = OmegaConf.merge(node, self.inner_params)
+        task = functools.partial(train_group, [[specs[i] for i in g] for g in groups])
+        inner = Plugins.instance().instantiate_launcher(
+            hydra_context=self.hydra_context, task_function=task, config=config
+        )
+        batch = [
+            [*composed[g[0]][0], f"++hydra.job.env_set.{GROUP_ENV}={k}"]
+            for k, g in enumerate(groups)
+        ]
+        outcomes = []
+        for group, ret in zip(groups, inner.launch(batch, initial_job_idx), strict=True):
+            if ret.status == JobStatus.COMPLETED:
+                outcomes.append((ret.return_value, JobStatus.COMPLETED))
+            else:
+                outcomes.append(([ret._return_value] * len(group), JobStatus.FAILED))
+        return outcomes
