@@ -66,6 +66,7 @@ def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd)
     assert len(list(sweep.rglob("summary.json"))) == 2
 
 
+@pytest.mark.slow  # two groups of four jobs and a process (about a minute on a quiet machine)
 def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tmp_path):
     """kill -9 of the group's process between two checkpoints, then the same command with
     resume=true: every job's rows are those of the group that was never stopped."""
@@ -87,6 +88,7 @@ def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tm
         assert _files(killed / where) == _files(tmp_path / "straight" / where), where
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(
     importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is None,
     reason="needs hydra_plugins.hydra_joblib_launcher: pip install -e '.[sweeps]'",
