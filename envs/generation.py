@@ -32,14 +32,14 @@ from typing import Any, ClassVar
 import numpy as np
 
 from envs.layout import (
-    ROBOT_RADIUS,
     LayoutError,
     MazeLayout,
     MazeSettings,
-    _segments_touch,
     parse_layout,
+    segments_touch,
     wall_distance,
 )
+from envs.robot import DT, RAY_RANGE, ROBOT_RADIUS, SPEED_RATE_MIN
 
 # Bump when the way levels are drawn or built changes (a level of the same seed and
 # parameters would differ): runs record it, and refuse to resume or evaluate under another.
@@ -227,8 +227,6 @@ def bypass_radius(shift: float, length: float) -> float:
 
 def generate_corridor(family: CorridorFamily, seed: int) -> MazeLayout:
     """Level ``seed`` of ``family``: the first draw of its stream that passes every check."""
-    from envs.physics import DT, RAY_RANGE, SPEED_RATE_MIN  # the physics' constants
-
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise LayoutError(f"a level seed must be a non-negative integer, got {seed!r}")
     s = family.settings
@@ -433,9 +431,9 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
 
 def _segment_distance(p0, p1, q0, q1) -> float:
     """Least distance between segments p0-p1 and q0-q1 (0 where they cross or touch): the
-    layouts' own checks (``_segments_touch``, ``wall_distance``), for two segments."""
+    layouts' own checks (``segments_touch``, ``wall_distance``), for two segments."""
     p, q = np.array([[*p0, *p1]]), np.array([[*q0, *q1]])
-    if _segments_touch(p, q)[0, 0]:
+    if segments_touch(p, q)[0, 0]:
         return 0.0
     return float(
         min(wall_distance(np.array([p0, p1]), q).min(), wall_distance(np.array([q0, q1]), p).min())

@@ -28,7 +28,8 @@ from envs.compilation import CompiledOrEager
 from envs.generation import CorridorFamily
 from envs.layout import LayoutError, MazeLayout, resolve_layout
 from envs.levels import INFINITE, LevelSet, seeds_text
-from envs.physics import N_RAYS, STEPS, THETA, MazePhysics, V, X, Y
+from envs.physics import STEPS, THETA, MazePhysics, V, X, Y
+from envs.robot import N_RAYS
 
 
 class MazeGymEnv(gym.Env):

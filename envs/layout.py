@@ -20,8 +20,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from envs.robot import DT, ROBOT_RADIUS, SPEED_RATE_MAX
+
 LAYOUT_DIR = Path(__file__).parent / "layouts"
-ROBOT_RADIUS = 10.0  # MAZES.md "Robot": a disk of radius 10.
 # Validation floods the free space on a 1-unit grid (world_size^2 cells): 2000 keeps that to
 # seconds and a few hundred MB; the paper's world is 500.
 MAX_WORLD_SIZE = 2000.0
@@ -97,7 +98,7 @@ def resolve_layout(
         return layout
     settings = layout.settings.replace(what=overrides_key, **overrides)
     key = "speed" if speed is not None else f"{overrides_key}.v0"
-    _check_step(settings, layout.world_size, key)
+    check_step(settings, layout.world_size, key)
     return dataclasses.replace(layout, settings=settings)
 
 
@@ -227,7 +228,7 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     if not 0 < world_size <= MAX_WORLD_SIZE:
         raise LayoutError(f"world_size must be in (0, {MAX_WORLD_SIZE:g}], got {world_size:g}")
     _check_inside_world(walls, start, target, world_size)
-    _check_step(settings, world_size, "settings.v0")
+    check_step(settings, world_size, "settings.v0")
     turns = _turns(raw["turns"], world_size) if raw.get("turns") is not None else None
     generated = raw.get("generated")
     if generated is not None and not (
@@ -251,11 +252,9 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     return layout
 
 
-def _check_step(settings: MazeSettings, world_size: float, key: str) -> None:
+def check_step(settings: MazeSettings, world_size: float, key: str) -> None:
     """One step may not cross more than the world: beyond that a speed means nothing, and a
     large enough one overflows the pose (``speed=1e38`` once drove a robot to inf)."""
-    from envs.physics import DT, SPEED_RATE_MAX  # the physics' constants, used once there
-
     v_max = world_size / (SPEED_RATE_MAX * DT)
     if settings.v0 > v_max:
         raise LayoutError(
@@ -357,7 +356,7 @@ def _cross(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
-def _segments_touch(p, q) -> np.ndarray:
+def segments_touch(p, q) -> np.ndarray:
     """(n, m) matrix: does edge i of p intersect or touch edge j of q (both (k, 4) arrays)?"""
     a, b = p[:, None, :2], p[:, None, 2:]
     c, d = q[None, :, :2], q[None, :, 2:]
@@ -404,7 +403,7 @@ def _check_inside_world(walls, start, target, world_size: float) -> None:
 def _check_crossings(layout: MazeLayout) -> None:
     edges = [np.hstack([r[:-1], r[1:]]) for r in layout.walls]
     for i, e in enumerate(edges):
-        hits = _segments_touch(e, e)
+        hits = segments_touch(e, e)
         n = len(e)
         idx = np.arange(n)
         # Neighbouring edges share a vertex by construction; anything else touching is a crossing.
@@ -416,7 +415,7 @@ def _check_crossings(layout: MazeLayout) -> None:
             j, k = bad[0]
             raise LayoutError(f"walls[{i}] is self-crossing: edge {j} meets edge {k}")
         for m in range(i + 1, len(edges)):
-            bad = np.argwhere(_segments_touch(e, edges[m]))
+            bad = np.argwhere(segments_touch(e, edges[m]))
             if len(bad):
                 raise LayoutError(
                     f"walls[{i}] edge {bad[0][0]} crosses walls[{m}] edge {bad[0][1]}"

@@ -23,7 +23,7 @@ from typing import Any
 import torch
 
 from envs.generation import FAMILIES, GENERATOR_VERSION, CorridorFamily
-from envs.layout import LayoutError, MazeLayout, MazeSettings, layout_digest
+from envs.layout import LayoutError, MazeLayout, MazeSettings, check_step, layout_digest
 
 TEST_START = 1_000_000  # test levels are seeds from here; training seeds stay below it
 VALIDATION_START = 2_000_000  # validation levels are seeds from here; test seeds stay below it
@@ -112,14 +112,12 @@ class LevelSet:
     ) -> LevelSet:
         """This set with its world settings overridden as ``resolve_layout`` overrides a
         layout's (``speed`` is v0); the levels' geometry stays the family's."""
-        from envs.layout import _check_step
-
         if speed is not None:
             overrides["v0"] = speed
         if not overrides:
             return self
         settings = self.settings.replace(what=overrides_key, **overrides)
-        _check_step(
+        check_step(
             settings, self.world_size, "speed" if speed is not None else f"{overrides_key}.v0"
         )
         return dataclasses.replace(self, settings=settings)

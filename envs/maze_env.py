@@ -34,7 +34,8 @@ from torchrl.envs import EnvBase
 from envs.compilation import CompiledOrEager
 from envs.layout import MazeLayout, resolve_layout
 from envs.levels import LevelSet
-from envs.physics import N_RAYS, STATE_DIM, THETA, MazePhysics, V, X
+from envs.physics import STATE_DIM, THETA, MazePhysics, V, X
+from envs.robot import N_RAYS
 
 log = logging.getLogger(__name__)
 

@@ -19,17 +19,20 @@ import numpy as np
 import torch
 from torch import nn
 
-from envs.layout import ROBOT_RADIUS, LayoutError, MazeLayout, geodesic_field, grid_node
+from envs.layout import LayoutError, MazeLayout, geodesic_field, grid_node
+from envs.robot import (
+    DT,
+    N_RAYS,
+    RAY_FAN,
+    RAY_RANGE,
+    ROBOT_RADIUS,
+    SPEED_RATE_MAX,
+    SPEED_RATE_MIN,
+    SPEED_RATE_SPAN,
+)
 
 log = logging.getLogger(__name__)
 
-N_RAYS = 25
-RAY_RANGE = 50.0
-RAY_FAN = math.pi / 2  # rays at theta + linspace(-90deg, +90deg, 25)
-DT = 0.1
-SPEED_RATE_MIN = 0.4  # u = -1 -> 0.4 v0; u = +1 -> 1.4 v0
-SPEED_RATE_SPAN = 1.0
-SPEED_RATE_MAX = SPEED_RATE_MIN + SPEED_RATE_SPAN
 POSE_DIM = 4  # x, y, theta, v appended to the readings when pose is observed
 TARGET_DIM = 3  # the target's bearing (cos, sin) and distance, when it is observed
 X, Y, THETA, V, STEPS = range(5)

@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from envs.layout import ROBOT_RADIUS, MazeLayout
+from envs.layout import MazeLayout
+from envs.robot import N_RAYS, RAY_FAN, RAY_RANGE, ROBOT_RADIUS
 
 WALL = (20, 20, 20)
 TARGET = (120, 200, 120)
@@ -62,8 +63,6 @@ def render_frame(
 
     ``readings`` (normalized, 25) draws the rays; ``route`` ((T, 2) positions) the path so far.
     """
-    from envs.physics import N_RAYS, RAY_FAN, RAY_RANGE
-
     image, draw, view = _draw_maze(layout, size)
     x, y, theta = (float(v) for v in state[:3])
     if route is not None and len(route) > 1:
@@ -85,7 +84,7 @@ def render_frame(
 
 def render_layout(layout: MazeLayout, size: int = 500) -> np.ndarray:
     """The maze with the robot at its start pose and its start readings."""
-    from envs.physics import N_RAYS, MazePhysics
+    from envs.physics import MazePhysics
 
     physics = MazePhysics(layout)
     readings = physics.observe(physics.start_state[None])[0, :N_RAYS].numpy()

@@ -25,7 +25,7 @@ import torch
 
 from envs import MazeEnv
 from envs.generation import CorridorFamily, generate_corridor
-from envs.physics import SPEED_RATE_MIN
+from envs.robot import SPEED_RATE_MIN
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from drivers import reactive_steer  # noqa: E402 (the tests' scripted driver)

@@ -36,8 +36,9 @@ import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from envs.layout import ROBOT_RADIUS, MazeLayout, geodesic_field, resolve_layout  # noqa: E402
-from envs.physics import DT, RAY_RANGE, MazePhysics, X, Y  # noqa: E402
+from envs.layout import MazeLayout, geodesic_field, resolve_layout  # noqa: E402
+from envs.physics import MazePhysics, X, Y  # noqa: E402
+from envs.robot import DT, RAY_RANGE, ROBOT_RADIUS  # noqa: E402
 
 # Beam settings tried in turn until one passes: (position cell, heading bins per max_turn).
 # Merging states per cell keeps the beam diverse but is a heuristic: near a maze's limit a

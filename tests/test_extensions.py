@@ -15,7 +15,8 @@ from jobs import rows
 from omegaconf import OmegaConf
 
 from envs import MazeEnv
-from envs.layout import ROBOT_RADIUS, geodesic_field, resolve_layout
+from envs.layout import geodesic_field, resolve_layout
+from envs.robot import ROBOT_RADIUS
 from mdac.agents import make_agent
 from mdac.composition import compose, without_hydra
 from mdac.config import ConfigError

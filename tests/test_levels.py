@@ -33,7 +33,7 @@ from envs.layout import (
     parse_layout,
 )
 from envs.levels import INFINITE, TEST_START, VALIDATION_START, LevelSet
-from envs.physics import DT, RAY_RANGE, SPEED_RATE_MIN
+from envs.robot import DT, RAY_RANGE, SPEED_RATE_MIN
 from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
 

@@ -117,7 +117,7 @@ def test_a_layout_of_too_many_vertices_is_refused_before_any_quadratic_work(tmp_
         raise AssertionError("a layout of too many vertices reached the work it costs")
 
     monkeypatch.setattr(envs.layout, "_ring", never)
-    monkeypatch.setattr(envs.layout, "_segments_touch", never)
+    monkeypatch.setattr(envs.layout, "segments_touch", never)
     ring = [[20 + 0.05 * i, 20] for i in range(5000)] + [[300, 20], [300, 200], [20, 200], [20, 20]]
     path = write(tmp_path, "big.yaml", walls=[ring])
     with pytest.raises(LayoutError, match=r"5004 vertices in all; at most 1000"):

@@ -17,16 +17,9 @@ import numpy as np
 import torch
 
 from envs.layout import layout_digest, layout_to_dict
-from envs.physics import (
-    N_RAYS,
-    POSE_DIM,
-    RAY_FAN,
-    RAY_RANGE,
-    SPEED_RATE_MIN,
-    SPEED_RATE_SPAN,
-    TARGET_DIM,
-)
+from envs.physics import POSE_DIM, TARGET_DIM
 from envs.registration import CORRIDOR_ID, GYM_IDS
+from envs.robot import N_RAYS, RAY_FAN, RAY_RANGE, SPEED_RATE_MIN, SPEED_RATE_SPAN
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
 from mdac.record.checkpoint import read_checkpoint
 from mdac.record.layout import RunDirectory, checkpoint_of

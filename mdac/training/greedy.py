@@ -14,7 +14,7 @@ import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from envs import MazeEnv
-from envs.physics import N_RAYS
+from envs.robot import N_RAYS
 
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
