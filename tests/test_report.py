@@ -161,7 +161,7 @@ def test_holm_adjusts_every_finite_p_step_down_and_never_below_a_smaller_ones():
 def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method():
     """Each panel one method on one maze, its variants in colours that mean the same
     variant in every panel; labels name the maze once a report spans several."""
-    from mdac.analysis.plots import _facets, _names
+    from mdac.analysis.plots import _facets, condition_names
 
     groups = {
         (maze, method, v0, f"worker={worker}"): []
@@ -185,12 +185,13 @@ def test_a_report_of_several_mazes_and_variants_has_a_panel_per_maze_and_method(
         != colors[("maze2", "mdac", 50.0, "worker=td3")]
     )
     assert (
-        _names(groups)[("maze3", "mdac", 40.0, "worker=td3")] == "maze3, mdac, v0 = 40 (worker=td3)"
+        condition_names(groups)[("maze3", "mdac", 40.0, "worker=td3")]
+        == "maze3, mdac, v0 = 40 (worker=td3)"
     )
     one_maze = {("maze1", m, v0, ""): [] for m in ("ddpg", "mdac") for v0 in (40.0, 60.0)}
     panels, colors, series, columns = _facets(one_maze)
     assert list(panels) == [""] and len(set(colors.values())) == 4  # one panel, as before
-    assert _names(one_maze)[("maze1", "mdac", 60.0, "")] == "mdac, v0 = 60"
+    assert condition_names(one_maze)[("maze1", "mdac", 60.0, "")] == "mdac, v0 = 60"
 
 
 def test_the_report_rebuilds_from_the_kept_runs_alone(kept_report, tmp_path):

@@ -424,9 +424,9 @@ def _finite(node):
 
 def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) -> None:
     """Test success and the train - test gap against N (log axis; infinite at the right)."""
-    from mdac.analysis.plots import _plt
+    from mdac.analysis.plots import pyplot
 
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), dpi=120)
     finite = sorted({_order(r["levels"]) for r in table if r["levels"] != INFINITE})
     x_inf = (max(finite) * 10) if finite else 1.0
@@ -462,9 +462,9 @@ def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title
     """The first ROUTES_KEPT test levels, one row per arm (its largest N, its first seed),
     from their ``evaluations``: each greedy route coloured by speed, a cross where it ended
     without the target."""
-    from mdac.analysis.plots import _draw_maze, _plt
+    from mdac.analysis.plots import draw_maze, pyplot
 
-    plt = _plt()
+    plt = pyplot()
     chosen: dict[str, RunRecord] = {}
     for run in sorted(runs, key=lambda r: (arm(r), -_order(n_levels(r)), r.seed)):
         chosen.setdefault(arm(run), run)
@@ -480,7 +480,7 @@ def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title
         tests = evaluations[run.path]["test"]["per_level"][:levels]
         for col, episode in enumerate(tests):
             ax = axes[row][col]
-            _draw_maze(plt, ax, world.layout(episode["level"]))
+            draw_maze(plt, ax, world.layout(episode["level"]))
             route = np.asarray(episode["route"])
             points = ax.scatter(
                 route[:, 0],

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 
 from mdac.analysis.metrics import CORNER_RADIUS
-from mdac.analysis.statistics import _band, _smooth
+from mdac.analysis.statistics import bootstrap_band, moving_average
 
 
-def _label(condition, maze: bool = False, method: bool = True) -> str:
+def condition_label(condition, maze: bool = False, method: bool = True) -> str:
     """``[maze, ]method, v0 = 50 (variant)``: the maze where a report spans several, the
     method unless a panel's title already names it."""
     name, algo, v0, variant = condition
@@ -22,15 +22,15 @@ def _label(condition, maze: bool = False, method: bool = True) -> str:
     return head + (f" ({variant})" if variant else "")
 
 
-def _several_mazes(conditions) -> bool:
+def spans_several_mazes(conditions) -> bool:
     """Whether a report spans several mazes (then its labels name the maze)."""
     return len({c[0] for c in conditions}) > 1
 
 
-def _names(groups: dict) -> dict:
+def condition_names(groups: dict) -> dict:
     """Each condition's label for the whole report (tables, route panels)."""
-    several = _several_mazes(groups)
-    return {c: _label(c, maze=several) for c in groups}
+    several = spans_several_mazes(groups)
+    return {c: condition_label(c, maze=several) for c in groups}
 
 
 def _facets(groups: dict) -> tuple[dict[str, dict], dict, dict, int]:
@@ -40,7 +40,7 @@ def _facets(groups: dict) -> tuple[dict[str, dict], dict, dict, int]:
     panel; else one panel of every condition. Returns the panels (title -> conditions ->
     runs), each condition's colour and its label inside its panel, and the number of
     columns."""
-    several = _several_mazes(groups)
+    several = spans_several_mazes(groups)
     varied = any(c[3] for c in groups)
     panels: dict[str, dict] = {}
     series: dict = {}
@@ -51,14 +51,14 @@ def _facets(groups: dict) -> tuple[dict[str, dict], dict, dict, int]:
     speeds = any(len({c[2] for c in panel}) > 1 for panel in panels.values())
     for condition in groups:  # a variant is named alike in every panel, so coloured alike
         series[condition] = (
-            condition[3] if varied and not speeds else _label(condition, method=not varied)
+            condition[3] if varied and not speeds else condition_label(condition, method=not varied)
         )
     colors = {s: f"C{k}" for k, s in enumerate(dict.fromkeys(series.values()))}
     columns = len({c[1] for c in groups}) if varied else 1
     return panels, {c: colors[s] for c, s in series.items()}, series, min(columns, 3)
 
 
-def _plt():
+def pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
@@ -70,7 +70,7 @@ def _plt():
 def _curve_axes(groups: dict, height: float):
     """A figure of the ``_facets`` panels (a row, one maze, shares its y axis) and what to
     draw in each."""
-    plt = _plt()
+    plt = pyplot()
     panels, colors, series, cols = _facets(groups)
     rows = (len(panels) + cols - 1) // cols
     width = 8 if len(panels) == 1 else 6
@@ -100,7 +100,7 @@ def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, ti
             x = np.arange(1, length + 1)
             for row in raw:
                 ax.plot(x, row, color=color, alpha=0.05, lw=0.5)
-            mean, low, high = _band(np.stack([_smooth(row, smooth) for row in raw]))
+            mean, low, high = bootstrap_band(np.stack([moving_average(row, smooth) for row in raw]))
             ax.plot(x, mean, color=color, lw=1.8, label=f"{series[condition]} ({len(runs)} seeds)")
             ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
         ax.set(
@@ -121,8 +121,8 @@ def plot_success(groups: dict, path: Path, title: str, window: int = 5):
                 continue
             length = min(len(r.evals["episode"]) for r in runs)
             x = runs[0].evals["episode"][:length]
-            curves = [_smooth(r.evals["success_rate"][:length], window) for r in runs]
-            mean, low, high = _band(np.stack(curves))
+            curves = [moving_average(r.evals["success_rate"][:length], window) for r in runs]
+            mean, low, high = bootstrap_band(np.stack(curves))
             color = colors[condition]
             ax.plot(x, mean, color=color, lw=1.5, label=series[condition])
             ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
@@ -143,7 +143,7 @@ def _panel_title(text: str) -> str:
 
 
 def _panels(n: int, width: float, height: float):
-    plt = _plt()
+    plt = pyplot()
     cols = min(n, 3)
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(
@@ -155,10 +155,10 @@ def _panels(n: int, width: float, height: float):
 
 
 def plot_routes(groups: dict, path: Path, title: str):
-    names = _names(groups)
+    names = condition_names(groups)
     plt, fig, axes = _panels(len(groups), 3.6, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
-        _draw_maze(plt, ax, runs[0].layout)
+        draw_maze(plt, ax, runs[0].layout)
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):
             if r.greedy is None:
                 continue
@@ -181,7 +181,7 @@ def plot_routes(groups: dict, path: Path, title: str):
     plt.close(fig)
 
 
-def _draw_maze(plt, ax, layout) -> None:
+def draw_maze(plt, ax, layout) -> None:
     """Walls, target and the frame of the maze itself (not the whole world)."""
     for ring in layout.walls:
         ax.plot(ring[:, 0], ring[:, 1], color="black", lw=1.2)
@@ -198,11 +198,11 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
     region (where ``corner_speed`` is measured) dashed."""
     from matplotlib.collections import LineCollection
 
-    names = _names(groups)
+    names = condition_names(groups)
     plt, fig, axes = _panels(len(groups), 3.8, 3.8)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         v0 = condition[2]
-        _draw_maze(plt, ax, runs[0].layout)
+        draw_maze(plt, ax, runs[0].layout)
         for cx, cy in (runs[0].layout.turns or {}).get("tightest", []):
             ax.add_patch(
                 plt.Circle((cx, cy), CORNER_RADIUS, fill=False, ls="--", lw=0.7, color="grey")
@@ -230,7 +230,7 @@ def plot_speed_routes(groups: dict, path: Path, title: str):
 
 
 def plot_speeds(groups: dict, path: Path, title: str):
-    names = _names(groups)
+    names = condition_names(groups)
     plt, fig, axes = _panels(len(groups), 3.8, 2.6)
     for ax, (condition, runs) in zip(axes, groups.items(), strict=True):
         for k, r in enumerate(sorted(runs, key=lambda r: r.seed)):

@@ -45,14 +45,14 @@ from mdac.analysis import metrics
 from mdac.analysis.formatting import table_cell
 from mdac.analysis.generalization import TEST_LEVELS, generalization
 from mdac.analysis.plots import (
-    _label,
-    _names,
-    _several_mazes,
+    condition_label,
+    condition_names,
     plot_curves,
     plot_routes,
     plot_speed_routes,
     plot_speeds,
     plot_success,
+    spans_several_mazes,
 )
 from mdac.analysis.runs import find_runs, keep_runs
 from mdac.analysis.statistics import mean_ci, mean_difference
@@ -69,7 +69,7 @@ def table(groups: dict) -> tuple[list[dict], str]:
     """One row per condition: each metric of ``metrics.METRICS`` over its seeds (mean and
     CI), with its per-seed values; and the markdown table, every metric's definition under
     it. Refuses a condition whose runs drove at different turn rates."""
-    names = _names(groups)
+    names = condition_names(groups)
     rows = []
     for condition, runs in groups.items():
         per_seed = [metrics.run_metrics(r) for r in sorted(runs, key=lambda r: r.seed)]
@@ -127,7 +127,7 @@ def differences(rows: list[dict], maze: bool = False) -> tuple[list[dict], str]:
                     m.name: mean_difference([p[m.name] for p in a], [p[m.name] for p in b])
                     for m in compared
                 }
-                label = _label((name, later, v0, variant), maze=maze, method=False)
+                label = condition_label((name, later, v0, variant), maze=maze, method=False)
                 out.append(
                     {
                         "maze": name,
@@ -187,7 +187,7 @@ def report(
     plot_speeds(groups, out / "speed.png", title)
     plot_speed_routes(groups, out / "routes_speed.png", title)
     rows, markdown = table(groups)
-    contrasts, contrast_md = differences(rows, maze=_several_mazes(groups))
+    contrasts, contrast_md = differences(rows, maze=spans_several_mazes(groups))
     if contrast_md:
         markdown += "\n" + contrast_md
     worlds = ", ".join(sorted({f"{r['max_turn_deg']:g}deg" for r in rows}))

@@ -124,7 +124,7 @@ def holm(p_values) -> list[float]:
     return out.tolist()
 
 
-def _smooth(x: np.ndarray, window: int) -> np.ndarray:
+def moving_average(x: np.ndarray, window: int) -> np.ndarray:
     """Trailing moving average (shorter at the start), so episode t uses episodes <= t."""
     c = np.cumsum(np.insert(x, 0, 0.0))
     n = np.arange(1, len(x) + 1)
@@ -132,7 +132,7 @@ def _smooth(x: np.ndarray, window: int) -> np.ndarray:
     return (c[n] - c[lo]) / (n - lo)
 
 
-def _band(curves: np.ndarray, seed: int = 0, resamples: int = 1000):
+def bootstrap_band(curves: np.ndarray, seed: int = 0, resamples: int = 1000):
     """Mean over seeds (rows) and its 95% percentile-bootstrap band, per column."""
     rng = np.random.default_rng(seed)
     pick = rng.integers(0, len(curves), size=(resamples, len(curves)))

@@ -28,8 +28,8 @@ from mdac.config.sections import (
     TrainConfig,
     ValidationConfig,
     WorkerConfig,
-    _identity,
-    _section,
+    identity_field,
+    section_field,
 )
 from mdac.methods import METHODS, Method
 
@@ -43,26 +43,30 @@ MAZE_DEFAULTS = {
 
 @dataclasses.dataclass
 class RunConfig:
-    seed: int = _identity(0)  # seeds torch, numpy and random (the first seed, with seeds > 1)
-    seeds: int = _identity(1)  # train seeds seed..seed+seeds-1 in one process, batched
-    speed: float | None = _identity(None)  # default speed v0; null: the maze's own
+    seed: int = identity_field(0)  # seeds torch, numpy and random (the first seed, with seeds > 1)
+    seeds: int = identity_field(1)  # train seeds seed..seed+seeds-1 in one process, batched
+    speed: float | None = identity_field(None)  # default speed v0; null: the maze's own
     device: str = "cpu"  # torch device of the env, networks and replay buffers (e.g. cuda)
     threads: int | None = None  # torch.set_num_threads; null: torch's (1 suits parallel jobs)
     experiment: str | None = None  # the experiment preset's name (conf/experiment/)
     resume: bool = False  # continue from the checkpoint in the run directory
-    maze: MazeConfig = _section(MazeConfig)
-    method: Method = _identity(factory=lambda: dataclasses.replace(METHODS["mdac"]))  # what acts
-    train: TrainConfig = _section(TrainConfig)
-    learner: LearnerConfig = _identity(factory=LearnerConfig)  # one set for every module
-    worker: WorkerConfig = _identity(factory=WorkerConfig)  # conf/worker/: ddpg or td3
-    reward: RewardConfig = _identity(factory=RewardConfig)  # conf/reward/: shared, per_module
-    obs: ObsConfig = _identity(factory=ObsConfig)  # what the robot senses beyond the rays
-    network: NetworkConfig = _identity(factory=NetworkConfig)  # every actor and critic
-    noise: NoiseConfig = _identity(factory=NoiseConfig)  # the exploration it trained with
-    eval: EvalConfig = _section(EvalConfig)
-    validation: ValidationConfig = _section(ValidationConfig)  # held-out greedy figures at the end
-    checkpoint: CheckpointConfig = _section(CheckpointConfig)
-    logger: LoggerConfig = _section(LoggerConfig)
+    maze: MazeConfig = section_field(MazeConfig)
+    method: Method = identity_field(
+        factory=lambda: dataclasses.replace(METHODS["mdac"])
+    )  # what acts
+    train: TrainConfig = section_field(TrainConfig)
+    learner: LearnerConfig = identity_field(factory=LearnerConfig)  # one set for every module
+    worker: WorkerConfig = identity_field(factory=WorkerConfig)  # conf/worker/: ddpg or td3
+    reward: RewardConfig = identity_field(factory=RewardConfig)  # conf/reward/: shared, per_module
+    obs: ObsConfig = identity_field(factory=ObsConfig)  # what the robot senses beyond the rays
+    network: NetworkConfig = identity_field(factory=NetworkConfig)  # every actor and critic
+    noise: NoiseConfig = identity_field(factory=NoiseConfig)  # the exploration it trained with
+    eval: EvalConfig = section_field(EvalConfig)
+    validation: ValidationConfig = section_field(
+        ValidationConfig
+    )  # held-out greedy figures at the end
+    checkpoint: CheckpointConfig = section_field(CheckpointConfig)
+    logger: LoggerConfig = section_field(LoggerConfig)
 
     def __post_init__(self):
         # The maze's budgets are the defaults of the run's (null: take the maze's).

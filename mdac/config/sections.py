@@ -17,12 +17,13 @@ class ConfigError(ValueError):
     """A bad config value, named by its key as a user types it (``train.frames``)."""
 
 
-def _identity(default=dataclasses.MISSING, factory=dataclasses.MISSING):
+def identity_field(default=dataclasses.MISSING, factory=dataclasses.MISSING):
     """A field a resumed run must share with the run that wrote its checkpoint."""
     return dataclasses.field(default=default, default_factory=factory, metadata={"identity": True})
 
 
-def _section(cls):
+def section_field(cls):
+    """A section of the config, each of its keys marked (or not) on its own."""
     return dataclasses.field(default_factory=cls)
 
 
@@ -153,17 +154,19 @@ class WorkerConfig:
 @dataclasses.dataclass
 class MazeConfig:
     name: str = "maze1"  # the maze's name, in run directories and titles
-    layout: str | None = _identity("maze1")  # a shipped layout name or a layout .yaml's path
+    layout: str | None = identity_field("maze1")  # a shipped layout name or a layout .yaml's path
     episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
     noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
     # Overrides of the layout's settings (envs.layout.MazeSettings: step_reward,
     # collision_reward, success_divisor, max_steps, pose_in_obs, max_turn_deg); null keeps
     # the layout's value (and is dropped). Checked by the layout, which names the key.
-    settings: dict[str, Any] = _identity(factory=dict)
+    settings: dict[str, Any] = identity_field(factory=dict)
     # Generated levels instead of one layout (envs.generation, envs.levels): set layout=null.
-    family: str | None = _identity(None)  # the family's name (corridor); null: one layout
-    levels: Any = _identity(None)  # training levels: seeds [0, levels), or "infinite"
-    family_parameters: dict[str, Any] = _identity(factory=dict)  # CorridorFamily fields to change
+    family: str | None = identity_field(None)  # the family's name (corridor); null: one layout
+    levels: Any = identity_field(None)  # training levels: seeds [0, levels), or "infinite"
+    family_parameters: dict[str, Any] = identity_field(
+        factory=dict
+    )  # CorridorFamily fields to change
 
     def __post_init__(self):
         self.settings = {k: v for k, v in self.settings.items() if v is not None}
@@ -176,12 +179,12 @@ class MazeConfig:
 class TrainConfig:
     episodes: int | None = None  # episode budget per seed; null: the maze's (maze.episodes)
     frames: int | None = None  # optional cap on env steps x robots; whichever ends first
-    num_envs: int = _identity(1)  # robots collecting in parallel for each seed (paper: 1)
-    updates_per_step: int = _identity(1)  # gradient steps per module per env step (UTD ratio)
+    num_envs: int = identity_field(1)  # robots collecting in parallel for each seed (paper: 1)
+    updates_per_step: int = identity_field(1)  # gradient steps per module per env step (UTD ratio)
     compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
     # The stacked fast path, all modules (and seeds) in one update; false: the reference
     # path, one TorchRL DDPGLoss per module (one seed per process).
-    fused_update: bool = _identity(True)
+    fused_update: bool = identity_field(True)
     compile_update: bool = True  # torch.compile the fused update (~10 s once)
     progress: bool = True  # tqdm progress bar
 
@@ -195,9 +198,9 @@ class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma
 
 @dataclasses.dataclass
 class PerModuleNoise:
-    manager: ModuleNoise = _section(ModuleNoise)  # M0's gate decisions
-    steer: ModuleNoise = _section(ModuleNoise)  # M1, the steering worker
-    speed: ModuleNoise = _section(ModuleNoise)  # M2, the speed worker
+    manager: ModuleNoise = section_field(ModuleNoise)  # M0's gate decisions
+    steer: ModuleNoise = section_field(ModuleNoise)  # M1, the steering worker
+    speed: ModuleNoise = section_field(ModuleNoise)  # M2, the speed worker
 
 
 @dataclasses.dataclass
@@ -206,7 +209,7 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
     sigma_end: float = 0.0  # ... decaying linearly to this
     anneal_episodes: int | None = None  # over this many episodes; null: the maze's
     # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
-    per_module: PerModuleNoise = _section(PerModuleNoise)
+    per_module: PerModuleNoise = section_field(PerModuleNoise)
 
     def own(self, module: str) -> dict:
         """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
@@ -245,7 +248,7 @@ class RewardConfig:
     # also gets its own term, ``progress.<module>`` x the step's geodesic progress toward the
     # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
     name: str = "shared"
-    progress: ModuleWeights = _section(ModuleWeights)
+    progress: ModuleWeights = section_field(ModuleWeights)
 
     def weights(self) -> dict[str, float]:
         return dataclasses.asdict(self.progress)

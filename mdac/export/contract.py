@@ -254,14 +254,14 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
 # -- the graph --------------------------------------------------------------------------
 
 
-def _dumps(contract: dict) -> str:
+def contract_json(contract: dict) -> str:
     """Indented JSON with each list of numbers on one line: the walls stay readable."""
     text = json.dumps(contract, indent=2)
     numbers = re.compile(r"\[\s*(-?[\d.eE+-]+(?:,\s*-?[\d.eE+-]+)*)\s*\]")
     return numbers.sub(lambda m: "[" + ", ".join(re.split(r",\s*", m.group(1))) + "]", text) + "\n"
 
 
-def _refuse_foreign_contract(out: Path, contract: dict) -> None:
+def refuse_foreign_contract(out: Path, contract: dict) -> None:
     """The JSON is shared by ``x.pt2`` and ``x.onnx``. Refuse to overwrite it with another
     policy's contract while the other format's file still relies on it."""
     json_path = contract_path(out)

@@ -37,11 +37,11 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from mdac.analysis.evaluate import load_run
 from mdac.export.contract import (
     FORMATS,
-    _dumps,
-    _refuse_foreign_contract,
     build_contract,
     check_observation,
+    contract_json,
     contract_path,
+    refuse_foreign_contract,
 )
 
 log = logging.getLogger(__name__)
@@ -142,7 +142,7 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
     out = Path(out) if out else run_dir / "export" / f"policy.{fmt}"
     if out.suffix != f".{fmt}":
         raise ValueError(f"--out {out}: a {fmt} file must end in .{fmt}")
-    _refuse_foreign_contract(out, contract)
+    refuse_foreign_contract(out, contract)
     out.parent.mkdir(parents=True, exist_ok=True)
 
     width = contract["observation"]["width"]
@@ -152,7 +152,7 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
         export_pt2(graph, example, out)
     else:
         export_onnx(graph, example, out, keys)
-    contract_path(out).write_text(_dumps(contract))
+    contract_path(out).write_text(contract_json(contract))
     _check_agrees(out, graph, width)
     log.info(
         "exported %s (%s, %s) to %s and %s",
