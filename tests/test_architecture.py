@@ -40,6 +40,95 @@ def imports(path: Path) -> list[str]:
     return names
 
 
+def module_name(path: Path) -> str:
+    return ".".join(path.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__")
+
+
+MODULES = {
+    module_name(path): path
+    for path in sorted([*(ROOT / "mdac").rglob("*.py"), *(ROOT / "envs").rglob("*.py")])
+}
+
+
+def imported_modules(module: str) -> dict[str, list[str]]:
+    """The modules of mdac/ and envs/ that ``module`` imports anywhere (at the top or
+    deferred inside a function: the whole AST), each with the names it takes from it:
+    ``from mdac.agents import networks`` imports the module ``mdac.agents.networks``,
+    ``from mdac.agents import make_agent`` the name ``make_agent`` of ``mdac.agents``."""
+    found: dict[str, list[str]] = {}
+    for node in ast.walk(ast.parse(MODULES[module].read_text())):
+        if isinstance(node, ast.ImportFrom):
+            assert node.level == 0, f"{module}:{node.lineno}: a relative import"
+            for alias in node.names:
+                if f"{node.module}.{alias.name}" in MODULES:
+                    found.setdefault(f"{node.module}.{alias.name}", [])
+                elif node.module in MODULES:
+                    found.setdefault(node.module, []).append(alias.name)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name in MODULES:
+                    found.setdefault(alias.name, [])
+    found.pop(module, None)
+    return found
+
+
+def import_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan): each a set of
+    modules every one of which imports, through the others, every other."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while (w := stack.pop()) != v:
+                component.append(w)
+            if component:
+                cycles.append(sorted([v, *component]))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return cycles
+
+
+def test_the_cycle_finder_finds_a_cycle_through_three_modules_and_no_other():
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"d"}}
+    assert import_cycles(graph) == [["a", "b", "c"]]
+    assert import_cycles({**graph, "c": {"d"}}) == []
+
+
+def test_no_two_modules_import_each_other_even_inside_a_function():
+    """A deferred import hides a cycle from Python, not from the design: the two modules
+    are one, or share something that belongs to a third (envs/robot.py for the layout and
+    the physics)."""
+    graph = {m: set(imported_modules(m)) for m in MODULES}
+    assert import_cycles(graph) == []
+
+
+def test_no_module_imports_a_private_name_of_another():
+    """A name with a leading underscore is its module's own: what another module needs is
+    public where it is written."""
+    private = [
+        f"{module} imports {source}.{name}"
+        for module in MODULES
+        for source, names in imported_modules(module).items()
+        for name in names
+        if name.startswith("_") and not name.startswith("__")
+    ]
+    assert private == []
+
+
 def test_imports_point_from_the_commands_down_to_the_world_never_back_up():
     upward = []
     for path in sorted([*(ROOT / "mdac").rglob("*.py"), *(ROOT / "envs").rglob("*.py")]):
