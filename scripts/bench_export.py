@@ -30,7 +30,7 @@ import torch
 from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 from mdac.export import export_run
 
 

@@ -21,7 +21,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from envs.layout import layout_digest
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 from mdac.export import ObservationWidthError, load_exported
 from mdac.export import main as export_main
 from mdac.training import run_job

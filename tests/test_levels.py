@@ -34,8 +34,8 @@ from envs.layout import (
 )
 from envs.levels import INFINITE, TEST_START, VALIDATION_START, LevelSet
 from envs.robot import DT, RAY_RANGE, SPEED_RATE_MIN
-from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
+from mdac.evaluate import main as evaluate_main
 
 REPO = Path(__file__).resolve().parents[1]
 FAMILY = CorridorFamily()

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from jobs import recorded_overrides, rows, train_job
 
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 
 DATA = Path(__file__).parent / "data"
 

@@ -338,7 +338,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-    from mdac.analysis.evaluate import load_run
+    from mdac.analysis.rollouts import load_run
     from mdac.training.greedy import evaluate
 
     s = config(

@@ -18,8 +18,8 @@ import torch
 from configs import config, resumed
 from jobs import EAGER, rows, train_job
 
-from mdac.analysis.evaluate import main as evaluate_main
 from mdac.composition import compose
+from mdac.evaluate import main as evaluate_main
 from mdac.record.files import EPISODE_FIELDS, EVAL_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -16,8 +16,8 @@ from configs import config, resumed
 
 from envs import LayoutError, MazeEnv
 from envs.layout import LAYOUT_DIR, load_layout
-from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
+from mdac.evaluate import main as evaluate_main
 from mdac.export.exporter import main as export_main
 from mdac.record.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from mdac.training import run_job

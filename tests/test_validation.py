@@ -51,7 +51,7 @@ def test_each_seed_is_validated_on_its_own_robots_and_the_objective_averages_the
 
 
 def test_a_run_validates_each_seed_as_the_evaluation_command_would_and_records_it(tmp_path):
-    from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_env
+    from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
     from mdac.training.greedy import evaluate
 
     summary = train_job(

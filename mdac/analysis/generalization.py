@@ -1,11 +1,11 @@
 """Generalization of level-trained runs: what a policy does on levels it has never seen.
 
 For every finished seed of every run trained on a level set (``maze=corridor``; a seed
-still training has no summary.json yet and is left out, named), greedy episodes on
-``TEST_LEVELS`` held-out levels and on as many of its training levels (the same command as
-``python -m mdac.evaluate RUN --levels train test``), and zero-shot on the paper's maze1 and
-maze2; each seed's figures are kept beside its CSVs (``levels_eval.json``, recomputed when
-its checkpoint changes). The report (``mdac.report``, which calls ``generalization``)
+still training has no summary.json yet and is left out, named: ``tested_runs``), its
+evaluation by ``mdac.analysis.rollouts`` (greedy episodes on ``TEST_LEVELS`` held-out
+levels and on as many of its training levels, the same as ``python -m mdac.evaluate RUN
+--levels train test``, and zero-shot on the paper's maze1 and maze2) is what this module
+reads: it runs no policy. The report (``mdac.report``, which calls ``generalization``)
 writes ``generalization.csv`` (one row per seed), ``generalization.md`` (mean over seeds
 with 95% bootstrap CIs per method and N) and the figures: test success against the number
 of training levels (Procgen's figure), the train - test gap, corner speeds on test levels,
@@ -15,7 +15,6 @@ and routes coloured by speed on unseen levels.
 from __future__ import annotations
 
 import csv
-import hashlib
 import json
 import logging
 import math
@@ -25,23 +24,14 @@ import numpy as np
 
 from envs.levels import INFINITE, LevelSet
 from mdac.analysis.formatting import contrast_cell, levels_cell, p_value
-from mdac.analysis.metrics import corner_speeds
+from mdac.analysis.plots import draw_maze, pyplot
+from mdac.analysis.rollouts import ROUTES_KEPT, TEST_LEVELS, ZERO_SHOT, is_level_run
 from mdac.analysis.runs import RunRecord
 from mdac.analysis.statistics import holm, mean_ci, stratified_difference, welch_p
-from mdac.record.files import UnreadableRun, greedy_columns, read_json, write_json
-from mdac.record.layout import CHECKPOINT, LEVELS_EVAL
 
 log = logging.getLogger(__name__)
 
-TEST_LEVELS = 100  # held-out levels each seed is evaluated on (and as many training levels)
-ZERO_SHOT = ("maze1", "maze2")  # the paper's mazes with the same observation (no pose)
-ROUTES_KEPT = 4  # test levels whose routes the cache keeps (the route figure's)
-FIGURES = ("success_rate", "mean_steps", "mean_speed")
 CORNER = ("straight_speed", "corner_speed", "after_speed", "slows_at_corner")
-
-
-def is_level_run(run: RunRecord) -> bool:
-    return "family" in (run.config.get("world") or {})
 
 
 def is_paper_run(run: RunRecord) -> bool:
@@ -63,106 +53,21 @@ def n_levels(run: RunRecord) -> int | str:
     return run.config["world"]["levels"]["count"] if is_level_run(run) else run.maze
 
 
-def _checkpoint_digest(path: Path) -> str:
-    with open(path, "rb") as f:
-        return hashlib.file_digest(f, "sha256").hexdigest()[:16]
-
-
-# What a seed's cached evaluation means; raise it when the same keys come to hold other
-# figures (a cache of another version, or lacking a key this code writes, is done again).
-EVALUATION_VERSION = 1
-
-
-def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> dict:
-    """One seed's greedy figures on ``levels`` test and training levels (a paper-maze run:
-    one episode on its maze) and zero-shot on the paper's other mazes, with every level
-    episode's corner speeds; cached in the seed's folder, and evaluated again where the
-    checkpoint, the number of levels or what the evaluation holds (``_evaluated``) changed."""
-    from mdac.analysis.evaluate import evaluate_levels, load_run, zero_shot_env
-    from mdac.training.greedy import evaluate
-
-    checkpoint, cache = run.job / CHECKPOINT, run.files.levels_eval
-    try:
-        saved = read_json(cache)
-    except UnreadableRun as err:  # a damaged cache is no result: evaluated again below
-        log.warning("generalization: %s", err)
-        saved = None
-    if saved is not None and not isinstance(saved, dict):
-        log.warning("generalization: %s is not an evaluation; evaluated again", cache)
-        saved = None
-    current = (
-        saved is not None
-        and saved.get("levels") == levels
-        and (saved.get("version", 1) == EVALUATION_VERSION)
-    )
-    if not checkpoint.exists():  # a kept copy (--keep-runs): its evaluation was kept with it
-        if not current:
-            raise UnreadableRun(
-                f"{run.path}: no {CHECKPOINT} to evaluate and no {LEVELS_EVAL} "
-                f"of {levels} levels (version {EVALUATION_VERSION})"
-            )
-        if missing := [k for k in _evaluated(run) if k not in saved]:
-            log.warning(
-                "generalization: %s/%s holds no %s (kept by older code; no "
-                "checkpoint to evaluate again)",
-                run.path,
-                LEVELS_EVAL,
-                ", ".join(missing),
-            )
-        return saved
-    digest = _checkpoint_digest(checkpoint)
-    if current and saved.get("checkpoint") == digest and set(_evaluated(run)) <= set(saved):
-        return saved
-    settings, policy, env, counters = load_run(run.path)
-    out = {
-        "version": EVALUATION_VERSION,
-        "checkpoint": digest,
-        "levels": levels,
-        "trained_episodes": counters["episodes"],
-    }
-    if is_level_run(run):
-        world, splits = env.levels, ("train", "test")
-    else:  # a paper-maze run: its own maze is what it trained on
-        world, splits = env.layout, ("test",)
-        result = evaluate(policy, env, 1)
-        out["train"] = {k: result[k] for k in FIGURES}
-    for split in splits:
-        result = evaluate_levels(settings, policy, world, split, levels)
-        level_env = result.pop("env")
-        per_level = []
-        for k, episode in enumerate(result["episodes"]):
-            layout = level_env.levels.layout(episode["level"])
-            corners = corner_speeds(layout.turns, greedy_columns(episode))
-            per_level.append(
-                {
-                    "level": episode["level"],
-                    "success": episode["success"],
-                    "steps": episode["steps"],
-                    "mean_speed": episode["mean_speed"],
-                    **corners,
-                    **({"route": _route(episode)} if split == "test" and k < ROUTES_KEPT else {}),
-                }
-            )
-        out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
-    for maze in _evaluated(run)[2:]:
-        result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
-        out[maze] = {k: result[k] for k in FIGURES}
-    write_json(cache, out, indent=None)
-    return out
-
-
-def _evaluated(run: RunRecord) -> tuple[str, ...]:
-    """What a seed's evaluation holds: its training levels (a paper-maze run: its maze) and
-    the test levels, then each paper maze it did not train on, zero-shot."""
-    return ("train", "test", *(m for m in ZERO_SHOT if is_level_run(run) or m != run.maze))
-
-
-def _route(episode: dict) -> list[list[float]]:
-    """x, y, speed after every step (``greedy_columns``' rows 1..; rounded: the cache stays
-    small), for the route figures."""
-    columns = greedy_columns(episode)
-    rows = zip(*(columns[k][1:] for k in ("x", "y", "speed")), strict=True)
-    return [[round(float(v), 1) for v in row] for row in rows]
+def tested_runs(runs: list[RunRecord]) -> list[RunRecord]:
+    """The runs this report tests on held-out levels: the finished level-trained runs and
+    paper-maze runs (a seed still training has no summary.json yet and is left out, named);
+    none where no run trained on levels."""
+    if not any(is_level_run(r) for r in runs):
+        return []
+    runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
+    unfinished = [r for r in runs if not r.files.summary.exists()]
+    for r in unfinished:  # a policy still training is no result yet
+        log.warning(
+            "generalization: leaving out %s (still training: %d episodes so far)",
+            r.path,
+            len(r.episodes.get("episode", ())),
+        )
+    return [r for r in runs if r not in unfinished]
 
 
 def _finite_mean(items: list[dict], key: str) -> float:
@@ -179,17 +84,14 @@ def _cells(rows: list[dict]) -> dict[tuple, list[dict]]:
     return cells
 
 
-def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[dict], dict]:
-    """One row per seed of every level-trained run (its arm, N and every figure), and the
-    evaluations they come from, by run; a run that cannot be evaluated is skipped, named."""
-    rows, evaluations = [], {}
+def seed_rows(runs: list[RunRecord], evaluations: dict[Path, dict]) -> list[dict]:
+    """One row per evaluated seed (its arm, N and every figure), from its evaluation
+    (``mdac.analysis.rollouts.seed_evaluations``: by the seed's path)."""
+    rows = []
     for run in runs:
-        try:
-            e = seed_evaluation(run, levels)
-        except (UnreadableRun, ValueError) as err:  # one run that cannot be evaluated
-            log.warning("generalization: skipping %s: %s", run.path, err)
+        if run.path not in evaluations:  # one that could not be evaluated (named there)
             continue
-        evaluations[run.path] = e
+        e = evaluations[run.path]
         test = e["test"]["per_level"]
         nan = {"success_rate": math.nan}
         row = {
@@ -209,7 +111,7 @@ def seed_rows(runs: list[RunRecord], levels: int = TEST_LEVELS) -> tuple[list[di
             row[f"{maze}_success"] = e.get(maze, nan)["success_rate"]
         row["late_change"] = late_change(run.evals)
         rows.append(row)
-    return rows, evaluations
+    return rows
 
 
 COLUMNS = [  # (the row's key, the table's heading, digits)
@@ -356,22 +258,16 @@ def summary_table(rows: list[dict]) -> tuple[list[dict], str]:
 
 
 def generalization(
-    runs: list[RunRecord], out: Path, title: str, levels: int = TEST_LEVELS
+    runs: list[RunRecord],
+    evaluations: dict[Path, dict],
+    out: Path,
+    title: str,
+    levels: int = TEST_LEVELS,
 ) -> dict | None:
-    """The level-trained runs' evaluation (and the paper-maze runs' on the test levels),
-    table and figures into ``out``; None where no run trained on levels."""
-    if not any(is_level_run(r) for r in runs):
-        return None
-    runs = [r for r in runs if is_level_run(r) or is_paper_run(r)]
-    unfinished = [r for r in runs if not r.files.summary.exists()]
-    for r in unfinished:  # a policy still training is no result yet
-        log.warning(
-            "generalization: leaving out %s (still training: %d episodes so far)",
-            r.path,
-            len(r.episodes.get("episode", ())),
-        )
-    runs = [r for r in runs if r not in unfinished]
-    rows, evaluations = seed_rows(runs, levels)
+    """The tables and figures of the ``tested_runs`` (the level-trained runs, and the
+    paper-maze runs on the test levels) from their ``evaluations`` (on ``levels`` test
+    levels each), into ``out``; None where there is none."""
+    rows = seed_rows(runs, evaluations)
     if not rows:
         return None
     with open(out / "generalization.csv", "w", newline="") as f:
@@ -424,8 +320,6 @@ def _finite(node):
 
 def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) -> None:
     """Test success and the train - test gap against N (log axis; infinite at the right)."""
-    from mdac.analysis.plots import pyplot
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), dpi=120)
     finite = sorted({_order(r["levels"]) for r in table if r["levels"] != INFINITE})
@@ -462,8 +356,6 @@ def plot_test_routes(runs: list[RunRecord], evaluations: dict, path: Path, title
     """The first ROUTES_KEPT test levels, one row per arm (its largest N, its first seed),
     from their ``evaluations``: each greedy route coloured by speed, a cross where it ended
     without the target."""
-    from mdac.analysis.plots import draw_maze, pyplot
-
     plt = pyplot()
     chosen: dict[str, RunRecord] = {}
     for run in sorted(runs, key=lambda r: (arm(r), -_order(n_levels(r)), r.seed)):

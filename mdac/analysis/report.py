@@ -43,7 +43,7 @@ import numpy as np
 
 from mdac.analysis import metrics
 from mdac.analysis.formatting import table_cell
-from mdac.analysis.generalization import TEST_LEVELS, generalization
+from mdac.analysis.generalization import generalization, tested_runs
 from mdac.analysis.plots import (
     condition_label,
     condition_names,
@@ -54,6 +54,7 @@ from mdac.analysis.plots import (
     plot_success,
     spans_several_mazes,
 )
+from mdac.analysis.rollouts import TEST_LEVELS, seed_evaluations
 from mdac.analysis.runs import find_runs, keep_runs
 from mdac.analysis.statistics import mean_ci, mean_difference
 
@@ -198,7 +199,9 @@ def report(
             for r in several
         )
     (out / "results.md").write_text(f"# {title}\n\nWorld: turn per step {worlds}.\n\n" + markdown)
-    levels = generalization(runs, out, title, test_levels)  # level-set runs: held-out levels
+    tested = tested_runs(runs)  # level-set runs (and paper-maze runs): on held-out levels
+    evaluations = seed_evaluations(tested, test_levels)  # runs their policies, or reads caches
+    levels = generalization(tested, evaluations, out, title, test_levels)
     if keep:  # last: with each seed's evaluation on held-out levels
         keep_runs(runs, root, out / "runs")
     (out / "results.json").write_text(

@@ -34,7 +34,7 @@ import numpy as np
 import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 from mdac.export.contract import (
     FORMATS,
     build_contract,

@@ -1,8 +1,8 @@
 """Greedy episodes: the policy with exploration off, each robot to its own end.
 
-The training loop's evaluations and the evaluation command (``mdac.analysis.evaluate``)
-both run these; the world and a greedy policy are deterministic, so an episode's result
-depends on the weights alone.
+The training loop's evaluations and the policies of ``mdac.analysis.rollouts`` (the
+evaluation command, the report) both run these; the world and a greedy policy are
+deterministic, so an episode's result depends on the weights alone.
 """
 
 from __future__ import annotations
