@@ -488,6 +488,34 @@ def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuild
     assert json.loads(cached.read_text())["maze2"] == saved_maze2
 
 
+def test_the_report_says_which_seeds_it_evaluates_from_their_checkpoints_and_which_it_reads(
+    tmp_path, caplog
+):
+    """Running a policy takes time and a checkpoint: the report's log names each seed whose
+    checkpoint it evaluates, and counts those it read from their levels_eval.json."""
+    import logging
+
+    from mdac.analysis.generalization import tested_runs
+    from mdac.analysis.rollouts import seed_evaluations
+    from mdac.analysis.runs import find_runs
+
+    short = ("train.episodes=2", "eval.interval=0")
+    train_job(tmp_path / "corridor_levels2/mdac", "maze=corridor", "maze.levels=2", *short)
+    runs = tested_runs(find_runs(tmp_path))
+    with caplog.at_level(logging.INFO, logger="mdac.analysis.rollouts"):
+        first = seed_evaluations(runs, 2)
+        assert f"evaluating the checkpoint of {runs[0].path}" in caplog.text
+        assert "1 seed(s) evaluated from their checkpoints" in caplog.text
+        assert "0 read from their levels_eval.json" in caplog.text
+        caplog.clear()
+        again = seed_evaluations(runs, 2)
+        assert "evaluating" not in caplog.text
+        assert "0 seed(s) evaluated from their checkpoints" in caplog.text
+        assert "1 read from their levels_eval.json" in caplog.text
+    assert first[runs[0].path]["trained_episodes"] == 2
+    assert json.dumps(list(again.values())) == json.dumps(list(first.values()))  # NaN == NaN
+
+
 def _seed_dir(row: dict) -> str:
     job = {
         "4": "corridor_levels4/mdac",

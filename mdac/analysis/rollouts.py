@@ -184,7 +184,7 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> tuple[dict, bo
         "version": EVALUATION_VERSION,
         "checkpoint": digest,
         "levels": levels,
-        "trained_episodes": counters["episodes"],
+        "trained_episodes": counters.episodes,
     }
     if is_level_run(run):
         world, splits = env.levels, ("train", "test")
