@@ -4,7 +4,7 @@
 # mdac/config/ (RunConfig), which this file is composed onto: override any of them on the
 # command line (train.episodes=50, learner.gamma=0.99, network.activation=tanh, ...); a value
 # of the wrong type fails naming its key. `python train.py --cfg job` prints the whole
-# composed config. The groups below fill the maze, the method, the modules' learner
+# composed config. The groups below fill the maze, the method, every module's learning algorithm
 # (worker=ddpg|td3), the reward (reward=shared|per_module) and the logger.
 defaults:
   - run_schema

@@ -13,7 +13,7 @@ from mdac.agents import make_agent
 from mdac.agents.exploration import SeedStream
 from mdac.agents.reference import ReferenceAgent
 from mdac.agents.stacked import StackedAgent
-from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
+from mdac.config import AlgorithmConfig, LearnerConfig, NetworkConfig
 from mdac.methods import get_method
 from mdac.training import run_job
 
@@ -52,7 +52,7 @@ def reference_params(agent: ReferenceAgent) -> dict[str, list[torch.Tensor]]:
         for kind in ("", "target_"):
             actor = getattr(lrn.loss, f"{kind}actor_network_params").values(True, True)
             out[f"{m}/{kind}actor"] = [p.detach().clone() for p in actor]
-            if lrn.worker.name == "ddpg":
+            if lrn.algorithm.name == "ddpg":
                 critic = getattr(lrn.loss, f"{kind}value_network_params").values(True, True)
                 out[f"{m}/{kind}critic"] = [p.detach().clone() for p in critic]
             else:
@@ -80,8 +80,8 @@ NETWORKS = {
 
 
 WORKERS = {
-    "ddpg": WorkerConfig(),
-    "td3": WorkerConfig(
+    "ddpg": AlgorithmConfig(),
+    "td3": AlgorithmConfig(
         "td3", twin_critics=True, policy_noise=0.2, noise_clip=0.5, policy_delay=2
     ),  # conf/worker/td3.yaml
 }
@@ -124,7 +124,7 @@ def test_stacked_update_equals_per_module_torchrl_loss(
     for seed in seeds:
         torch.manual_seed(seed)
         references.append(
-            ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4, worker=work)
+            ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4, algorithm=work)
         )
     pop = StackedAgent(
         get_method(method),
@@ -135,7 +135,7 @@ def test_stacked_update_equals_per_module_torchrl_loss(
         NOISE,
         robots_per_seed=4,
         compile_update=compile,
-        worker=work,
+        algorithm=work,
     )
     initial = population_params(pop, 0)
     for i, ref in enumerate(references):

@@ -1,4 +1,4 @@
-"""The agents: the hierarchical policy and its modules, what each module stores, the worker
+"""The agents: the hierarchical policy and its modules, what each module stores, the learning
 algorithms, and the two update paths over them; ``make_agent`` is the one place that picks
 the path."""
 
@@ -27,7 +27,7 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
         network=first.network,
         robots_per_seed=robots,
         device=first.device,
-        worker=first.worker,
+        algorithm=first.worker,
     )
     if not first.train.fused_update:
         return ReferenceAgent(

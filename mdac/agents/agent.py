@@ -9,7 +9,7 @@ picks the path:
   ``SoftUpdate``. The stacked path is tested against it.
 
 Both take what each module stores from ``mdac.agents.storage``, their networks from
-``mdac.agents.networks.make_networks``, their losses from ``mdac.agents.workers``.
+``mdac.agents.networks.make_networks``, their losses from ``mdac.agents.algorithms``.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The reference path (``train.fused_update=false``): one seed, each module of the method a
-TorchRL loss (``DDPGLoss`` or ``TD3Loss``, ``mdac.agents.workers``) with its own
+TorchRL loss (``DDPGLoss`` or ``TD3Loss``, ``mdac.agents.algorithms``) with its own
 ``ReplayBuffer``, ``torch.optim.Adam`` optimisers and ``SoftUpdate`` targets.
 
 Nothing here is fast, on purpose: it is TorchRL's own parts, one call per module, and the
@@ -15,12 +15,12 @@ from tensordict.nn import TensorDictModule, TensorDictSequential
 from torchrl.objectives import SoftUpdate, ValueEstimators
 
 from mdac.agents.agent import Losses, SeedBookkeeping
+from mdac.agents.algorithms import algorithm_module
 from mdac.agents.memory import module_buffer
 from mdac.agents.networks import make_networks
 from mdac.agents.policy import make_policy
 from mdac.agents.storage import StoredSteps, stored_steps
-from mdac.agents.workers import algorithm
-from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
+from mdac.config import AlgorithmConfig, LearnerConfig, NetworkConfig
 from mdac.methods import ACTION_KEYS, Method
 
 
@@ -33,16 +33,16 @@ class ModuleLearner:
         actor: TensorDictModule,
         critics: list[TensorDictModule],
         config: LearnerConfig,
-        worker: WorkerConfig,
+        algorithm: AlgorithmConfig,
         device: torch.device | str = "cpu",
     ):
-        self.name, self.config, self.worker = name, config, worker
+        self.name, self.config, self.algorithm = name, config, algorithm
         self.action_key = ACTION_KEYS[name]
         self.buffer = module_buffer(config, device)
         # Target copies of both actor and critic(s), soft-updated.
-        loss_algorithm = algorithm(worker)
+        loss_algorithm = algorithm_module(algorithm)
         self.loss, critic_params = loss_algorithm.reference_loss(
-            actor, critics, worker, self.action_key
+            actor, critics, algorithm, self.action_key
         )
         self.value_loss_key = loss_algorithm.VALUE_LOSS
         self.loss.make_value_estimator(ValueEstimators.TD0, gamma=config.gamma)
@@ -85,7 +85,7 @@ class ModuleLearner:
         (loss_value + losses["loss_actor"]).backward()
         self.critic_optim.step()
         self.updates += 1
-        if self.updates % self.worker.policy_delay == 0:
+        if self.updates % self.algorithm.policy_delay == 0:
             self.actor_optim.step()
             self.target_update.step()
         return {
@@ -123,11 +123,11 @@ class ReferenceAgent(SeedBookkeeping):
         noise: dict[str, dict],
         robots_per_seed: int = 1,
         device: str | torch.device = "cpu",
-        worker: WorkerConfig | None = None,
+        algorithm: AlgorithmConfig | None = None,
         progress_weights: dict[str, float] | None = None,
     ):
-        worker = worker or WorkerConfig()
-        nets = make_networks(method, obs_dim, network, worker.twin_critics, device)
+        algorithm = algorithm or AlgorithmConfig()
+        nets = make_networks(method, obs_dim, network, algorithm.twin_critics, device)
         super().__init__(method, [seed], robots_per_seed, noise, device)
         self.progress_weights = progress_weights or {}
         self.policy = make_policy(method, nets["actor"], self.exploration.modules)
@@ -135,7 +135,7 @@ class ReferenceAgent(SeedBookkeeping):
         critic_groups = [g for g in ("critic", "critic2") if g in nets]
         self.learners = {
             m: ModuleLearner(
-                m, nets["actor"][m], [nets[g][m] for g in critic_groups], learner, worker, device
+                m, nets["actor"][m], [nets[g][m] for g in critic_groups], learner, algorithm, device
             )
             for m in method.modules
         }

@@ -57,7 +57,7 @@ from mdac.agents.stacked_update import (
     stack_parameters,
 )
 from mdac.agents.storage import Weight, stored_steps
-from mdac.config import LearnerConfig, NetworkConfig, WorkerConfig
+from mdac.config import AlgorithmConfig, LearnerConfig, NetworkConfig
 from mdac.methods import ACTION_KEYS, Method
 from mdac.record.upgrade import stacked_state
 
@@ -115,7 +115,7 @@ class StackedAgent(SeedBookkeeping):
         robots_per_seed: int = 1,
         device: str | torch.device = "cpu",
         compile_update: bool = False,
-        worker: WorkerConfig | None = None,
+        algorithm: AlgorithmConfig | None = None,
         progress_weights: dict[str, float] | list[dict[str, float]] | None = None,
     ):
         super().__init__(method, seeds, robots_per_seed, noise, device)
@@ -123,7 +123,7 @@ class StackedAgent(SeedBookkeeping):
         for key in ("buffer_size", "batch_size"):
             if len({getattr(c, key) for c in learners}) > 1:
                 raise ValueError(f"learner.{key} differs between the seeds of one stack")
-        self.config, self.worker = learners[0], worker or WorkerConfig()
+        self.config, self.algorithm = learners[0], algorithm or AlgorithmConfig()
         self.progress_weights = self._robot_weights(
             _per_seed(progress_weights or {}, len(self.seeds), "progress_weights"),
             list(method.modules),
@@ -134,12 +134,12 @@ class StackedAgent(SeedBookkeeping):
         nets: dict[str, list[nn.Module]] = {}
         for seed in self.seeds:  # the same draws, in the same order, as a single run's
             torch.manual_seed(seed)
-            made = make_networks(method, obs_dim, network, self.worker.twin_critics, device)
+            made = make_networks(method, obs_dim, network, self.algorithm.twin_critics, device)
             for group, by_module in made.items():
                 nets.setdefault(group, []).extend(by_module[m].module for m in self.modules)
         # The networks are these modules: the update and the policy call them with stacked
         # parameters; the modules themselves only lend their code (and initial weights).
-        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], self.worker)
+        self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], self.algorithm)
         # Each module's learner values, (S*K,) as the update sees the modules (seed-major).
         self.values = {
             k: v.repeat_interleave(K) for k, v in learner_values(learners, self.device).items()
@@ -154,7 +154,7 @@ class StackedAgent(SeedBookkeeping):
 
         batch_shape = (K, self.config.batch_size)
         self.streams = {"sample": SeedStream(seeds, _SAMPLE_SALT, batch_shape, "uniform", device)}
-        if self.worker.policy_noise > 0:  # TD3's target smoothing, drawn per seed
+        if self.algorithm.policy_noise > 0:  # TD3's target smoothing, drawn per seed
             self.streams["smoothing"] = SeedStream(
                 seeds, _SMOOTHING_SALT, (*batch_shape, 1), "normal", device
             )

@@ -8,8 +8,8 @@ TorchRL loss calls. At batch 16 with 100-20 networks a step's cost is per-call o
 Nothing of the networks or the losses is written here: the actor and critic are the
 modules the config describes (``mdac.agents.networks``), called with
 ``torch.func.functional_call`` on each module's slice of the stacked parameters under
-``torch.vmap``; the loss is the worker algorithm's ``functional_loss``
-(``mdac.agents.workers``, beside the TorchRL loss it equals); the gradients come from
+``torch.vmap``; the loss is the learning algorithm's ``functional_loss``
+(``mdac.agents.algorithms``, beside the TorchRL loss it equals); the gradients come from
 ``torch.func.grad`` (one graph for ``torch.compile``, no ``.backward()``). What is here is
 the mechanism: Adam per module, then soft target updates (tau), with a module whose memory
 does not yet hold a batch masked out of the step entirely.
@@ -39,9 +39,9 @@ import torch
 from torch import nn
 from torch.func import functional_call, grad, stack_module_state, vmap
 
-from mdac.agents.workers import algorithm
-from mdac.agents.workers.ddpg import Params
-from mdac.config import LearnerConfig, WorkerConfig
+from mdac.agents.algorithms import algorithm_module
+from mdac.agents.algorithms.ddpg import Params
+from mdac.config import AlgorithmConfig, LearnerConfig
 
 
 def stack_parameters(modules: list[nn.Module]) -> Params:
@@ -109,13 +109,15 @@ class StackedModule:
 
 class StackedUpdate:
     """The losses, gradients and update of K stacked actor-critic modules, with the loss of
-    the worker algorithm ``worker`` calls for (DDPG, or TD3 with its switches on)."""
+    the learning algorithm ``algorithm`` calls for (DDPG, or TD3 with its switches on)."""
 
-    def __init__(self, actor: nn.Module, critic: nn.Module, worker: WorkerConfig | None = None):
+    def __init__(
+        self, actor: nn.Module, critic: nn.Module, algorithm: AlgorithmConfig | None = None
+    ):
         self.actor, self.critic = StackedModule(actor), StackedModule(critic)
-        self.worker = worker or WorkerConfig()
-        self.critic_groups = ("critic", "critic2") if self.worker.twin_critics else ("critic",)
-        self._loss = algorithm(self.worker).functional_loss
+        self.algorithm = algorithm or AlgorithmConfig()
+        self.critic_groups = ("critic", "critic2") if self.algorithm.twin_critics else ("critic",)
+        self._loss = algorithm_module(self.algorithm).functional_loss
         # d(loss)/d(actor params, critic params), per module; the critic enters the actor's
         # loss as a separate, undifferentiated argument (the TorchRL losses hold it fixed).
         self._grads = vmap(grad(self.losses, argnums=(0, 1), has_aux=True))
@@ -135,7 +137,7 @@ class StackedUpdate:
         return self._loss(
             q,
             mu,
-            self.worker,
+            self.algorithm,
             gamma,
             actor,
             critics,
@@ -174,9 +176,9 @@ class StackedUpdate:
         lrs = {"actor": values["lr_actor"], **{g: values["lr_critic"] for g in groups}}
         beta1, beta2 = values["beta1"], values["beta2"]
         steps += active.to(steps.dtype)
-        delayed = active & (steps % self.worker.policy_delay == 0)  # the actor's and targets'
+        delayed = active & (steps % self.algorithm.policy_delay == 0)  # the actor's and targets'
         ons = {"actor": delayed, **{g: active for g in groups}}
-        counts = {"actor": steps // self.worker.policy_delay, **{g: steps for g in groups}}
+        counts = {"actor": steps // self.algorithm.policy_delay, **{g: steps for g in groups}}
         for group, params in live.items():
             on_k = ons[group]
             t = counts[group].clamp_min(1).to(loss_actor.dtype)  # this group's Adam steps

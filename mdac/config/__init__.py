@@ -31,10 +31,11 @@ from mdac.config.run import (
 )
 from mdac.config.sections import (
     ACTIVATIONS,
+    ALGORITHM_DIR,
     LOGGER_BACKENDS,
     REWARDS,
     WANDB_MODES,
-    WORKER_DIR,
+    AlgorithmConfig,
     CheckpointConfig,
     ConfigError,
     EvalConfig,
@@ -50,8 +51,7 @@ from mdac.config.sections import (
     RewardConfig,
     TrainConfig,
     ValidationConfig,
-    WorkerConfig,
-    worker_algorithms,
+    algorithm_names,
 )
 
 __all__ = [
@@ -59,7 +59,7 @@ __all__ = [
     "LOGGER_BACKENDS",
     "REWARDS",
     "WANDB_MODES",
-    "WORKER_DIR",
+    "ALGORITHM_DIR",
     "CheckpointConfig",
     "ConfigError",
     "EvalConfig",
@@ -76,7 +76,7 @@ __all__ = [
     "RunConfig",
     "TrainConfig",
     "ValidationConfig",
-    "WorkerConfig",
+    "AlgorithmConfig",
     "config_from_dict",
     "free_keys",
     "identity_keys",
@@ -84,5 +84,5 @@ __all__ = [
     "mapping_keys",
     "omegaconf_message",
     "select",
-    "worker_algorithms",
+    "algorithm_names",
 ]

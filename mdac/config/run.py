@@ -15,6 +15,7 @@ from omegaconf.errors import OmegaConfBaseException
 from envs.layout import FLOAT32_MAX
 from mdac.config.sections import (
     REWARDS,
+    AlgorithmConfig,
     CheckpointConfig,
     ConfigError,
     EvalConfig,
@@ -27,7 +28,6 @@ from mdac.config.sections import (
     RewardConfig,
     TrainConfig,
     ValidationConfig,
-    WorkerConfig,
     identity_field,
     section_field,
 )
@@ -56,7 +56,8 @@ class RunConfig:
     )  # what acts
     train: TrainConfig = section_field(TrainConfig)
     learner: LearnerConfig = identity_field(factory=LearnerConfig)  # one set for every module
-    worker: WorkerConfig = identity_field(factory=WorkerConfig)  # conf/worker/: ddpg or td3
+    # conf/worker/: the learning algorithm of every module (manager and workers), ddpg or td3
+    worker: AlgorithmConfig = identity_field(factory=AlgorithmConfig)
     reward: RewardConfig = identity_field(factory=RewardConfig)  # conf/reward/: shared, per_module
     obs: ObsConfig = identity_field(factory=ObsConfig)  # what the robot senses beyond the rays
     network: NetworkConfig = identity_field(factory=NetworkConfig)  # every actor and critic

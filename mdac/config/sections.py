@@ -97,20 +97,21 @@ class LearnerConfig:
             raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
 
 
-# The worker algorithms: one file each in mdac/agents/workers/, found by its name.
-WORKER_DIR = Path(__file__).resolve().parents[1] / "agents" / "workers"
+# The learning algorithms: one file each in mdac/agents/algorithms/, found by its name.
+ALGORITHM_DIR = Path(__file__).resolve().parents[1] / "agents" / "algorithms"
 
 
-def worker_algorithms() -> list[str]:
-    return sorted(p.stem for p in WORKER_DIR.glob("*.py") if not p.stem.startswith("_"))
+def algorithm_names() -> list[str]:
+    return sorted(p.stem for p in ALGORITHM_DIR.glob("*.py") if not p.stem.startswith("_"))
 
 
 @dataclasses.dataclass
-class WorkerConfig:
-    """What every module learns with: DDPG (the paper) or TD3, which is DDPG with three
+class AlgorithmConfig:
+    """The learning algorithm of every module, manager and workers alike (the config's
+    ``worker`` section, conf/worker/): DDPG (the paper) or TD3, which is DDPG with three
     tricks switched on (Fujimoto et al. 2018); each trick is a switch of its own."""
 
-    name: str = "ddpg"  # the algorithm: mdac/agents/workers/<name>.py (conf/worker/<name>.yaml)
+    name: str = "ddpg"  # mdac/agents/algorithms/<name>.py, conf/worker/<name>.yaml
     twin_critics: bool = False  # two critics; the target takes the smaller of their values
     policy_noise: float = 0.0  # std of the noise on the target action (target smoothing)
     noise_clip: float = 0.5  # ... clipped to +-noise_clip, then the action to [-1, 1]
@@ -122,10 +123,10 @@ class WorkerConfig:
         return not self.twin_critics and self.policy_noise == 0
 
     def check(self) -> None:
-        if self.name not in worker_algorithms():
+        if self.name not in algorithm_names():
             raise ValueError(
-                f"worker.name={self.name!r}: expected one of {worker_algorithms()} "
-                "(the files of mdac/agents/workers/)"
+                f"worker.name={self.name!r}: expected one of {algorithm_names()} "
+                "(the files of mdac/agents/algorithms/)"
             )
         if self.policy_delay < 1:
             raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")

@@ -16,7 +16,7 @@ from collections.abc import Callable
 import torch
 from torchrl.objectives import DDPGLoss
 
-from mdac.config import WorkerConfig
+from mdac.config import AlgorithmConfig
 
 Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
 Net = Callable[..., torch.Tensor]  # a module called with its parameters: net(params, *inputs)
@@ -24,7 +24,7 @@ Net = Callable[..., torch.Tensor]  # a module called with its parameters: net(pa
 VALUE_LOSS = "loss_value"  # the key of the critic's loss in the TorchRL loss's output
 
 
-def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
+def reference_loss(actor, critics: list, algorithm: AlgorithmConfig, action_key: str):
     """(TorchRL loss, its critic parameters) with target copies of actor and critic."""
     loss = DDPGLoss(actor, critics[0], delay_actor=True, delay_value=True)
     return loss, loss.value_network_params
@@ -57,7 +57,7 @@ def bellman_losses(
 def functional_loss(
     q: Net,
     mu: Net,
-    worker: WorkerConfig,
+    algorithm: AlgorithmConfig,
     gamma: float,
     actor: Params,
     critics: tuple[Params, ...],

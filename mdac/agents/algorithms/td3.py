@@ -1,4 +1,4 @@
-"""TD3 (Fujimoto et al. 2018): DDPG with three switches of ``WorkerConfig`` on.
+"""TD3 (Fujimoto et al. 2018): DDPG with three switches of ``AlgorithmConfig`` on.
 
 - twin critics: the target takes the smaller of the two target critics' values, the value
   loss is the sum of both critics' MSE, the actor ascends the first critic;
@@ -20,17 +20,17 @@ from tensordict import TensorDict
 from torchrl.data import Bounded
 from torchrl.objectives import TD3Loss
 
-from mdac.agents.workers.ddpg import Net, Params, bellman_losses
-from mdac.config import WorkerConfig
+from mdac.agents.algorithms.ddpg import Net, Params, bellman_losses
+from mdac.config import AlgorithmConfig
 
 VALUE_LOSS = "loss_qvalue"
 
 
-def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
+def reference_loss(actor, critics: list, algorithm: AlgorithmConfig, action_key: str):
     """(``TD3Loss``, its critic parameters), the critics set to the modules' own initial
     weights: ``TD3Loss`` makes its copies by resampling each tensor uniformly between its
     min and max, which would give the two paths different starting critics."""
-    twin = worker.twin_critics
+    twin = algorithm.twin_critics
     if twin and len(critics) < 2:
         raise ValueError("twin critics need the second critic module")
     loss = TD3Loss(
@@ -38,8 +38,8 @@ def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
         critics[0],
         action_spec=Bounded(-1.0, 1.0, shape=(1,)),
         num_qvalue_nets=2 if twin else 1,
-        policy_noise=worker.policy_noise,
-        noise_clip=worker.noise_clip,
+        policy_noise=algorithm.policy_noise,
+        noise_clip=algorithm.noise_clip,
         loss_function="l2",
         delay_actor=True,
         delay_qvalue=True,
@@ -55,7 +55,7 @@ def reference_loss(actor, critics: list, worker: WorkerConfig, action_key: str):
 def functional_loss(
     q: Net,
     mu: Net,
-    worker: WorkerConfig,
+    algorithm: AlgorithmConfig,
     gamma: float,
     actor: Params,
     critics: tuple[Params, ...],
@@ -66,9 +66,9 @@ def functional_loss(
 ):
     """One module's TD3 loss, as ``TD3Loss`` has it (one or two critics)."""
     next_action = mu(target_actor, batch["next_observation"])
-    if worker.policy_noise > 0:  # target policy smoothing
-        smoothing = batch["smoothing"] * worker.policy_noise
-        next_action = next_action + smoothing.clamp(-worker.noise_clip, worker.noise_clip)
+    if algorithm.policy_noise > 0:  # target policy smoothing
+        smoothing = batch["smoothing"] * algorithm.policy_noise
+        next_action = next_action + smoothing.clamp(-algorithm.noise_clip, algorithm.noise_clip)
         next_action = next_action.clamp(-1.0, 1.0)
     return bellman_losses(
         q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch
