@@ -30,9 +30,9 @@ from mdac.training import run_job
 
 EAGER = ("train.compile_update=false", "train.compile_physics=false")
 PATHS = {
-    "reference": ("train.fused_update=false", *EAGER),
-    "fused": ("train.fused_update=true", *EAGER),
-    "fused+compiled": ("train.fused_update=true",),  # the default: both compiled
+    "reference": ("train.stacked=false", *EAGER),
+    "fused": ("train.stacked=true", *EAGER),
+    "fused+compiled": ("train.stacked=true",),  # the default: both compiled
 }
 TIMED = (
     "train.progress=false",

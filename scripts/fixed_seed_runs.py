@@ -35,7 +35,7 @@ SHORT = (
     "train.progress=false",
     "logger.backend=none",
 )
-PATHS = {"stacked": "train.fused_update=true", "reference": "train.fused_update=false"}
+PATHS = {"stacked": "train.stacked=true", "reference": "train.stacked=false"}
 SWITCHES = {
     "td3": ("worker=td3",),
     "per_module": ("reward=per_module",),

@@ -156,6 +156,7 @@ def test_what_a_resume_must_share_is_marked_in_the_schema():
         "method",
         "train.num_envs",
         "train.updates_per_step",
+        "train.stacked",
         "train.fused_update",
         "learner",
         "worker",
@@ -193,6 +194,41 @@ def test_a_checkpoints_flat_settings_of_an_earlier_release_read_into_the_schema(
     assert (s.train.episodes, s.noise.anneal_episodes, s.network.hidden) == (3000, 2400, (100, 20))
     with pytest.raises(ConfigError, match="unknown training setting 'colour'"):
         stored_config({**old, "colour": 1})
+
+
+def test_a_renamed_key_is_read_under_its_new_name_with_a_warning_naming_both(caplog):
+    """train.fused_update is train.stacked's earlier name: a command that sets it runs the
+    same run (in the directory it always named), and says which key to use now."""
+    from mdac.composition import typed
+
+    def run_dir(*overrides):
+        return compose(*overrides).hydra.run.dir
+
+    with caplog.at_level("WARNING", logger="mdac.config.sections"):
+        old = typed(compose("train.fused_update=false"))
+    assert "train.fused_update=false: the key is now train.stacked" in caplog.text
+    assert old == typed(compose("train.stacked=false"))
+    assert (old.train.stacked, old.train.fused_update) == (False, None)
+    assert run_dir("train.fused_update=false") == (
+        "outputs/maze1/mdac/v0_default/train.fused_update=false/seed0"
+    )
+    assert (
+        run_dir("train.stacked=false") == "outputs/maze1/mdac/v0_default/train.stacked=false/seed0"
+    )
+    with pytest.raises(ConfigError, match="train.fused_update=true and train.stacked=false"):
+        typed(compose("train.stacked=false", "train.fused_update=true"))
+
+
+def test_a_config_recorded_under_a_renamed_key_reads_as_todays():
+    from mdac.record.upgrade import renamed_keys, stored_config
+
+    before = {"seed": 3, "train": {"fused_update": False, "episodes": 4}}
+    assert renamed_keys(before) == {"seed": 3, "train": {"stacked": False, "episodes": 4}}
+    assert before["train"]["fused_update"] is False  # the record read is left as it was
+    today = {"train": {"stacked": True, "fused_update": None}}
+    assert renamed_keys(today) == {"train": {"stacked": True}}
+    assert stored_config(before).train.stacked is False
+    assert stored_config({"fused_update": False, "maze": "maze1"}).train.stacked is False  # flat
 
 
 def test_a_relative_layout_path_is_stored_absolute(tmp_path, monkeypatch):

@@ -44,7 +44,7 @@ RUNS = {
         "obs.target=true",
     ),
     # The reference update path keeps noise modules inside the policy: they must not export.
-    "mdac_reference": ("method=mdac", "seed=7", "train.fused_update=false"),
+    "mdac_reference": ("method=mdac", "seed=7", "train.stacked=false"),
 }
 ALL = list(RUNS)
 FORMATS = ["pt2", "onnx"]

@@ -132,7 +132,7 @@ PATH_CASES = [
 def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, fused):
     """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
     counts and the weights of 16 straight ones (a few hundred frames)."""
-    args = ("method=mdac", f"train.fused_update={fused}", "checkpoint.interval=3", *AS_KEYS[switch])
+    args = ("method=mdac", f"train.stacked={fused}", "checkpoint.interval=3", *AS_KEYS[switch])
     first = run_job(config(*args, "train.episodes=8"), tmp_path / "split")
     continued = run_job(resumed(config(*args, "train.episodes=16")), tmp_path / "split")
     straight = run_job(config(*args, "train.episodes=16"), tmp_path / "straight")
@@ -159,7 +159,7 @@ def weights(agent_state: dict) -> dict:
 def test_td3_trains_a_second_critic_and_delays_the_actor():
     s = config("method=ddpg", *AS_KEYS["worker=td3"])
     for fused in (True, False):
-        s.train.fused_update = fused
+        s.train.stacked = fused
         agent = make_agent(s, 25)
         if fused:
             assert agent.groups == ("actor", "critic", "critic2")
@@ -265,7 +265,7 @@ def test_noise_per_module_sets_each_modules_schedule_apart():
         "noise.per_module.speed.anneal_episodes=2",
     )
     for fused in (True, False):
-        s.train.fused_update = fused
+        s.train.stacked = fused
         agent = make_agent(s, 25)
         scale = agent.exploration.scale
         assert (scale(0, "manager"), scale(0, "steer"), scale(0, "speed")) == pytest.approx(

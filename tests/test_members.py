@@ -220,9 +220,9 @@ def test_values_share_a_group(override):
 
 def test_a_reference_path_job_is_a_group_of_its_own():
     fused = config(*BASE)
-    groups = group_configs([fused, config(*BASE, "train.fused_update=false"), fused])
+    groups = group_configs([fused, config(*BASE, "train.stacked=false"), fused])
     assert [len(g) for g in groups] == [2, 1]
-    alone = config(*BASE, "train.fused_update=false")
+    alone = config(*BASE, "train.stacked=false")
     assert len(group_configs([alone, alone])) == 2
 
 

@@ -35,5 +35,5 @@ def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, pa
 def test_a_run_of_7407ec7_evaluates(path):
     settings, policy, env, counters = load_run(DATA / f"run_7407ec7_{path}")
     assert counters.episodes == 3 and settings.method.name == "mdac"
-    assert settings.train.fused_update == (path == "stacked")
+    assert settings.train.stacked == (path == "stacked")
     assert env.layout.settings.max_turn_deg == 5.0

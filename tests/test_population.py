@@ -324,8 +324,8 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
 
 
 def test_seeds_need_the_fast_path():
-    with pytest.raises(ValueError, match="seeds=4 needs train.fused_update=true"):
-        config("seeds=4", "train.fused_update=false").check()
+    with pytest.raises(ValueError, match="seeds=4 needs train.stacked=true"):
+        config("seeds=4", "train.stacked=false").check()
     assert isinstance(make_agent(config("seeds=4"), 25), StackedAgent)
 
 
@@ -378,7 +378,7 @@ def test_both_paths_implement_the_training_agent_interface_with_the_same_return_
     assert {"store", "update", "anneal", "snapshot", "state_dict"} <= set(wanted)
     results = {}
     for fused in (True, False):
-        agent = make_agent(config("method=mdac", f"train.fused_update={fused}"), 25)
+        agent = make_agent(config("method=mdac", f"train.stacked={fused}"), 25)
         for name in wanted:
             assert callable(getattr(agent, name)), (type(agent).__name__, name)
         for r in range(20):

@@ -20,7 +20,7 @@ def rollout(method: str, steps: int = 120, num_envs: int = 4):
         f"method={method}",
         f"train.num_envs={num_envs}",
         "noise.sigma_init=0.8",
-        "train.fused_update=false",
+        "train.stacked=false",
     )
     env = make_env(s)
     agent = make_agent(s, env.observation_spec["observation"].shape[-1])
@@ -92,7 +92,7 @@ def test_double_ddpg_buffers_grow_together_and_act_every_step():
 
 
 def test_each_module_is_the_papers_network():
-    agent = make_agent(config("method=mdac", "train.fused_update=false"), 29)
+    agent = make_agent(config("method=mdac", "train.stacked=false"), 29)
     for lrn in agent.learners.values():
         actor, critic = lrn.loss.actor_network, lrn.loss.value_network
         shapes = [tuple(p.shape) for p in lrn.loss.actor_network_params.values(True, True)]
@@ -106,7 +106,7 @@ def test_each_module_is_the_papers_network():
 def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     from tensordict import TensorDict
 
-    agent = make_agent(config("method=ddpg", "train.fused_update=false"), 25)
+    agent = make_agent(config("method=ddpg", "train.stacked=false"), 25)
     loss = agent.learners["steer"].loss
     obs, next_obs = torch.rand(1, 25), torch.rand(1, 25)
 
@@ -142,7 +142,7 @@ def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_upda
         "noise.sigma_init=0.5",
         "noise.sigma_end=0.0",
         "noise.anneal_episodes=4",
-        f"train.fused_update={fused_update}",
+        f"train.stacked={fused_update}",
     )
     agent = make_agent(s, obs_dim=25)
     td = TensorDict({"observation": torch.rand(1, 25)}, batch_size=[1])

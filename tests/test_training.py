@@ -310,7 +310,7 @@ def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
     the rows of 6 straight ones."""
     from mdac.training import run_job
 
-    args = ("method=mdac", "train.fused_update=false", "checkpoint.interval=3")
+    args = ("method=mdac", "train.stacked=false", "checkpoint.interval=3")
     settings = config(*args, "train.episodes=6")
     first = run_job(config(*args, "train.episodes=3"), tmp_path / "split")
     assert first["episodes"] == 3
@@ -331,7 +331,7 @@ def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, fused):
     and drove on without learning)."""
     from mdac.training import run_job
 
-    args = ("method=ddpg", f"train.fused_update={fused}", "checkpoint.interval=3")
+    args = ("method=ddpg", f"train.stacked={fused}", "checkpoint.interval=3")
     run_job(config(*args, "train.episodes=3"), tmp_path / "split")
     continued = run_job(resumed(config(*args, "train.episodes=6")), tmp_path / "split")
     straight = run_job(config(*args, "train.episodes=6"), tmp_path / "straight")

@@ -29,7 +29,7 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
         device=first.device,
         algorithm=first.worker,
     )
-    if not first.train.fused_update:
+    if not first.train.stacked:
         return ReferenceAgent(
             method,
             first.seed,

@@ -8,7 +8,7 @@ The stacked memory is written here rather than taken from TorchRL on purpose: a
 transitions per seed each step, so S x K separate ``ReplayBuffer``s would be needed, i.e.
 S x K extend and sample calls per step (0.1-0.2 ms each, measured). Its semantics are
 TorchRL's ``LazyTensorStorage`` + ``RandomSampler`` (cyclic overwrite, uniform with
-replacement), which the reference path (``train.fused_update=false``) uses itself.
+replacement), which the reference path (``train.stacked=false``) uses itself.
 """
 
 from __future__ import annotations

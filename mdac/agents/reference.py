@@ -1,4 +1,4 @@
-"""The reference path (``train.fused_update=false``): one seed, each module of the method a
+"""The reference path (``train.stacked=false``): one seed, each module of the method a
 TorchRL loss (``DDPGLoss`` or ``TD3Loss``, ``mdac.agents.algorithms``) with its own
 ``ReplayBuffer``, ``torch.optim.Adam`` optimisers and ``SoftUpdate`` targets.
 

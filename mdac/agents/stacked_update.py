@@ -49,7 +49,7 @@ def stack_parameters(modules: list[nn.Module]) -> Params:
     if any(True for m in modules for _ in m.buffers()):
         raise ValueError(
             "the stacked update stacks parameters only; a network with buffers (e.g. batch "
-            "norm) needs train.fused_update=false"
+            "norm) needs train.stacked=false"
         )
     params, _ = stack_module_state(modules)
     return {name: p.detach() for name, p in params.items()}

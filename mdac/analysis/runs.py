@@ -43,7 +43,8 @@ class RunRecord:
     layout: object  # envs.layout.MazeLayout: the world the run trained in, with its turns
     variant: str = ""  # the config values that set this run apart from the others (find_runs)
     commits: tuple[str, ...] = ()  # every commit that trained it, in order (its history)
-    config: dict = dataclasses.field(default_factory=dict)  # its job's config.yaml, as read
+    # its job's config.yaml as read, a renamed key under today's name (mdac.record.upgrade)
+    config: dict = dataclasses.field(default_factory=dict)
 
     @property
     def condition(self) -> tuple[str, str, float, str]:
@@ -207,7 +208,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
                 greedy=read_columns(files.greedy) if files.greedy.exists() else None,
                 layout=layout,
                 commits=commits_of(summary, config),
-                config=config,
+                config=upgrade.renamed_keys(config),
             )
         except (UnreadableRun, LayoutError, OmegaConfBaseException, KeyError, TypeError) as err:
             log.warning("skipping the run in %s: %s", path, err)

@@ -33,6 +33,7 @@ from mdac.config.sections import (
     ACTIVATIONS,
     ALGORITHM_DIR,
     LOGGER_BACKENDS,
+    RENAMED_KEYS,
     REWARDS,
     WANDB_MODES,
     AlgorithmConfig,
@@ -57,6 +58,7 @@ from mdac.config.sections import (
 __all__ = [
     "ACTIVATIONS",
     "LOGGER_BACKENDS",
+    "RENAMED_KEYS",
     "REWARDS",
     "WANDB_MODES",
     "ALGORITHM_DIR",

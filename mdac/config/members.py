@@ -153,10 +153,9 @@ def check_group(configs: Sequence[RunConfig]) -> list[RunConfig]:
                 f"member {i} cannot share a process with member 0: they differ in "
                 f"{', '.join(keys)} (group the jobs with group_configs)"
             )
-    if len(configs) > 1 and not configs[0].train.fused_update:
+    if len(configs) > 1 and not configs[0].train.stacked:
         raise ConfigError(
-            "train.fused_update=false trains one seed per process: members need "
-            "train.fused_update=true"
+            "train.stacked=false trains one seed per process: members need train.stacked=true"
         )
     return configs
 
@@ -165,17 +164,17 @@ def group_indices(configs: Sequence[RunConfig]) -> list[list[int]]:
     """The jobs ``configs`` as groups (the jobs' indices) that can each share a process, in
     the order of their first member. Each config is checked first (a bad value fails by
     name, before anything is written); a job that cannot batch with the others gets a group
-    of its own (logged). A job on the reference path (``train.fused_update=false``) is
+    of its own (logged). A job on the reference path (``train.stacked=false``) is
     always alone."""
     configs = [c.check() for c in configs]
     groups: dict[Hashable, list[int]] = {}
     for i, config in enumerate(configs):
-        key = group_key(config) if config.train.fused_update else ("alone", i)
+        key = group_key(config) if config.train.stacked else ("alone", i)
         groups.setdefault(key, []).append(i)
     for members in list(groups.values())[1:]:
         first = members[0]
-        if not configs[first].train.fused_update:
-            log.info("job %d: a group of its own (train.fused_update=false)", first)
+        if not configs[first].train.stacked:
+            log.info("job %d: a group of its own (train.stacked=false)", first)
             continue
         why = separating_keys(configs[0], configs[first])
         log.info("job %d: a group of its own (differs from job 0 in %s)", first, ", ".join(why))

@@ -114,9 +114,9 @@ class RunConfig:
         self._check_world()
         self._check_noise()
         self._check_reward()
-        if self.seeds > 1 and not t.fused_update:
+        if self.seeds > 1 and not t.stacked:
             raise ConfigError(
-                f"seeds={self.seeds} needs train.fused_update=true (the reference path "
+                f"seeds={self.seeds} needs train.stacked=true (the reference path "
                 "trains one seed per process)"
             )
         try:

@@ -8,9 +8,17 @@ section). A section checks its own ranges (``check``), naming its keys as a user
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 from pathlib import Path
 from typing import Any
+
+log = logging.getLogger(__name__)
+
+# Keys under the names earlier releases gave them, old -> today's: a config that sets one is
+# read as today's key, with a warning naming it (the section's ``__post_init__``); what runs
+# recorded under an old name is read by mdac/record/upgrade.py.
+RENAMED_KEYS = {"train.fused_update": "train.stacked"}
 
 
 class ConfigError(ValueError):
@@ -185,9 +193,28 @@ class TrainConfig:
     compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
     # The stacked fast path, all modules (and seeds) in one update; false: the reference
     # path, one TorchRL DDPGLoss per module (one seed per process).
-    fused_update: bool = identity_field(True)
-    compile_update: bool = True  # torch.compile the fused update (~10 s once)
+    stacked: bool = identity_field(True)
+    # train.stacked's earlier name (RENAMED_KEYS): read into it, then null. An identity key,
+    # so a command that sets it still names its run's directory by it.
+    fused_update: bool | None = identity_field(None)
+    compile_update: bool = True  # torch.compile the stacked update (~10 s once)
     progress: bool = True  # tqdm progress bar
+
+    def __post_init__(self):
+        if self.fused_update is None:
+            return
+        if self.fused_update and not self.stacked:
+            raise ValueError(
+                "train.fused_update=true and train.stacked=false: one switch, set it once "
+                "(train.stacked; train.fused_update is its earlier name)"
+            )
+        log.warning(
+            "train.fused_update=%s: the key is now train.stacked (read as "
+            "train.stacked=%s; train.fused_update will go)",
+            str(self.fused_update).lower(),
+            str(self.fused_update).lower(),
+        )
+        self.stacked, self.fused_update = self.fused_update, None
 
 
 @dataclasses.dataclass

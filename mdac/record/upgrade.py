@@ -1,16 +1,18 @@
 """Readers of the formats earlier releases wrote, in one place, so live code reads only today's.
 
 Every committed run, checkpoint and sweep stays readable and resumable: a checkpoint whose
-settings are one flat record (before the typed config), a stacked-path checkpoint with its
-parameters as lists (before 2026-12-14), a run that recorded no world (6deg, before the
-turn rate became a setting).
+settings are one flat record (before the typed config), a config recorded under keys that
+have been renamed since (``RENAMED_KEYS``: ``train.fused_update``, now ``train.stacked``), a
+stacked-path checkpoint with its parameters as lists (before 2026-12-14), a run that
+recorded no world (6deg, before the turn rate became a setting).
 """
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
-from mdac.config import ConfigError, RunConfig, config_from_dict
+from mdac.config import RENAMED_KEYS, ConfigError, RunConfig, config_from_dict
 
 # Where the settings of checkpoints written before this schema (one flat record) live now.
 _FLAT_KEYS = {
@@ -28,7 +30,7 @@ _FLAT_KEYS = {
     "network": "network",
     "learner": "learner",
     "updates_per_step": "train.updates_per_step",
-    "fused_update": "train.fused_update",
+    "fused_update": "train.stacked",
     "compile_update": "train.compile_update",
     "noise_sigma_init": "noise.sigma_init",
     "noise_sigma_end": "noise.sigma_end",
@@ -57,7 +59,31 @@ def stored_config(raw: dict) -> RunConfig:
         maze = nested.setdefault("maze", {})
         maze["name"] = Path(str(maze.get("layout", "maze1"))).stem
         raw = nested
-    return config_from_dict(raw)
+    return config_from_dict(renamed_keys(raw))
+
+
+def renamed_keys(recorded: dict) -> dict:
+    """A recorded config (a checkpoint's settings, a run's config.yaml; nested) with each of
+    ``RENAMED_KEYS`` under today's name. The old key is dropped where it is null (today's
+    schema keeps it, null, so that a command setting it still runs); a value under both
+    names keeps today's."""
+    out = copy.deepcopy(recorded)
+    for old, new in RENAMED_KEYS.items():
+        *parents, leaf = old.split(".")
+        node = out
+        for part in parents:
+            node = node.get(part) if isinstance(node, dict) else None
+        if not isinstance(node, dict) or leaf not in node:
+            continue
+        value = node.pop(leaf)
+        if value is None:
+            continue
+        *parents, leaf = new.split(".")
+        target = out
+        for part in parents:
+            target = target.setdefault(part, {})
+        target.setdefault(leaf, value)
+    return out
 
 
 def stacked_state(state: dict, names: dict[str, dict]) -> dict:
