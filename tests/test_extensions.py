@@ -173,9 +173,9 @@ def test_td3_trains_a_second_critic_and_delays_the_actor():
                 "smoothing": torch.randn(1, 16, 1),
             }
             active = torch.ones(1, 1, dtype=torch.bool)
-            agent.learn(batch, active)  # critic step 1: the actor waits
+            agent.update_on(batch, active)  # critic step 1: the actor waits
             assert torch.equal(agent.params["actor"]["0.4.weight"], before)
-            agent.learn(batch, active)  # step 2: the actor moves
+            agent.update_on(batch, active)  # step 2: the actor moves
             assert not torch.equal(agent.params["actor"]["0.4.weight"], before)
         else:
             loss = agent.learners["steer"].loss

@@ -160,7 +160,7 @@ def test_stacked_update_equals_per_module_torchrl_loss(
             batch = pop.memory.sample(uniform)
             if smoothing is not None:
                 batch["smoothing"] = smoothing.reshape(-1, 16, 1)
-            pop.learn(batch, ready)
+            pop.update_on(batch, ready)
         for i, ref in enumerate(references):
             for k, lrn in enumerate(ref.learners.values()):
                 if lrn.ready():

@@ -234,10 +234,10 @@ class StackedAgent(SeedBookkeeping):
         batch = self.memory.sample(uniform)
         if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
             batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
-        return self.learn(batch, ready)
+        return self.update_on(batch, ready)
 
-    def learn(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
-        """The stacked DDPG step on given batches (S*K, B, ...) for the ``active`` (S, K)
+    def update_on(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
+        """``update``'s gradient step on given batches (S*K, B, ...) for the ``active`` (S, K)
         modules."""
         f = self._flat
         loss_actor, loss_value = self._step(

@@ -81,7 +81,7 @@ def train(jobs: list[Job]) -> list[dict]:
         with stop_requests() as stop:
             for data in collector if not run.finished() else ():
                 steps = data.reshape(-1)  # seed after seed, robot after robot
-                losses = run.learn(steps)
+                losses = run.store_and_update(steps)
                 run.record_episodes(steps, losses)  # a job whose seeds are all done ends here
                 if run.finished():
                     break

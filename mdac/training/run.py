@@ -179,7 +179,7 @@ class TrainingRun:
 
     # -- the steps of one loop iteration -----------------------------------------------------
 
-    def learn(self, steps) -> Losses:
+    def store_and_update(self, steps) -> Losses:
         """Count the env step, let every module store its transitions, and update."""
         for j in self.jobs:
             if j.summary is None:
