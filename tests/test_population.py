@@ -11,7 +11,7 @@ from tensordict import TensorDict
 
 from mdac.agents import make_agent
 from mdac.agents.exploration import SeedStream
-from mdac.agents.reference import ReferenceAgent
+from mdac.agents.reference_agent import ReferenceAgent
 from mdac.agents.stacked import StackedAgent
 from mdac.config import AlgorithmConfig, LearnerConfig, NetworkConfig
 from mdac.methods import get_method

@@ -5,7 +5,7 @@ the path."""
 from collections.abc import Sequence
 
 from mdac.agents.agent import Losses, TrainingAgent
-from mdac.agents.reference import ReferenceAgent
+from mdac.agents.reference_agent import ReferenceAgent
 from mdac.agents.stacked import StackedAgent
 from mdac.config import RunConfig
 from mdac.config.members import check_group, group_seeds, per_seed

@@ -4,7 +4,7 @@ picks the path:
 
 - the stacked path (``mdac.agents.stacked``, the default): every module of every seed
   stacked, one update for all; any S.
-- the reference path (``mdac.agents.reference``, ``train.stacked=false``): one seed,
+- the reference path (``mdac.agents.reference_agent``, ``train.stacked=false``): one seed,
   each module a TorchRL loss with its own ``ReplayBuffer``, ``torch.optim.Adam`` and
   ``SoftUpdate``. The stacked path is tested against it.
 
