@@ -33,7 +33,7 @@ from envs.layout import layout_digest
 from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
 from mdac.methods import get_method
 from mdac.record.layout import evaluation_dir
-from mdac.training.greedy import evaluate
+from mdac.training.greedy import greedy_summary
 
 
 def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
@@ -53,7 +53,7 @@ def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
 
 
 def episode_frames(episode: dict, layout, size: int = 400) -> list[np.ndarray]:
-    """Frames of one evaluated episode (``evaluate``'s record), with the route so far."""
+    """Frames of one evaluated episode (``greedy_summary``'s record), with the route so far."""
     from envs.rendering import render_frame
 
     poses, readings = episode["poses"], episode["readings"]
@@ -159,7 +159,7 @@ def main(argv: list[str] | None = None) -> dict:
         )
         world_name = "corridor"
     else:
-        result = evaluate(policy, env, episodes)
+        result = greedy_summary(policy, env, episodes)
         first = result["episodes"][0]
         _pictures(
             first,

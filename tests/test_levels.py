@@ -420,7 +420,7 @@ def test_level_options_are_checked_before_anything_is_written(tmp_path):
 def test_the_report_tests_each_level_trained_seed_on_held_out_levels_and_rebuilds_from_kept_runs(
     tmp_path,
 ):
-    from mdac.analysis.report import main as report_main
+    from mdac.report import main as report_main
 
     sweep = tmp_path / "sweep"
     short = ("seeds=2", "train.episodes=3", "eval.interval=3")

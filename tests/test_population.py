@@ -339,7 +339,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
     from mdac.analysis.rollouts import load_run
-    from mdac.training.greedy import evaluate
+    from mdac.training.greedy import greedy_summary
 
     s = config(
         "method=mdac",
@@ -361,7 +361,7 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
             single = policy(TensorDict({"observation": obs[i : i + 1]}, batch_size=[1]))
             for key in ("manager", "steer", "speed_cmd"):
                 torch.testing.assert_close(single[key][0], stacked[key][i], rtol=1e-5, atol=1e-6)
-            greedy = evaluate(policy, env)["episodes"][0]
+            greedy = greedy_summary(policy, env)["episodes"][0]
             final = summary["per_seed"][i]["final_greedy"]
             assert (greedy["steps"], greedy["success"]) == (final["steps"], final["success"])
             assert greedy["return"] == pytest.approx(final["return"], abs=1e-5)

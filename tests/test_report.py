@@ -367,7 +367,7 @@ def test_turns_annotate_a_layout_without_changing_its_world(write_layout):
 def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatch):
     """Rename and redefine a metric in the registry alone: the results table's column, its
     definition under the table, the differences table and results.json all follow."""
-    from mdac.analysis import report
+    from mdac.analysis import results
 
     for figure in (
         "plot_curves",
@@ -376,7 +376,7 @@ def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatc
         "plot_speeds",
         "plot_speed_routes",
     ):
-        monkeypatch.setattr(report, figure, lambda *args, **kwargs: None)
+        monkeypatch.setattr(results, figure, lambda *args, **kwargs: None)
     renamed = tuple(
         dataclasses.replace(m, header="SPEED (renamed)", definition="a new text")
         if m.name == "mean_speed"
@@ -384,7 +384,7 @@ def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatc
         for m in METRICS
     )
     monkeypatch.setattr(metrics, "METRICS", renamed)
-    report.report(COMMITTED, tmp_path)
+    results.report(COMMITTED, tmp_path)
     table = (tmp_path / "results.md").read_text()
     header, differences = (line for line in table.splitlines() if line.startswith("| condition"))
     assert header == "| condition | seeds | " + " | ".join(m.header for m in renamed) + " |"

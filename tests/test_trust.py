@@ -222,7 +222,7 @@ def sweep(tmp_path, seeds: dict[str, int]) -> Path:
 
 
 def test_a_report_counts_the_runs_it_kept_once(tmp_path):
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
 
     root = sweep(tmp_path, {"mdac": 2, "double_ddpg": 2})
     first = report(root, keep=True)  # copies the runs into <root>/report/runs
@@ -232,7 +232,7 @@ def test_a_report_counts_the_runs_it_kept_once(tmp_path):
 
 
 def test_a_one_seed_condition_and_an_unreadable_run_do_not_stop_the_report(tmp_path, caplog):
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
 
     root = sweep(tmp_path, {"mdac": 1, "double_ddpg": 3})
     bad = root / "maze1" / "double_ddpg" / "v0_40" / "seeds0-9"
@@ -258,7 +258,7 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
     only the last, and config.yaml and summary.json could name different commits."""
     from jobs import recorded_overrides, train_job
 
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
     from mdac.record.provenance import code_version
 
     overrides = [

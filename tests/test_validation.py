@@ -52,7 +52,7 @@ def test_each_seed_is_validated_on_its_own_robots_and_the_objective_averages_the
 
 def test_a_run_validates_each_seed_as_the_evaluation_command_would_and_records_it(tmp_path):
     from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
-    from mdac.training.greedy import evaluate
+    from mdac.training.greedy import greedy_summary
 
     summary = train_job(
         tmp_path,
@@ -73,7 +73,7 @@ def test_a_run_validates_each_seed_as_the_evaluation_command_would_and_records_i
         # The seed's checkpointed policy, one seed alone, through mdac.evaluate's code.
         settings, policy, env, _ = load_run(tmp_path / f"seed{i}")
         levels = evaluate_levels(settings, policy, env.levels, "validation", 4)
-        maze1 = evaluate(policy, zero_shot_env(settings, env, "maze1"), 1)
+        maze1 = greedy_summary(policy, zero_shot_env(settings, env, "maze1"), 1)
         for name, alone in (("levels", levels), ("maze1", maze1)):
             assert mine[name]["success_rate"] == alone["success_rate"]
             assert mine[name]["mean_steps"] == alone["mean_steps"]

@@ -1,2 +1,3 @@
-"""Reading finished runs: the report of a sweep (``report``: its runs, metrics, statistics
-and figures, one module each) and the evaluation of a run's checkpoint (``evaluate``)."""
+"""Reading finished runs: the report of a sweep (``results``: its runs, metrics,
+statistics and figures, one module each) and the trained policies the report, the
+evaluation command and the export run (``rollouts``)."""

@@ -31,7 +31,7 @@ from mdac.training.builders import (
     make_env,
     zero_shot_layout,
 )
-from mdac.training.greedy import evaluate, greedy_episodes, summarize
+from mdac.training.greedy import greedy_episodes, greedy_summary, summarize
 
 log = logging.getLogger(__name__)
 
@@ -190,7 +190,7 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> tuple[dict, bo
         world, splits = env.levels, ("train", "test")
     else:  # a paper-maze run: its own maze is what it trained on
         world, splits = env.layout, ("test",)
-        result = evaluate(policy, env, 1)
+        result = greedy_summary(policy, env, 1)
         out["train"] = {k: result[k] for k in FIGURES}
     for split in splits:
         result = evaluate_levels(settings, policy, world, split, levels)
@@ -211,7 +211,7 @@ def seed_evaluation(run: RunRecord, levels: int = TEST_LEVELS) -> tuple[dict, bo
             )
         out[split] = {**{k: result[k] for k in FIGURES}, "per_level": per_level}
     for maze in _evaluated(run)[2:]:
-        result = evaluate(policy, zero_shot_env(settings, env, maze), 1)
+        result = greedy_summary(policy, zero_shot_env(settings, env, maze), 1)
         out[maze] = {k: result[k] for k in FIGURES}
     write_json(cache, out, indent=None)
     return out, True

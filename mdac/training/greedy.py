@@ -70,6 +70,6 @@ def summarize(episodes: list[dict]) -> dict:
     }
 
 
-def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
+def greedy_summary(policy, env: MazeEnv, episodes: int = 1) -> dict:
     """``episodes`` greedy episodes of a one-robot policy (see ``greedy_episodes``)."""
     return summarize([greedy_episodes(policy, env)[0] for _ in range(episodes)])
