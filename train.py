@@ -25,7 +25,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from mdac.composition import hydra_files, register, typed
-from mdac.record.layout import RunDirectory
+from mdac.record.directory import RunDirectory
 from mdac.training.job import run_job
 from mdac.training.stop import Stopped
 

@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import OmegaConfBaseException
 
 from mdac.config import ConfigError, RunConfig, free_keys, omegaconf_message
-from mdac.record.layout import HYDRA_CONFIG, HYDRA_HYDRA, HYDRA_OVERRIDES
+from mdac.record.directory import HYDRA_CONFIG, HYDRA_HYDRA, HYDRA_OVERRIDES
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
 

@@ -32,7 +32,7 @@ import numpy as np
 from envs.layout import layout_digest
 from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
 from mdac.methods import get_method
-from mdac.record.layout import evaluation_dir
+from mdac.record.directory import evaluation_dir
 from mdac.training.greedy import greedy_summary
 
 

@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from mdac.record.layout import EPISODES, EVALS
+from mdac.record.directory import EPISODES, EVALS
 
 SHORT = (
     "train.episodes=12",

@@ -51,8 +51,8 @@ def load(sweep_dir: Path, storage: str | None, study_name: str | None):
 
 def trial_record(trial, sweep_dir: Path) -> dict | None:
     """The trial's run summary (None where the run wrote none: failed, or still running)."""
+    from mdac.record.directory import SUMMARY
     from mdac.record.files import UnreadableRun, read_summary
-    from mdac.record.layout import SUMMARY
 
     directory = Path(trial.user_attrs.get("directory") or sweep_dir / f"trial{trial.number}")
     if not directory.is_dir():  # a sweep dir moved since: its trial<k>/ beside the study

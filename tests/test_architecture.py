@@ -129,6 +129,16 @@ def test_no_module_imports_a_private_name_of_another():
     assert private == []
 
 
+def test_no_two_modules_share_a_name():
+    """A module is named by what it holds: two of one name (``reference``, ``evaluate``) leave
+    a reader to find which one a text means."""
+    names: dict[str, list[str]] = {}
+    for module in MODULES:
+        if MODULES[module].name not in ("__init__.py", "__main__.py"):
+            names.setdefault(module.rsplit(".", 1)[-1], []).append(module)
+    assert {name: found for name, found in names.items() if len(found) > 1} == {}
+
+
 def test_imports_point_from_the_commands_down_to_the_world_never_back_up():
     upward = []
     for path in sorted([*(ROOT / "mdac").rglob("*.py"), *(ROOT / "envs").rglob("*.py")]):
@@ -169,13 +179,13 @@ def _string_literals(path: Path) -> list[tuple[int, str]]:
 
 
 def test_the_run_directory_file_names_are_written_once():
-    from mdac.record import layout
+    from mdac.record import directory
 
     names = {
-        value for key, value in vars(layout).items() if key.isupper() and isinstance(value, str)
+        value for key, value in vars(directory).items() if key.isupper() and isinstance(value, str)
     }
     assert {"summary.json", "config.yaml", "checkpoint.pt", "episodes.csv"} <= names
-    owner = ROOT / "mdac" / "record" / "layout.py"
+    owner = ROOT / "mdac" / "record" / "directory.py"
     elsewhere = [
         f"{path.relative_to(ROOT)}:{line}: {value!r}"
         for path in sorted([*(ROOT / "mdac").rglob("*.py"), ROOT / "train.py"])

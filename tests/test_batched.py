@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 from jobs import EAGER, ROOT, rows, train_job, train_py
 
+from mdac.record.directory import EPISODES, EVALS
 from mdac.record.files import read_summary
-from mdac.record.layout import EPISODES, EVALS
 
 COMMON = (
     "method=mdac",

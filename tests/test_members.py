@@ -24,7 +24,7 @@ from mdac.config.members import (
     separating_keys,
 )
 from mdac.record.checkpoint import read_checkpoint
-from mdac.record.layout import checkpoint_of
+from mdac.record.directory import checkpoint_of
 from mdac.training import run_job
 from mdac.training.builders import make_env
 

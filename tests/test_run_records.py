@@ -23,7 +23,7 @@ from hydra.errors import HydraException
 from jobs import EAGER, train_job
 
 from mdac.evaluate import main as evaluate_main
-from mdac.record.layout import LOCK
+from mdac.record.directory import LOCK
 from mdac.record.lock import RunDirectoryBusy, run_lock
 from mdac.report import main as report_main
 from mdac.training import run_job

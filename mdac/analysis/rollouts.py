@@ -21,8 +21,8 @@ from mdac.agents import make_agent
 from mdac.analysis.metrics import corner_speeds
 from mdac.analysis.runs import RunRecord
 from mdac.record.checkpoint import counters_of, read_checkpoint
+from mdac.record.directory import CHECKPOINT, LEVELS_EVAL, RunDirectory, checkpoint_of
 from mdac.record.files import UnreadableRun, greedy_columns, read_json, write_json
-from mdac.record.layout import CHECKPOINT, LEVELS_EVAL, RunDirectory, checkpoint_of
 from mdac.record.provenance import world_from_record
 from mdac.record.upgrade import stored_config
 from mdac.training.builders import (

@@ -18,8 +18,8 @@ from envs.layout import LayoutError
 from envs.levels import is_level_set
 from mdac.config import mapping_keys
 from mdac.record import upgrade
+from mdac.record.directory import CONFIG, SEED_FILES, SeedDirectory, job_of, seed_record_dirs
 from mdac.record.files import UnreadableRun, commits_of, read_columns, read_config, read_summary
-from mdac.record.layout import CONFIG, SEED_FILES, SeedDirectory, job_of, seed_record_dirs
 from mdac.record.provenance import world_from_record
 from mdac.training.builders import greedy_level
 
@@ -58,7 +58,7 @@ class RunRecord:
 
     @property
     def files(self) -> SeedDirectory:
-        """The seed's files (``mdac.record.layout``)."""
+        """The seed's files (``mdac.record.directory``)."""
         return SeedDirectory(self.path, self.seed)
 
 

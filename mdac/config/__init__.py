@@ -19,7 +19,7 @@ progress bar, logger), may change (``free_keys``): they do not name a run's dire
 either (``mdac.composition``).
 """
 
-from mdac.config.run import (
+from mdac.config.run_config import (
     RunConfig,
     config_from_dict,
     free_keys,

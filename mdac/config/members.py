@@ -22,7 +22,7 @@ import dataclasses
 import logging
 from collections.abc import Hashable, Iterable, Sequence
 
-from mdac.config.run import RunConfig
+from mdac.config.run_config import RunConfig
 from mdac.config.sections import ConfigError
 
 log = logging.getLogger(__name__)

@@ -1,6 +1,6 @@
 """The sections of the run config: each key with its type, default and one-line help.
 
-``RunConfig`` (``mdac.config.run``) composes them; conf/ fills them (each group option one
+``RunConfig`` (``mdac.config.run_config``) composes them; conf/ fills them (each group option one
 section). A section checks its own ranges (``check``), naming its keys as a user types them
 (``learner.batch_size``).
 """

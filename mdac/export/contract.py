@@ -22,7 +22,7 @@ from envs.registration import CORRIDOR_ID, GYM_IDS
 from envs.robot import N_RAYS, RAY_FAN, RAY_RANGE, SPEED_RATE_MIN, SPEED_RATE_SPAN
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
 from mdac.record.checkpoint import read_checkpoint
-from mdac.record.layout import RunDirectory, checkpoint_of
+from mdac.record.directory import RunDirectory, checkpoint_of
 
 log = logging.getLogger(__name__)
 

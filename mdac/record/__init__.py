@@ -1,6 +1,6 @@
 """The run record: everything a run directory holds, written and read here and nowhere else.
 
-- ``layout``: the directory's files and seed directories (every file name is there);
+- ``directory``: the directory's files and seed directories (every file name is there);
 - ``counters``: where a run stands and which processes trained it (typed);
 - ``files``: the formats of the CSVs, summaries, the greedy episode and config.yaml;
 - ``checkpoint``: the checkpoint's payload, its atomic write and its safe read;

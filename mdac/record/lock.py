@@ -15,7 +15,7 @@ import fcntl
 import os
 from pathlib import Path
 
-from mdac.record.layout import LOCK
+from mdac.record.directory import LOCK
 
 
 class RunDirectoryBusy(RuntimeError):

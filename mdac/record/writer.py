@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from mdac.record.checkpoint import save_checkpoint
 from mdac.record.counters import RunCounters
+from mdac.record.directory import RunDirectory
 from mdac.record.files import (
     EPISODE_FIELDS,
     EVAL_FIELDS,
@@ -20,7 +21,6 @@ from mdac.record.files import (
     write_greedy,
     write_json,
 )
-from mdac.record.layout import RunDirectory
 
 
 class RunWriter:

@@ -2,7 +2,7 @@
 worlds a trained policy is evaluated in beside its own (level splits, other mazes). The
 env's builders also take a group's member configs (``mdac.config.members``): one env of
 every member's robots, each at its member's speed. (Where each seed's records go is the run
-record's, ``mdac.record.layout``; the agent's builder, the one place that picks the update
+record's, ``mdac.record.directory``; the agent's builder, the one place that picks the update
 path, is ``mdac.agents.make_agent``.)"""
 
 from __future__ import annotations

@@ -9,8 +9,8 @@ from pathlib import Path
 from torchrl.record.loggers import CSVLogger, Logger
 
 from mdac.config import LOGGER_BACKENDS, WANDB_MODES
+from mdac.record.directory import RunDirectory
 from mdac.record.files import write_atomic
-from mdac.record.layout import RunDirectory
 
 
 def make_logger(

@@ -21,8 +21,8 @@ from envs.layout import MazeLayout
 from envs.levels import LevelSet
 from mdac.config import RunConfig, identity_keys, select
 from mdac.record.checkpoint import counters_of, read_checkpoint
+from mdac.record.directory import CHECKPOINT, RunDirectory
 from mdac.record.files import read_summary
-from mdac.record.layout import CHECKPOINT, RunDirectory
 from mdac.record.lock import run_lock
 from mdac.record.provenance import code_version, world_changes, world_record
 from mdac.record.upgrade import stored_config
