@@ -1,4 +1,4 @@
-"""Export (issue 20): the file acts exactly as the in-process greedy policy, with no mdac.
+"""Export: the file acts exactly as the in-process greedy policy, with no mdac.
 
 Tiny runs of every method, plus one with the extension switches, are trained once for the
 module. Each is exported through ``python -m mdac.export`` (its ``main``) to pt2 and onnx.

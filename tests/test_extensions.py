@@ -1,7 +1,7 @@
 """The paper's future work as switches of the one code path: TD3 workers, per-module
 rewards, the target in the observation, per-module exploration noise. Each composes with
 every method and maze, trains and resumes exactly on both paths, and is refused where it
-makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_population.py)."""
+makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_stacked_path.py)."""
 
 from __future__ import annotations
 
@@ -122,17 +122,17 @@ def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides,
 ALL_SWITCHES = "all-switches"
 AS_KEYS[ALL_SWITCHES] = [key for switch in SWITCHES for key in AS_KEYS[switch]]
 PATH_CASES = [
-    (sw, fused) if sw == ALL_SWITCHES else pytest.param(sw, fused, marks=pytest.mark.slow)
+    (sw, stacked) if sw == ALL_SWITCHES else pytest.param(sw, stacked, marks=pytest.mark.slow)
     for sw in (ALL_SWITCHES, *SWITCHES)
-    for fused in ("true", "false")
+    for stacked in ("true", "false")
 ]
 
 
-@pytest.mark.parametrize("switch, fused", PATH_CASES)
-def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, fused):
+@pytest.mark.parametrize("switch, stacked", PATH_CASES)
+def test_each_switch_trains_and_resumes_exactly_on_both_paths(tmp_path, switch, stacked):
     """8 + 8 episodes (checkpoint, new process state, resume) give the rows, the update
     counts and the weights of 16 straight ones (a few hundred frames)."""
-    args = ("method=mdac", f"train.stacked={fused}", "checkpoint.interval=3", *AS_KEYS[switch])
+    args = ("method=mdac", f"train.stacked={stacked}", "checkpoint.interval=3", *AS_KEYS[switch])
     first = run_job(config(*args, "train.episodes=8"), tmp_path / "split")
     continued = run_job(resumed(config(*args, "train.episodes=16")), tmp_path / "split")
     straight = run_job(config(*args, "train.episodes=16"), tmp_path / "straight")
@@ -158,10 +158,10 @@ def weights(agent_state: dict) -> dict:
 
 def test_td3_trains_a_second_critic_and_delays_the_actor():
     s = config("method=ddpg", *AS_KEYS["worker=td3"])
-    for fused in (True, False):
-        s.train.stacked = fused
+    for stacked in (True, False):
+        s.train.stacked = stacked
         agent = make_agent(s, 25)
-        if fused:
+        if stacked:
             assert agent.groups == ("actor", "critic", "critic2")
             before = agent.params["actor"]["0.4.weight"].clone()
             batch = {
@@ -264,8 +264,8 @@ def test_noise_per_module_sets_each_modules_schedule_apart():
         "noise.per_module.manager.sigma_init=0.2",
         "noise.per_module.speed.anneal_episodes=2",
     )
-    for fused in (True, False):
-        s.train.stacked = fused
+    for stacked in (True, False):
+        s.train.stacked = stacked
         agent = make_agent(s, 25)
         scale = agent.exploration.scale
         assert (scale(0, "manager"), scale(0, "steer"), scale(0, "speed")) == pytest.approx(

@@ -18,7 +18,7 @@ from envs.reference import LAYOUTS
 MAZE1_RING = yaml.safe_load((LAYOUT_DIR / "maze1.yaml").read_text())["walls"][0]
 
 # The shipped worlds as they were checked against MAZES.md, vertex by vertex, against a
-# transcription of the spec (7407ec7's envs/reference.py): the layout files are now the one
+# transcription of the spec (7407ec7's envs/reference.py): the layout files are the one
 # home of the geometry (the oracle reads them too), so their digests pin them to that check.
 SPEC_DIGESTS = {
     "maze1": "7098c1a4ff431ae2",

@@ -1,4 +1,4 @@
-"""Generated levels (issue 19): the corridor family, level sets split by seed, one maze per
+"""Generated levels: the corridor family, level sets split by seed, one maze per
 robot in the batched env, training on levels and evaluating on held-out ones."""
 
 from __future__ import annotations

@@ -219,8 +219,8 @@ def test_values_share_a_group(override):
 
 
 def test_a_reference_path_job_is_a_group_of_its_own():
-    fused = config(*BASE)
-    groups = group_configs([fused, config(*BASE, "train.stacked=false"), fused])
+    on_stack = config(*BASE)
+    groups = group_configs([on_stack, config(*BASE, "train.stacked=false"), on_stack])
     assert [len(g) for g in groups] == [2, 1]
     alone = config(*BASE, "train.stacked=false")
     assert len(group_configs([alone, alone])) == 2

@@ -17,7 +17,7 @@ DATA = Path(__file__).parent / "data"
 
 
 @pytest.mark.parametrize("path", ["stacked", "reference"])
-def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, path):
+def test_a_run_of_an_earlier_release_resumes_as_todays_code_would_have_gone_on(tmp_path, path):
     old = DATA / f"run_7407ec7_{path}"
     resumed, fresh = tmp_path / "resumed", tmp_path / "fresh"
     shutil.copytree(old, resumed)
@@ -32,7 +32,7 @@ def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, pa
 
 
 @pytest.mark.parametrize("path", ["stacked", "reference"])
-def test_a_run_of_7407ec7_evaluates(path):
+def test_a_run_of_an_earlier_release_evaluates_in_the_world_it_recorded(path):
     settings, policy, env, counters = load_run(DATA / f"run_7407ec7_{path}")
     assert counters.episodes == 3 and settings.method.name == "mdac"
     assert settings.train.stacked == (path == "stacked")

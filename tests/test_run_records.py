@@ -55,7 +55,7 @@ def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
     out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     config = yaml.safe_load((tmp_path / "config.yaml").read_text())
-    assert config["world"]["settings"]["max_turn_deg"] == 5.0  # as the issue asks: 5.0
+    assert config["world"]["settings"]["max_turn_deg"] == 5.0  # MAZES.md: 5deg per step
     assert "max_turn_deg: 5.0" in (tmp_path / "config.yaml").read_text()
     assert config["world"]["settings"]["v0"] == 40.0 and len(config["world"]["digest"]) == 16
     commit = subprocess.run(

@@ -15,7 +15,7 @@ from mdac.training.builders import make_env
 
 def rollout(method: str, steps: int = 120, num_envs: int = 4):
     # The reference path: TorchRL ReplayBuffers one can read (the fast path's memories are
-    # checked against the same rule in test_population.py).
+    # checked against the same rule in test_stacked_path.py).
     s = config(
         f"method={method}",
         f"train.num_envs={num_envs}",
@@ -132,8 +132,8 @@ def test_terminal_transitions_do_not_bootstrap_and_truncated_ones_do():
     assert target(False, True) == pytest.approx(target(False, False))
 
 
-@pytest.mark.parametrize("fused_update", [True, False])
-def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_update):
+@pytest.mark.parametrize("stacked", [True, False])
+def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(stacked):
     from tensordict import TensorDict
     from torchrl.envs.utils import ExplorationType, set_exploration_type
 
@@ -142,7 +142,7 @@ def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(fused_upda
         "noise.sigma_init=0.5",
         "noise.sigma_end=0.0",
         "noise.anneal_episodes=4",
-        f"train.stacked={fused_update}",
+        f"train.stacked={stacked}",
     )
     agent = make_agent(s, obs_dim=25)
     td = TensorDict({"observation": torch.rand(1, 25)}, batch_size=[1])

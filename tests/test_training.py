@@ -324,14 +324,14 @@ def test_reference_path_resumes_exactly_where_it_stopped(tmp_path):
 
 # The fast path by default (where it happened); the reference path, whose resume
 # test_reference_path_resumes_exactly_where_it_stopped pins, under -m slow.
-@pytest.mark.parametrize("fused", ["true", pytest.param("false", marks=pytest.mark.slow)])
-def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, fused):
+@pytest.mark.parametrize("stacked", ["true", pytest.param("false", marks=pytest.mark.slow)])
+def test_a_finished_run_given_more_episodes_goes_on_learning(tmp_path, stacked):
     """Resuming a finished run with a larger train.episodes continues it as if it had been
     asked for the larger budget from the start (the fast path once kept its seed frozen
     and drove on without learning)."""
     from mdac.training import run_job
 
-    args = ("method=ddpg", f"train.stacked={fused}", "checkpoint.interval=3")
+    args = ("method=ddpg", f"train.stacked={stacked}", "checkpoint.interval=3")
     run_job(config(*args, "train.episodes=3"), tmp_path / "split")
     continued = run_job(resumed(config(*args, "train.episodes=6")), tmp_path / "split")
     straight = run_job(config(*args, "train.episodes=6"), tmp_path / "straight")

@@ -1,5 +1,5 @@
-"""The stacked fast path (mdac/population.py): equal to the per-module DDPGLoss reference,
-and S seeds in one process are S independent runs."""
+"""The stacked path (mdac/agents/stacked.py): equal to the reference path (a TorchRL loss per
+module) parameter for parameter, and S seeds in one process are S independent runs."""
 
 from __future__ import annotations
 
@@ -62,12 +62,12 @@ def reference_params(agent: ReferenceAgent) -> dict[str, list[torch.Tensor]]:
     return out
 
 
-def population_params(pop: StackedAgent, i: int) -> dict[str, list[torch.Tensor]]:
+def stacked_params(stack: StackedAgent, i: int) -> dict[str, list[torch.Tensor]]:
     return {
         f"{m}/{kind}{g}": [p[i, k].clone() for p in stacked[g].values()]
-        for k, m in enumerate(pop.modules)
-        for kind, stacked in (("", pop.params), ("target_", pop.target))
-        for g in pop.groups
+        for k, m in enumerate(stack.modules)
+        for kind, stacked in (("", stack.params), ("target_", stack.target))
+        for g in stack.groups
     }
 
 
@@ -126,7 +126,7 @@ def test_stacked_update_equals_per_module_torchrl_loss(
         references.append(
             ReferenceAgent(get_method(method), seed, 25, net, learner, NOISE, 4, algorithm=work)
         )
-    pop = StackedAgent(
+    stack = StackedAgent(
         get_method(method),
         seeds,
         25,
@@ -137,9 +137,9 @@ def test_stacked_update_equals_per_module_torchrl_loss(
         compile_update=compile,
         algorithm=work,
     )
-    initial = population_params(pop, 0)
+    initial = stacked_params(stack, 0)
     for i, ref in enumerate(references):
-        start = population_params(pop, i)
+        start = stacked_params(stack, i)
         for key, tensors in reference_params(ref).items():
             assert all(torch.equal(a, b) for a, b in zip(start[key], tensors, strict=True)), key
 
@@ -149,18 +149,18 @@ def test_stacked_update_equals_per_module_torchrl_loss(
             transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i)
             for i in range(len(seeds))
         ]
-        pop.store(torch.stack(data, 0).reshape(-1))  # seed after seed, as the env batches
+        stack.store(torch.stack(data, 0).reshape(-1))  # seed after seed, as the env batches
         for i, ref in enumerate(references):
             ref.store(data[i])
-        uniform = pop.streams["sample"].next()
-        smoothing = pop.streams["smoothing"].next() if worker == "td3" else None
-        ready = (pop.memory.size >= 16) & pop.live.unsqueeze(1)
-        index = pop.memory.indices(uniform)
+        uniform = stack.streams["sample"].next()
+        smoothing = stack.streams["smoothing"].next() if worker == "td3" else None
+        ready = (stack.memory.size >= 16) & stack.live.unsqueeze(1)
+        index = stack.memory.indices(uniform)
         if ready.any():
-            batch = pop.memory.sample(uniform)
+            batch = stack.memory.sample(uniform)
             if smoothing is not None:
                 batch["smoothing"] = smoothing.reshape(-1, 16, 1)
-            pop.update_on(batch, ready)
+            stack.update_on(batch, ready)
         for i, ref in enumerate(references):
             for k, lrn in enumerate(ref.learners.values()):
                 if lrn.ready():
@@ -173,12 +173,12 @@ def test_stacked_update_equals_per_module_torchrl_loss(
                     assert not ready[i, k]
 
     for i, ref in enumerate(references):
-        got, want = population_params(pop, i), reference_params(ref)
+        got, want = stacked_params(stack, i), reference_params(ref)
         for key, tensors in want.items():
             for a, b in zip(got[key], tensors, strict=True):
                 torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-6, msg=key)
-        assert pop.module_updates(i) == ref.module_updates()
-    trained = population_params(pop, 0)
+        assert stack.module_updates(i) == ref.module_updates()
+    trained = stacked_params(stack, 0)
     moved = max(
         (a - b).abs().max().item()
         for key in trained
@@ -186,12 +186,12 @@ def test_stacked_update_equals_per_module_torchrl_loss(
     )
     assert moved > 1e-4  # the comparison is of trained parameters, not of the initial ones
     if method == "mdac":
-        counts = pop.module_updates(0)
+        counts = stack.module_updates(0)
         assert counts["speed"] < counts["steer"]  # the masked, later-starting module was hit
 
 
 def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
-    pop = StackedAgent(
+    stack = StackedAgent(
         get_method("mdac"),
         [0, 1, 2],
         25,
@@ -202,42 +202,44 @@ def test_speed_memory_of_each_seed_holds_exactly_its_enabled_steps():
     )
     data = [transitions(2, 25, 0.5, seed=i) for i in range(3)]
     flat = torch.stack(data, 0).reshape(-1)
-    pop.store(flat)
-    speed = pop.modules.index("speed")
+    stack.store(flat)
+    speed = stack.modules.index("speed")
     for i, d in enumerate(data):
         on = d["speed_on"].reshape(-1)
         n = int(on.sum())
-        assert int(pop.memory.size[i, speed]) == n
-        assert int(pop.memory.size[i, pop.modules.index("steer")]) == 2
-        stored = pop.memory.data["observation"][i, speed, :n]
+        assert int(stack.memory.size[i, speed]) == n
+        assert int(stack.memory.size[i, stack.modules.index("steer")]) == 2
+        stored = stack.memory.data["observation"][i, speed, :n]
         torch.testing.assert_close(stored, d["observation"][on])
-        torch.testing.assert_close(pop.memory.data["action"][i, speed, :n], d["speed_cmd"][on])
+        torch.testing.assert_close(stack.memory.data["action"][i, speed, :n], d["speed_cmd"][on])
 
 
 def test_memory_overwrites_its_oldest_transitions_like_a_ring():
-    pop = StackedAgent(get_method("ddpg"), [0], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 3)
-    pop.memory = type(pop.memory)(1, 1, 5, 25, "cpu")
+    stack = StackedAgent(
+        get_method("ddpg"), [0], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 3
+    )
+    stack.memory = type(stack.memory)(1, 1, 5, 25, "cpu")
     batches = [transitions(3, 25, 1.0, seed=i) for i in range(3)]  # 9 rows into 5 slots
     for b in batches:
-        pop.store(b)
+        stack.store(b)
     every = torch.cat([b["observation"] for b in batches])
-    assert int(pop.memory.size[0, 0]) == 5 and int(pop.memory.cursor[0, 0]) == 9 % 5
-    torch.testing.assert_close(pop.memory.data["observation"][0, 0, :4], every[5:9])
-    torch.testing.assert_close(pop.memory.data["observation"][0, 0, 4], every[4])
+    assert int(stack.memory.size[0, 0]) == 5 and int(stack.memory.cursor[0, 0]) == 9 % 5
+    torch.testing.assert_close(stack.memory.data["observation"][0, 0, :4], every[5:9])
+    torch.testing.assert_close(stack.memory.data["observation"][0, 0, 4], every[4])
 
 
 def test_a_frozen_seed_stores_and_learns_nothing():
-    pop = StackedAgent(
+    stack = StackedAgent(
         get_method("ddpg"), [0, 1], 25, NetworkConfig((8,)), LearnerConfig(), NOISE, 2
     )
-    pop.freeze(1)
-    before = [p[1].clone() for p in pop.params["actor"].values()]
+    stack.freeze(1)
+    before = [p[1].clone() for p in stack.params["actor"].values()]
     for r in range(20):
-        pop.store(torch.stack([transitions(2, 25, 1, seed=r)] * 2, 0).reshape(-1))
-        pop.update()
-    assert int(pop.memory.size[1, 0]) == 0 and pop.module_updates(1) == {"steer": 0}
-    assert pop.module_updates(0)["steer"] > 0
-    after = pop.params["actor"].values()
+        stack.store(torch.stack([transitions(2, 25, 1, seed=r)] * 2, 0).reshape(-1))
+        stack.update()
+    assert int(stack.memory.size[1, 0]) == 0 and stack.module_updates(1) == {"steer": 0}
+    assert stack.module_updates(0)["steer"] > 0
+    after = stack.params["actor"].values()
     assert all(torch.equal(a, p[1]) for a, p in zip(before, after, strict=True))
 
 
@@ -323,7 +325,7 @@ def test_seed_k_of_a_batched_run_equals_a_separate_run_of_seed_k(tmp_path, metho
     )
 
 
-def test_seeds_need_the_fast_path():
+def test_seeds_need_the_stacked_path():
     with pytest.raises(ValueError, match="seeds=4 needs train.stacked=true"):
         config("seeds=4", "train.stacked=false").check()
     assert isinstance(make_agent(config("seeds=4"), 25), StackedAgent)
@@ -351,11 +353,11 @@ def test_training_and_evaluate_act_alike_for_any_configured_network(tmp_path, ac
     )
     summary = run_job(s, tmp_path)
     state = torch.load(tmp_path / "checkpoint.pt", weights_only=False)
-    pop = make_agent(s, state["obs_dim"])
-    pop.load_state_dict(state["agent"])
+    stack = make_agent(s, state["obs_dim"])
+    stack.load_state_dict(state["agent"])
     obs = torch.rand(2, 25, generator=torch.Generator().manual_seed(0))
     with set_exploration_type(ExplorationType.DETERMINISTIC):
-        stacked = pop.policy(TensorDict({"observation": obs}, batch_size=[2]))
+        stacked = stack.policy(TensorDict({"observation": obs}, batch_size=[2]))
         for i in range(2):
             _, policy, env, _ = load_run(tmp_path / f"seed{i}")
             single = policy(TensorDict({"observation": obs[i : i + 1]}, batch_size=[1]))
@@ -377,13 +379,13 @@ def test_both_paths_implement_the_training_agent_interface_with_the_same_return_
     ]
     assert {"store", "update", "anneal", "snapshot", "state_dict"} <= set(wanted)
     results = {}
-    for fused in (True, False):
-        agent = make_agent(config("method=mdac", f"train.stacked={fused}"), 25)
+    for stacked_path in (True, False):
+        agent = make_agent(config("method=mdac", f"train.stacked={stacked_path}"), 25)
         for name in wanted:
             assert callable(getattr(agent, name)), (type(agent).__name__, name)
         for r in range(20):
             agent.store(transitions(1, 25, 1.0, seed=r))
-        results[fused] = agent.update()
+        results[stacked_path] = agent.update()
     for losses in results.values():
         assert set(losses) == {"manager", "steer", "speed"}
         for per_module in losses.values():
