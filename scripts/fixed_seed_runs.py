@@ -35,7 +35,9 @@ SHORT = (
     "train.progress=false",
     "logger.backend=none",
 )
-PATHS = {"stacked": "train.stacked=true", "reference": "train.stacked=false"}
+# train.stacked under its earlier name, the one every tree reads (today's reads it too, with a
+# warning): the runs of a checkout from before the rename stay comparable.
+PATHS = {"stacked": "train.fused_update=true", "reference": "train.fused_update=false"}
 SWITCHES = {
     "td3": ("worker=td3",),
     "per_module": ("reward=per_module",),
