@@ -48,8 +48,9 @@ from types import SimpleNamespace
 from docs_runs import Run, Runs, greedy_after_stable
 
 from mdac.analysis import formatting, metrics
-from mdac.analysis.generalization import COLUMNS, CONTRASTED, ZERO_SHOT
+from mdac.analysis.generalization import COLUMNS, CONTRASTED
 from mdac.analysis.metrics import METRICS
+from mdac.analysis.rollouts import ZERO_SHOT
 from mdac.analysis.statistics import mean_difference, welch_p
 
 DIGITS = {m.name: m.digits for m in METRICS} | {k: d for k, _, d in (*COLUMNS, *CONTRASTED)}

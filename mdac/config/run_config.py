@@ -51,9 +51,8 @@ class RunConfig:
     experiment: str | None = None  # the experiment preset's name (conf/experiment/)
     resume: bool = False  # continue from the checkpoint in the run directory
     maze: MazeConfig = section_field(MazeConfig)
-    method: Method = identity_field(
-        factory=lambda: dataclasses.replace(METHODS["mdac"])
-    )  # what acts
+    # what acts
+    method: Method = identity_field(factory=lambda: dataclasses.replace(METHODS["mdac"]))
     train: TrainConfig = section_field(TrainConfig)
     learner: LearnerConfig = identity_field(factory=LearnerConfig)  # one set for every module
     # conf/worker/: the learning algorithm of every module (manager and workers), ddpg or td3
@@ -63,9 +62,7 @@ class RunConfig:
     network: NetworkConfig = identity_field(factory=NetworkConfig)  # every actor and critic
     noise: NoiseConfig = identity_field(factory=NoiseConfig)  # the exploration it trained with
     eval: EvalConfig = section_field(EvalConfig)
-    validation: ValidationConfig = section_field(
-        ValidationConfig
-    )  # held-out greedy figures at the end
+    validation: ValidationConfig = section_field(ValidationConfig)  # held-out figures at the end
     checkpoint: CheckpointConfig = section_field(CheckpointConfig)
     logger: LoggerConfig = section_field(LoggerConfig)
 

@@ -173,9 +173,8 @@ class MazeConfig:
     # Generated levels instead of one layout (envs.generation, envs.levels): set layout=null.
     family: str | None = identity_field(None)  # the family's name (corridor); null: one layout
     levels: Any = identity_field(None)  # training levels: seeds [0, levels), or "infinite"
-    family_parameters: dict[str, Any] = identity_field(
-        factory=dict
-    )  # CorridorFamily fields to change
+    # CorridorFamily fields to change
+    family_parameters: dict[str, Any] = identity_field(factory=dict)
 
     def __post_init__(self):
         self.settings = {k: v for k, v in self.settings.items() if v is not None}
@@ -191,7 +190,7 @@ class TrainConfig:
     num_envs: int = identity_field(1)  # robots collecting in parallel for each seed (paper: 1)
     updates_per_step: int = identity_field(1)  # gradient steps per module per env step (UTD ratio)
     compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
-    # The stacked fast path, all modules (and seeds) in one update; false: the reference
+    # The stacked path, all modules (and seeds) in one update; false: the reference
     # path, one TorchRL DDPGLoss per module (one seed per process).
     stacked: bool = identity_field(True)
     # train.stacked's earlier name (RENAMED_KEYS): read into it, then null. An identity key,
