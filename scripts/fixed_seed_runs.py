@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from mdac.record.layout import EPISODES, EVALS
+from mdac.record.directory import EPISODES, EVALS
 
 SHORT = (
     "train.episodes=12",
@@ -35,6 +35,8 @@ SHORT = (
     "train.progress=false",
     "logger.backend=none",
 )
+# train.stacked under its earlier name, the one every tree reads (today's reads it too, with a
+# warning): the runs of a checkout from before the rename stay comparable.
 PATHS = {"stacked": "train.fused_update=true", "reference": "train.fused_update=false"}
 SWITCHES = {
     "td3": ("worker=td3",),

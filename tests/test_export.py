@@ -1,4 +1,4 @@
-"""Export (issue 20): the file acts exactly as the in-process greedy policy, with no mdac.
+"""Export: the file acts exactly as the in-process greedy policy, with no mdac.
 
 Tiny runs of every method, plus one with the extension switches, are trained once for the
 module. Each is exported through ``python -m mdac.export`` (its ``main``) to pt2 and onnx.
@@ -21,7 +21,7 @@ from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from envs.layout import layout_digest
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 from mdac.export import ObservationWidthError, load_exported
 from mdac.export import main as export_main
 from mdac.training import run_job
@@ -44,7 +44,7 @@ RUNS = {
         "obs.target=true",
     ),
     # The reference update path keeps noise modules inside the policy: they must not export.
-    "mdac_reference": ("method=mdac", "seed=7", "train.fused_update=false"),
+    "mdac_reference": ("method=mdac", "seed=7", "train.stacked=false"),
 }
 ALL = list(RUNS)
 FORMATS = ["pt2", "onnx"]

@@ -24,7 +24,7 @@ from mdac.config.members import (
     separating_keys,
 )
 from mdac.record.checkpoint import read_checkpoint
-from mdac.record.layout import checkpoint_of
+from mdac.record.directory import checkpoint_of
 from mdac.training import run_job
 from mdac.training.builders import make_env
 
@@ -219,10 +219,10 @@ def test_values_share_a_group(override):
 
 
 def test_a_reference_path_job_is_a_group_of_its_own():
-    fused = config(*BASE)
-    groups = group_configs([fused, config(*BASE, "train.fused_update=false"), fused])
+    on_stack = config(*BASE)
+    groups = group_configs([on_stack, config(*BASE, "train.stacked=false"), on_stack])
     assert [len(g) for g in groups] == [2, 1]
-    alone = config(*BASE, "train.fused_update=false")
+    alone = config(*BASE, "train.stacked=false")
     assert len(group_configs([alone, alone])) == 2
 
 

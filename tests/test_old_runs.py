@@ -11,13 +11,13 @@ from pathlib import Path
 import pytest
 from jobs import recorded_overrides, rows, train_job
 
-from mdac.analysis.evaluate import load_run
+from mdac.analysis.rollouts import load_run
 
 DATA = Path(__file__).parent / "data"
 
 
 @pytest.mark.parametrize("path", ["stacked", "reference"])
-def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, path):
+def test_a_run_of_an_earlier_release_resumes_as_todays_code_would_have_gone_on(tmp_path, path):
     old = DATA / f"run_7407ec7_{path}"
     resumed, fresh = tmp_path / "resumed", tmp_path / "fresh"
     shutil.copytree(old, resumed)
@@ -32,8 +32,8 @@ def test_a_run_of_7407ec7_resumes_as_todays_code_would_have_gone_on(tmp_path, pa
 
 
 @pytest.mark.parametrize("path", ["stacked", "reference"])
-def test_a_run_of_7407ec7_evaluates(path):
+def test_a_run_of_an_earlier_release_evaluates_in_the_world_it_recorded(path):
     settings, policy, env, counters = load_run(DATA / f"run_7407ec7_{path}")
     assert counters.episodes == 3 and settings.method.name == "mdac"
-    assert settings.train.fused_update == (path == "stacked")
+    assert settings.train.stacked == (path == "stacked")
     assert env.layout.settings.max_turn_deg == 5.0

@@ -16,8 +16,8 @@ from configs import config, resumed
 
 from envs import LayoutError, MazeEnv
 from envs.layout import LAYOUT_DIR, load_layout
-from mdac.analysis.evaluate import main as evaluate_main
 from mdac.config import ConfigError
+from mdac.evaluate import main as evaluate_main
 from mdac.export.exporter import main as export_main
 from mdac.record.checkpoint import CheckpointError, read_checkpoint, save_checkpoint
 from mdac.training import run_job
@@ -117,7 +117,7 @@ def test_a_layout_of_too_many_vertices_is_refused_before_any_quadratic_work(tmp_
         raise AssertionError("a layout of too many vertices reached the work it costs")
 
     monkeypatch.setattr(envs.layout, "_ring", never)
-    monkeypatch.setattr(envs.layout, "_segments_touch", never)
+    monkeypatch.setattr(envs.layout, "segments_touch", never)
     ring = [[20 + 0.05 * i, 20] for i in range(5000)] + [[300, 20], [300, 200], [20, 200], [20, 20]]
     path = write(tmp_path, "big.yaml", walls=[ring])
     with pytest.raises(LayoutError, match=r"5004 vertices in all; at most 1000"):
@@ -222,7 +222,7 @@ def sweep(tmp_path, seeds: dict[str, int]) -> Path:
 
 
 def test_a_report_counts_the_runs_it_kept_once(tmp_path):
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
 
     root = sweep(tmp_path, {"mdac": 2, "double_ddpg": 2})
     first = report(root, keep=True)  # copies the runs into <root>/report/runs
@@ -232,7 +232,7 @@ def test_a_report_counts_the_runs_it_kept_once(tmp_path):
 
 
 def test_a_one_seed_condition_and_an_unreadable_run_do_not_stop_the_report(tmp_path, caplog):
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
 
     root = sweep(tmp_path, {"mdac": 1, "double_ddpg": 3})
     bad = root / "maze1" / "double_ddpg" / "v0_40" / "seeds0-9"
@@ -258,7 +258,7 @@ def test_a_run_trained_over_two_commits_records_both_everywhere_and_the_report_s
     only the last, and config.yaml and summary.json could name different commits."""
     from jobs import recorded_overrides, train_job
 
-    from mdac.analysis.report import report
+    from mdac.analysis.results import report
     from mdac.record.provenance import code_version
 
     overrides = [

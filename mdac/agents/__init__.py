@@ -1,11 +1,11 @@
-"""The agents: the hierarchical policy and its modules, what each module stores, the worker
+"""The agents: the hierarchical policy and its modules, what each module stores, the learning
 algorithms, and the two update paths over them; ``make_agent`` is the one place that picks
 the path."""
 
 from collections.abc import Sequence
 
 from mdac.agents.agent import Losses, TrainingAgent
-from mdac.agents.reference import ReferenceAgent
+from mdac.agents.reference_agent import ReferenceAgent
 from mdac.agents.stacked import StackedAgent
 from mdac.config import RunConfig
 from mdac.config.members import check_group, group_seeds, per_seed
@@ -27,9 +27,9 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
         network=first.network,
         robots_per_seed=robots,
         device=first.device,
-        worker=first.worker,
+        algorithm=first.worker,
     )
-    if not first.train.fused_update:
+    if not first.train.stacked:
         return ReferenceAgent(
             method,
             first.seed,

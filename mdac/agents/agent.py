@@ -4,12 +4,12 @@ picks the path:
 
 - the stacked path (``mdac.agents.stacked``, the default): every module of every seed
   stacked, one update for all; any S.
-- the reference path (``mdac.agents.reference``, ``train.fused_update=false``): one seed,
+- the reference path (``mdac.agents.reference_agent``, ``train.stacked=false``): one seed,
   each module a TorchRL loss with its own ``ReplayBuffer``, ``torch.optim.Adam`` and
   ``SoftUpdate``. The stacked path is tested against it.
 
 Both take what each module stores from ``mdac.agents.storage``, their networks from
-``mdac.agents.networks.make_networks``, their losses from ``mdac.agents.workers``.
+``mdac.agents.networks.make_networks``, their losses from ``mdac.agents.algorithms``.
 """
 
 from __future__ import annotations

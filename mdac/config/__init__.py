@@ -19,7 +19,7 @@ progress bar, logger), may change (``free_keys``): they do not name a run's dire
 either (``mdac.composition``).
 """
 
-from mdac.config.run import (
+from mdac.config.run_config import (
     RunConfig,
     config_from_dict,
     free_keys,
@@ -31,10 +31,12 @@ from mdac.config.run import (
 )
 from mdac.config.sections import (
     ACTIVATIONS,
+    ALGORITHM_DIR,
     LOGGER_BACKENDS,
+    RENAMED_KEYS,
     REWARDS,
     WANDB_MODES,
-    WORKER_DIR,
+    AlgorithmConfig,
     CheckpointConfig,
     ConfigError,
     EvalConfig,
@@ -50,16 +52,16 @@ from mdac.config.sections import (
     RewardConfig,
     TrainConfig,
     ValidationConfig,
-    WorkerConfig,
-    worker_algorithms,
+    algorithm_names,
 )
 
 __all__ = [
     "ACTIVATIONS",
     "LOGGER_BACKENDS",
+    "RENAMED_KEYS",
     "REWARDS",
     "WANDB_MODES",
-    "WORKER_DIR",
+    "ALGORITHM_DIR",
     "CheckpointConfig",
     "ConfigError",
     "EvalConfig",
@@ -76,7 +78,7 @@ __all__ = [
     "RunConfig",
     "TrainConfig",
     "ValidationConfig",
-    "WorkerConfig",
+    "AlgorithmConfig",
     "config_from_dict",
     "free_keys",
     "identity_keys",
@@ -84,5 +86,5 @@ __all__ = [
     "mapping_keys",
     "omegaconf_message",
     "select",
-    "worker_algorithms",
+    "algorithm_names",
 ]

@@ -1,6 +1,6 @@
 """The sections of the run config: each key with its type, default and one-line help.
 
-``RunConfig`` (``mdac.config.run``) composes them; conf/ fills them (each group option one
+``RunConfig`` (``mdac.config.run_config``) composes them; conf/ fills them (each group option one
 section). A section checks its own ranges (``check``), naming its keys as a user types them
 (``learner.batch_size``).
 """
@@ -8,21 +8,30 @@ section). A section checks its own ranges (``check``), naming its keys as a user
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 from pathlib import Path
 from typing import Any
+
+log = logging.getLogger(__name__)
+
+# Keys under the names earlier releases gave them, old -> today's: a config that sets one is
+# read as today's key, with a warning naming it (the section's ``__post_init__``); what runs
+# recorded under an old name is read by mdac/record/upgrade.py.
+RENAMED_KEYS = {"train.fused_update": "train.stacked"}
 
 
 class ConfigError(ValueError):
     """A bad config value, named by its key as a user types it (``train.frames``)."""
 
 
-def _identity(default=dataclasses.MISSING, factory=dataclasses.MISSING):
+def identity_field(default=dataclasses.MISSING, factory=dataclasses.MISSING):
     """A field a resumed run must share with the run that wrote its checkpoint."""
     return dataclasses.field(default=default, default_factory=factory, metadata={"identity": True})
 
 
-def _section(cls):
+def section_field(cls):
+    """A section of the config, each of its keys marked (or not) on its own."""
     return dataclasses.field(default_factory=cls)
 
 
@@ -96,20 +105,21 @@ class LearnerConfig:
             raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
 
 
-# The worker algorithms: one file each in mdac/agents/workers/, found by its name.
-WORKER_DIR = Path(__file__).resolve().parents[1] / "agents" / "workers"
+# The learning algorithms: one file each in mdac/agents/algorithms/, found by its name.
+ALGORITHM_DIR = Path(__file__).resolve().parents[1] / "agents" / "algorithms"
 
 
-def worker_algorithms() -> list[str]:
-    return sorted(p.stem for p in WORKER_DIR.glob("*.py") if not p.stem.startswith("_"))
+def algorithm_names() -> list[str]:
+    return sorted(p.stem for p in ALGORITHM_DIR.glob("*.py") if not p.stem.startswith("_"))
 
 
 @dataclasses.dataclass
-class WorkerConfig:
-    """What every module learns with: DDPG (the paper) or TD3, which is DDPG with three
+class AlgorithmConfig:
+    """The learning algorithm of every module, manager and workers alike (the config's
+    ``worker`` section, conf/worker/): DDPG (the paper) or TD3, which is DDPG with three
     tricks switched on (Fujimoto et al. 2018); each trick is a switch of its own."""
 
-    name: str = "ddpg"  # the algorithm: mdac/agents/workers/<name>.py (conf/worker/<name>.yaml)
+    name: str = "ddpg"  # mdac/agents/algorithms/<name>.py, conf/worker/<name>.yaml
     twin_critics: bool = False  # two critics; the target takes the smaller of their values
     policy_noise: float = 0.0  # std of the noise on the target action (target smoothing)
     noise_clip: float = 0.5  # ... clipped to +-noise_clip, then the action to [-1, 1]
@@ -121,10 +131,10 @@ class WorkerConfig:
         return not self.twin_critics and self.policy_noise == 0
 
     def check(self) -> None:
-        if self.name not in worker_algorithms():
+        if self.name not in algorithm_names():
             raise ValueError(
-                f"worker.name={self.name!r}: expected one of {worker_algorithms()} "
-                "(the files of mdac/agents/workers/)"
+                f"worker.name={self.name!r}: expected one of {algorithm_names()} "
+                "(the files of mdac/agents/algorithms/)"
             )
         if self.policy_delay < 1:
             raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")
@@ -153,17 +163,18 @@ class WorkerConfig:
 @dataclasses.dataclass
 class MazeConfig:
     name: str = "maze1"  # the maze's name, in run directories and titles
-    layout: str | None = _identity("maze1")  # a shipped layout name or a layout .yaml's path
+    layout: str | None = identity_field("maze1")  # a shipped layout name or a layout .yaml's path
     episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
     noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
     # Overrides of the layout's settings (envs.layout.MazeSettings: step_reward,
     # collision_reward, success_divisor, max_steps, pose_in_obs, max_turn_deg); null keeps
     # the layout's value (and is dropped). Checked by the layout, which names the key.
-    settings: dict[str, Any] = _identity(factory=dict)
+    settings: dict[str, Any] = identity_field(factory=dict)
     # Generated levels instead of one layout (envs.generation, envs.levels): set layout=null.
-    family: str | None = _identity(None)  # the family's name (corridor); null: one layout
-    levels: Any = _identity(None)  # training levels: seeds [0, levels), or "infinite"
-    family_parameters: dict[str, Any] = _identity(factory=dict)  # CorridorFamily fields to change
+    family: str | None = identity_field(None)  # the family's name (corridor); null: one layout
+    levels: Any = identity_field(None)  # training levels: seeds [0, levels), or "infinite"
+    # CorridorFamily fields to change
+    family_parameters: dict[str, Any] = identity_field(factory=dict)
 
     def __post_init__(self):
         self.settings = {k: v for k, v in self.settings.items() if v is not None}
@@ -176,14 +187,33 @@ class MazeConfig:
 class TrainConfig:
     episodes: int | None = None  # episode budget per seed; null: the maze's (maze.episodes)
     frames: int | None = None  # optional cap on env steps x robots; whichever ends first
-    num_envs: int = _identity(1)  # robots collecting in parallel for each seed (paper: 1)
-    updates_per_step: int = _identity(1)  # gradient steps per module per env step (UTD ratio)
+    num_envs: int = identity_field(1)  # robots collecting in parallel for each seed (paper: 1)
+    updates_per_step: int = identity_field(1)  # gradient steps per module per env step (UTD ratio)
     compile_physics: bool = True  # torch.compile the maze step (~10 s once; eager if no compiler)
-    # The stacked fast path, all modules (and seeds) in one update; false: the reference
+    # The stacked path, all modules (and seeds) in one update; false: the reference
     # path, one TorchRL DDPGLoss per module (one seed per process).
-    fused_update: bool = _identity(True)
-    compile_update: bool = True  # torch.compile the fused update (~10 s once)
+    stacked: bool = identity_field(True)
+    # train.stacked's earlier name (RENAMED_KEYS): read into it, then null. An identity key,
+    # so a command that sets it still names its run's directory by it.
+    fused_update: bool | None = identity_field(None)
+    compile_update: bool = True  # torch.compile the stacked update (~10 s once)
     progress: bool = True  # tqdm progress bar
+
+    def __post_init__(self):
+        if self.fused_update is None:
+            return
+        if self.fused_update and not self.stacked:
+            raise ValueError(
+                "train.fused_update=true and train.stacked=false: one switch, set it once "
+                "(train.stacked; train.fused_update is its earlier name)"
+            )
+        log.warning(
+            "train.fused_update=%s: the key is now train.stacked (read as "
+            "train.stacked=%s; train.fused_update will go)",
+            str(self.fused_update).lower(),
+            str(self.fused_update).lower(),
+        )
+        self.stacked, self.fused_update = self.fused_update, None
 
 
 @dataclasses.dataclass
@@ -195,9 +225,9 @@ class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma
 
 @dataclasses.dataclass
 class PerModuleNoise:
-    manager: ModuleNoise = _section(ModuleNoise)  # M0's gate decisions
-    steer: ModuleNoise = _section(ModuleNoise)  # M1, the steering worker
-    speed: ModuleNoise = _section(ModuleNoise)  # M2, the speed worker
+    manager: ModuleNoise = section_field(ModuleNoise)  # M0's gate decisions
+    steer: ModuleNoise = section_field(ModuleNoise)  # M1, the steering worker
+    speed: ModuleNoise = section_field(ModuleNoise)  # M2, the speed worker
 
 
 @dataclasses.dataclass
@@ -206,7 +236,7 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
     sigma_end: float = 0.0  # ... decaying linearly to this
     anneal_episodes: int | None = None  # over this many episodes; null: the maze's
     # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
-    per_module: PerModuleNoise = _section(PerModuleNoise)
+    per_module: PerModuleNoise = section_field(PerModuleNoise)
 
     def own(self, module: str) -> dict:
         """The values ``noise.per_module.<module>`` sets (the others are the shared ones)."""
@@ -245,7 +275,7 @@ class RewardConfig:
     # also gets its own term, ``progress.<module>`` x the step's geodesic progress toward the
     # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
     name: str = "shared"
-    progress: ModuleWeights = _section(ModuleWeights)
+    progress: ModuleWeights = section_field(ModuleWeights)
 
     def weights(self) -> dict[str, float]:
         return dataclasses.asdict(self.progress)

@@ -1,8 +1,8 @@
 """Greedy episodes: the policy with exploration off, each robot to its own end.
 
-The training loop's evaluations and the evaluation command (``mdac.analysis.evaluate``)
-both run these; the world and a greedy policy are deterministic, so an episode's result
-depends on the weights alone.
+The training loop's evaluations and the policies of ``mdac.analysis.rollouts`` (the
+evaluation command, the report) both run these; the world and a greedy policy are
+deterministic, so an episode's result depends on the weights alone.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from envs import MazeEnv
-from envs.physics import N_RAYS
+from envs.robot import N_RAYS
 
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
@@ -70,6 +70,6 @@ def summarize(episodes: list[dict]) -> dict:
     }
 
 
-def evaluate(policy, env: MazeEnv, episodes: int = 1) -> dict:
+def greedy_summary(policy, env: MazeEnv, episodes: int = 1) -> dict:
     """``episodes`` greedy episodes of a one-robot policy (see ``greedy_episodes``)."""
     return summarize([greedy_episodes(policy, env)[0] for _ in range(episodes)])
