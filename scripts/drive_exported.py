@@ -5,10 +5,12 @@
 
 This script shows that ``python -m mdac.export`` produces something usable outside the
 package. It uses only the file, the JSON beside it (same stem), gymnasium (the installed
-project registers ``mdac/Maze{1,2,3}-v0`` when the interpreter starts) and torch
-(``.pt2``) or onnxruntime (``.onnx``). Everything the script needs to know about the
-policy is read from the JSON: the observation width, the output names, and how to make
-the Gymnasium env and feed it the outputs.
+project registers ``mdac/Maze{1,2,3}-v0`` and ``mdac/Corridor-v0`` when the interpreter
+starts) and torch (``.pt2``) or onnxruntime and onnx (``.onnx``). Everything the script
+needs to know about the policy is read from the JSON: the observation width, the output
+names, and how to make the Gymnasium env and feed it the outputs. The JSON and the file are
+checked by ``mdac/export/reading.py``, which this script loads by its path (it imports
+nothing of mdac): a file that could run code when loaded is refused before any of it runs.
 
 The Gymnasium env applies a speed command on every step and has no ``speed_on``. Where
 the policy's gate is closed, this script sends the command that keeps the current speed
@@ -16,80 +18,91 @@ the policy's gate is closed, this script sends the command that keeps the curren
 TorchRL env does with ``speed_on = False``, up to float32 rounding of the speed.
 
 ``--maze``: ``recorded`` (the default) is the exact world the run trained in, which the
-JSON holds. The name of the maze the run trained in gives the shipped maze with the run's
-settings. Any other maze, shipped or a layout .yaml, keeps its own rewards and limits and
-takes the run's speed, pose observation and turn rate, because these decide what the
-policy's inputs and outputs mean.
+JSON holds: its layout, or its level set (the family's parameters and seeds); the world
+built from it must have the JSON's digest. The name of the world the run trained in gives
+the same: the shipped maze with the run's settings, or the run's levels. Any other maze --
+shipped, ``corridor`` (the family's levels) or a layout .yaml -- keeps its own rewards and
+limits and takes the run's speed, pose observation and turn rate, because these decide what
+the policy's inputs and outputs mean.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
-import tempfile
 from pathlib import Path
 
 import gymnasium
 import numpy as np
 
 SHIPPED = {"maze1": "mdac/Maze1-v0", "maze2": "mdac/Maze2-v0", "maze3": "mdac/Maze3-v0"}
+FAMILIES = {"corridor": "mdac/Corridor-v0"}  # generated levels: a family's training levels
 # Settings that define what the policy's numbers mean: a maze it drives must share them.
 MEANING = ("pose_in_obs", "max_turn_deg")
+# The outputs this script turns into a Gymnasium action: without and with speed control.
+ACTIONS = (["steer"], ["steer", "speed_cmd", "speed_on"])
+# Keyword arguments of a level set's Gymnasium env that the JSON may give, beside the
+# world's settings: nothing that compiles, renders or picks another env.
+LEVEL_KWARGS = ("speed", "speed_control", "target_in_obs", "levels", "family")
 
 
-class ObservationWidthError(ValueError):
-    """An observation whose width is not the one the exported policy was traced with."""
+def _load_reading():
+    """mdac/export/reading.py, by its path beside this script's folder: the checks of the
+    JSON and the file, with nothing of mdac imported."""
+    path = Path(__file__).resolve().parents[1] / "mdac" / "export" / "reading.py"
+    spec = importlib.util.spec_from_file_location("mdac_export_reading", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+reading = _load_reading()
+ObservationWidthError = reading.ObservationWidthError
 
 
 def load_contract(path: str | Path) -> dict:
-    json_path = Path(path).with_suffix(".json")
-    if not json_path.exists():
-        raise FileNotFoundError(
-            f"no {json_path.name} beside {path}: export with "
-            "python -m mdac.export, which writes both"
+    """The checked JSON beside ``path``, with outputs this script can drive."""
+    contract = reading.read_contract(path)
+    names, speed_control = contract["output_names"], contract["gymnasium"]["kwargs"]
+    if names not in ACTIONS or (names == ACTIONS[1]) != speed_control["speed_control"]:
+        raise ValueError(
+            f"{reading.contract_path(path)}: output_names {names} with speed_control "
+            f"{speed_control['speed_control']}: this script drives {ACTIONS[0]} without "
+            f"speed control and {ACTIONS[1]} with it"
         )
-    return json.loads(json_path.read_text())
-
-
-def check_width(obs: np.ndarray, contract: dict) -> None:
-    width = contract["observation"]["width"]
-    if obs.ndim != 2 or obs.shape[1] != width:
-        got = f"width {obs.shape[-1]}" if obs.ndim == 2 else f"shape {obs.shape}"
-        raise ObservationWidthError(
-            f"observation has {got}, the policy expects {width} (the JSON's observation layout)"
-        )
+    return contract
 
 
 def load_policy(path: str | Path, contract: dict):
     """The file as a function: ``(B, width)`` float32 array -> ``{output name: (B, 1)}``."""
     path, names = Path(path), contract["output_names"]
+    if path.suffix not in (".pt2", ".onnx"):
+        raise ValueError(f"{path}: expected a .pt2 or .onnx file")
+    data = reading.read_bytes(path)
     if path.suffix == ".pt2":
         import torch
 
-        module = torch.export.load(str(path)).module()
+        module = reading.load_pt2(data, contract, str(path))
 
         def run(obs: np.ndarray) -> dict[str, np.ndarray]:
-            check_width(obs, contract)
+            reading.check_observation(obs.shape, contract)
             with torch.no_grad():
                 out = module(observation=torch.from_numpy(obs))
             out = out if isinstance(out, tuple) else (out,)  # one output: a bare tensor
             return {n: o.numpy() for n, o in zip(names, out, strict=True)}
 
-    elif path.suffix == ".onnx":
-        import onnxruntime
-
-        session = onnxruntime.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    else:
+        session = reading.load_onnx(data, contract, str(path))
 
         def run(obs: np.ndarray) -> dict[str, np.ndarray]:
-            check_width(obs, contract)
+            reading.check_observation(obs.shape, contract)
             return dict(zip(names, session.run(names, {"observation": obs}), strict=True))
 
-    else:
-        raise ValueError(f"{path}: expected a .pt2 or .onnx file")
     return run
 
 
-def make_env(contract: dict, maze: str = "recorded", render: bool = False, tmp: Path | None = None):
+def make_env(contract: dict, maze: str = "recorded", render: bool = False):
     """The Gymnasium env the policy drives (see the module's note on ``--maze``)."""
     gym, world = contract["gymnasium"], contract["world"]
     speed_io = {
@@ -97,25 +110,32 @@ def make_env(contract: dict, maze: str = "recorded", render: bool = False, tmp: 
         "target_in_obs": gym["kwargs"]["target_in_obs"],
     }
     extra = {"render_mode": "rgb_array"} if render else {}
-    if maze == "recorded":
-        # JSON is YAML: the recorded world is a layout file as it is, settings included.
-        layout = Path(tmp or tempfile.mkdtemp()) / f"{world['name']}_recorded.yaml"
-        layout.write_text(json.dumps(world["layout"]))
-        env = gymnasium.make(SHIPPED["maze1"], maze=str(layout), **speed_io, **extra)
+    if maze in ("recorded", world["name"]) and "levels" in world:
+        allowed = {*LEVEL_KWARGS, *world["settings"]}
+        unknown = sorted(set(gym["kwargs"]) - allowed)
+        if unknown:
+            raise ValueError(f"gymnasium.kwargs: {unknown} are not a level set's arguments")
+        family = FAMILIES.get(world["levels"].get("name"))
+        if family is None:
+            raise ValueError(f"world.levels.name: not a family this script knows ({FAMILIES})")
+        env = gymnasium.make(family, **gym["kwargs"], **extra)
+        _check_digest(env.unwrapped.levels.record()["digest"], world)
+    elif maze == "recorded":
+        from envs.layout import layout_digest, parse_layout  # the world's own reader
+
+        # The layout is given to the env as it is: no file is written, so world.name is
+        # never a path.
+        layout = parse_layout(world["layout"], source="the JSON's world.layout")
+        env = gymnasium.make(SHIPPED["maze1"], maze=layout, **speed_io, **extra)
+        _check_digest(layout_digest(env.unwrapped.layout), world)
     elif maze == world["name"] and maze in SHIPPED:
         env = gymnasium.make(SHIPPED[maze], **gym["kwargs"], **extra)
     else:
         meaning = {k: world["settings"][k] for k in MEANING}
-        where = {"maze": maze} if maze not in SHIPPED else {}
+        where = {"maze": maze} if maze not in SHIPPED and maze not in FAMILIES else {}
+        env_id = SHIPPED.get(maze, FAMILIES.get(maze, SHIPPED["maze1"]))
         speed = world["settings"]["v0"]
-        env = gymnasium.make(
-            SHIPPED.get(maze, SHIPPED["maze1"]),
-            **where,
-            speed=speed,
-            **speed_io,
-            **meaning,
-            **extra,
-        )
+        env = gymnasium.make(env_id, **where, speed=speed, **speed_io, **meaning, **extra)
     width = env.observation_space.shape[0]
     if width != contract["observation"]["width"]:
         raise ObservationWidthError(
@@ -123,6 +143,16 @@ def make_env(contract: dict, maze: str = "recorded", render: bool = False, tmp: 
             f"{contract['observation']['width']} (the JSON's observation layout)"
         )
     return env
+
+
+def _check_digest(digest: str, world: dict) -> None:
+    """The world built from the JSON must be the one it names: a layout or a level set
+    edited after the export (or by hand) is refused, not driven as if it were the run's."""
+    if digest != world["digest"]:
+        raise ValueError(
+            f"the world built from the JSON has digest {digest}, its world.digest says "
+            f"{world['digest']}: the recorded world was changed after the export"
+        )
 
 
 def gym_action(out: dict[str, np.ndarray], speed: float, contract: dict) -> np.ndarray:
@@ -191,7 +221,7 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument(
         "--maze",
         default="recorded",
-        help="recorded (default: the run's own world), maze1/2/3 or a .yaml",
+        help="recorded (default: the run's own world), maze1/2/3, corridor or a .yaml",
     )
     parser.add_argument("--episodes", type=int, default=5)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -209,9 +239,8 @@ def main(argv: list[str] | None = None) -> dict:
     try:
         contract = load_contract(args.file)
         policy = load_policy(args.file, contract)
-        with tempfile.TemporaryDirectory() as tmp:
-            env = make_env(contract, args.maze, render=bool(args.video), tmp=Path(tmp))
-    except (FileNotFoundError, ValueError, ImportError) as err:
+        env = make_env(contract, args.maze, render=bool(args.video))
+    except (FileNotFoundError, ValueError, TypeError, ImportError) as err:
         parser.error(str(err))
     episodes = drive(policy, env, contract, args.episodes, render=bool(args.video))
     env.close()

@@ -1,6 +1,6 @@
 """The contract of an exported policy: the JSON beside the file that says what each input
-and output number means, which world and code the weights came from, and the check of an
-observation's width against it (``mdac.export``'s file format; docs/export.md).
+and output number means and which world and code the weights came from (``mdac.export``'s
+file format; docs/export.md). ``mdac.export.reading`` checks it where it is read.
 """
 
 from __future__ import annotations
@@ -10,7 +10,6 @@ import hashlib
 import json
 import logging
 import re
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +26,7 @@ from envs.physics import (
     TARGET_DIM,
 )
 from envs.registration import CORRIDOR_ID, GYM_IDS
+from mdac.export.reading import CONTRACT_VERSION, INPUT_NAME, contract_path
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, get_method
 from mdac.record.checkpoint import read_checkpoint
 from mdac.record.layout import RunDirectory, checkpoint_of
@@ -34,36 +34,6 @@ from mdac.record.layout import RunDirectory, checkpoint_of
 log = logging.getLogger(__name__)
 
 FORMATS = ("pt2", "onnx")
-CONTRACT_VERSION = 1
-
-
-class ObservationWidthError(ValueError):
-    """An observation whose width is not the one the exported policy was traced with."""
-
-
-def contract_path(path: str | Path) -> Path:
-    """The JSON beside an exported file: same stem, ``.json``."""
-    return Path(path).with_suffix(".json")
-
-
-def check_observation(shape: Sequence[int], contract: dict) -> None:
-    """Refuse an observation that is not ``(B, width)``, naming the width the file expects.
-
-    The graph itself refuses a wrong width as well: the pt2 module fails a guard
-    (``observation.size()[1] == 25``) and onnxruntime reports invalid dimensions. Neither
-    message says where the expected width comes from, so callers check first.
-    """
-    width = contract["observation"]["width"]
-    if len(shape) != 2:
-        raise ObservationWidthError(
-            f"observation has shape {tuple(shape)}, the policy expects (B, {width}): "
-            "a batch of observations (the JSON's observation layout)"
-        )
-    if shape[-1] != width:
-        raise ObservationWidthError(
-            f"observation has width {shape[-1]}, the policy expects {width} "
-            "(the JSON's observation layout)"
-        )
 
 
 # -- the contract (the JSON) ------------------------------------------------------------
@@ -221,7 +191,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         "contract_version": CONTRACT_VERSION,
         "method": method.name,
         "modules": list(method.modules),
-        "input_names": ["observation"],
+        "input_names": [INPUT_NAME],
         "output_names": [o["name"] for o in outputs],
         "observation": observation_layout(width, layout.settings.pose_in_obs, settings.obs.target),
         "outputs": outputs,
@@ -261,20 +231,25 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
 # -- the graph --------------------------------------------------------------------------
 
 
-def _dumps(contract: dict) -> str:
+def dumps_contract(contract: dict) -> str:
     """Indented JSON with each list of numbers on one line: the walls stay readable."""
     text = json.dumps(contract, indent=2)
     numbers = re.compile(r"\[\s*(-?[\d.eE+-]+(?:,\s*-?[\d.eE+-]+)*)\s*\]")
     return numbers.sub(lambda m: "[" + ", ".join(re.split(r",\s*", m.group(1))) + "]", text) + "\n"
 
 
-def _refuse_foreign_contract(out: Path, contract: dict) -> None:
+def refuse_foreign_contract(out: Path, contract: dict) -> None:
     """The JSON is shared by ``x.pt2`` and ``x.onnx``. Refuse to overwrite it with another
-    policy's contract while the other format's file still relies on it."""
+    policy's contract (or with anything, where it cannot be read) while the other format's
+    file still relies on it."""
     json_path = contract_path(out)
     if not json_path.exists():
         return
-    old = json.loads(json_path.read_text())
+    try:
+        old = json.loads(json_path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        old = None
+    old = old if isinstance(old, dict) else {}
     siblings = [out.with_suffix(f".{f}") for f in FORMATS if out.with_suffix(f".{f}") != out]
     if old.get("weights_digest") != contract["weights_digest"] and any(
         s.exists() for s in siblings

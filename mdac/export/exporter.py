@@ -20,12 +20,15 @@ is in docs/export.md.
 
 Both formats have a dynamic batch dimension, so B = 1 and B = 4096 work the same way. The
 observation width is fixed, and a wrong width is refused. ``load_exported`` checks the
-width against the JSON before it calls the file, and names the width the file expects.
+contract and the file before anything of the file runs (``mdac.export.reading``: a file
+that could run code when loaded is refused), and the width against the JSON before it
+calls the file, naming the width the file expects.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import logging
 from pathlib import Path
@@ -37,16 +40,24 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from mdac.analysis.evaluate import load_run
 from mdac.export.contract import (
     FORMATS,
-    _dumps,
-    _refuse_foreign_contract,
     build_contract,
+    dumps_contract,
+    refuse_foreign_contract,
+)
+from mdac.export.reading import (
+    EXPORT_EXTRA,
+    INPUT_NAME,
+    check_contract,
     check_observation,
     contract_path,
+    load_onnx,
+    load_pt2,
+    read_bytes,
+    read_contract,
 )
+from mdac.record.files import write_together
 
 log = logging.getLogger(__name__)
-
-EXPORT_EXTRA = "needs the 'export' extra: pip install -e '.[export]'"
 # The example batch the graph is traced with. It is not 1, because torch.export would
 # specialise a size-1 dimension; the batch dimension is declared dynamic (min 1) anyway.
 EXAMPLE_BATCH = 8
@@ -69,7 +80,7 @@ def _greedy_graph(policy, keys: list[str]):
 
 
 def _dynamic_batch() -> dict:
-    return {"observation": {0: torch.export.Dim("batch", min=1)}}
+    return {INPUT_NAME: {0: torch.export.Dim("batch", min=1)}}
 
 
 def _check_no_noise(program: torch.export.ExportedProgram) -> None:
@@ -86,20 +97,25 @@ def _as_tuple(out) -> tuple:
     return out if isinstance(out, tuple) else (out,)  # one action key: a bare tensor
 
 
-def export_pt2(graph, example: torch.Tensor, path: Path) -> None:
+def export_pt2(graph, example: torch.Tensor) -> bytes:
+    """The .pt2 file's bytes. Saved into memory, not to the file: ``torch.export.save`` writes
+    a file from C++, which aborts the process where the disk is full."""
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         program = torch.export.export(
             graph,
             args=(),
-            kwargs={"observation": example},
+            kwargs={INPUT_NAME: example},
             dynamic_shapes=_dynamic_batch(),
             strict=False,
         )
     _check_no_noise(program)
-    torch.export.save(program, str(path))
+    buffer = io.BytesIO()
+    torch.export.save(program, buffer)
+    return buffer.getvalue()
 
 
-def export_onnx(graph, example: torch.Tensor, path: Path, names: list[str]) -> None:
+def export_onnx(graph, example: torch.Tensor, names: list[str]) -> bytes:
+    """The .onnx file's bytes: one model, the weights inside (no external data)."""
     try:
         import onnxscript  # noqa: F401  (torch.onnx's dynamo exporter needs it)
     except ImportError as err:
@@ -113,24 +129,25 @@ def export_onnx(graph, example: torch.Tensor, path: Path, names: list[str]) -> N
             program = torch.onnx.export(
                 graph,
                 args=(),
-                kwargs={"observation": example},
+                kwargs={INPUT_NAME: example},
                 f=None,
                 dynamo=True,
                 dynamic_shapes=_dynamic_batch(),
-                input_names=["observation"],
+                input_names=[INPUT_NAME],
                 output_names=names,
                 verbose=False,
             )
     finally:
         registration.setLevel(level)
     _check_no_noise(program.exported_program)
-    program.save(str(path), external_data=False)  # one file, the weights inside
+    return program.model_proto.SerializeToString()
 
 
 def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = None) -> Path:
     """Export the greedy policy of ``run_dir`` (one seed's directory of a seed-batched run)
     to ``out`` (default ``<run_dir>/export/policy.<fmt>``) and its contract to the JSON
-    beside it. The file is checked against the in-process policy before this returns."""
+    beside it. The file is checked against the in-process policy before it is written, and
+    both are written whole (a full disk leaves an earlier export at ``out`` as it was)."""
     if fmt not in FORMATS:
         raise ValueError(f"format {fmt!r}: expected one of {FORMATS}")
     run_dir = Path(run_dir)
@@ -142,18 +159,15 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
     out = Path(out) if out else run_dir / "export" / f"policy.{fmt}"
     if out.suffix != f".{fmt}":
         raise ValueError(f"--out {out}: a {fmt} file must end in .{fmt}")
-    _refuse_foreign_contract(out, contract)
+    refuse_foreign_contract(out, contract)
     out.parent.mkdir(parents=True, exist_ok=True)
 
     width = contract["observation"]["width"]
     example = torch.rand(EXAMPLE_BATCH, width, generator=torch.Generator().manual_seed(0))
     graph = _greedy_graph(policy, keys)
-    if fmt == "pt2":
-        export_pt2(graph, example, out)
-    else:
-        export_onnx(graph, example, out, keys)
-    contract_path(out).write_text(_dumps(contract))
-    _check_agrees(out, graph, width)
+    data = export_pt2(graph, example) if fmt == "pt2" else export_onnx(graph, example, keys)
+    _check_agrees(out, data, contract, graph)
+    write_together({out: data, contract_path(out): dumps_contract(contract)})  # both or neither
     log.info(
         "exported %s (%s, %s) to %s and %s",
         run_dir,
@@ -165,14 +179,17 @@ def export_run(run_dir: str | Path, fmt: str = "pt2", out: str | Path | None = N
     return out
 
 
-def _check_agrees(path: Path, graph, width: int) -> None:
+def _check_agrees(path: Path, data: bytes, contract: dict, graph) -> None:
     """A file that disagrees with the policy it came from is worse than none: compare them
-    on random observations, if the runtime for this format is installed."""
+    on random observations, if the runtime for this format is installed. ``data`` is read
+    back as a user reads the file that will be at ``path`` (``mdac.export.reading``'s
+    checks included), before it is written."""
     try:
-        exported = load_exported(path)
-    except ImportError:
-        log.warning("onnxruntime is not installed: %s is not checked (%s)", path, EXPORT_EXTRA)
+        exported = ExportedPolicy(path, data, contract)
+    except ImportError as err:  # onnxruntime or onnx missing: the message says which extra
+        log.warning("%s is not checked: %s", path, err)
         return
+    width = exported.width
     obs = torch.rand(CHECK_BATCH, width, generator=torch.Generator().manual_seed(1))
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         want = _as_tuple(graph(observation=obs))
@@ -189,32 +206,28 @@ def _check_agrees(path: Path, graph, width: int) -> None:
 
 class ExportedPolicy:
     """An exported file with its contract: call it on ``(B, width)`` observations; get
-    ``{output name: tensor (B, 1)}``. The width is checked before the file is called."""
+    ``{output name: tensor (B, 1)}``. The contract and the file are checked before anything
+    of the file runs (``mdac.export.reading``), and the width before each call."""
 
-    def __init__(self, path: str | Path):
+    def __init__(self, path: str | Path, data: bytes | None = None, contract: dict | None = None):
+        """``data`` and ``contract``: the file's bytes and contract, where they are not (yet)
+        read from ``path`` and the JSON beside it."""
         self.path = Path(path)
-        json_path = contract_path(self.path)
-        if not json_path.exists():
-            raise FileNotFoundError(
-                f"no {json_path.name} beside {self.path}: the contract "
-                "is written by python -m mdac.export"
-            )
-        self.contract = json.loads(json_path.read_text())
-        self.output_names: list[str] = list(self.contract["output_names"])
         self.format = self.path.suffix.lstrip(".")
-        if self.format == "pt2":
-            self._module = torch.export.load(str(self.path)).module()
-            self._session = None
-        elif self.format == "onnx":
-            try:
-                import onnxruntime
-            except ImportError as err:
-                raise ImportError(f"running an .onnx file {EXPORT_EXTRA}") from err
-            self._session = onnxruntime.InferenceSession(
-                str(self.path), providers=["CPUExecutionProvider"]
-            )
-        else:
+        if self.format not in FORMATS:
             raise ValueError(f"{self.path}: expected a .pt2 or .onnx file")
+        if contract is None:
+            contract = read_contract(self.path)
+        else:
+            check_contract(contract, str(contract_path(self.path)))
+        self.contract = contract
+        self.output_names: list[str] = list(self.contract["output_names"])
+        data = read_bytes(self.path) if data is None else data
+        if self.format == "pt2":
+            self._module = load_pt2(data, self.contract, str(self.path))
+            self._session = None
+        else:
+            self._session = load_onnx(data, self.contract, str(self.path))
 
     @property
     def width(self) -> int:
@@ -224,11 +237,11 @@ class ExportedPolicy:
         obs = torch.as_tensor(observation, dtype=torch.float32)
         check_observation(obs.shape, self.contract)
         if self._session is not None:
-            outs = self._session.run(self.output_names, {"observation": obs.numpy()})
+            outs = self._session.run(self.output_names, {INPUT_NAME: obs.numpy()})
             outs = [torch.from_numpy(np.asarray(o)) for o in outs]
         else:
             with torch.no_grad():
-                outs = _as_tuple(self._module(observation=obs))
+                outs = _as_tuple(self._module(**{INPUT_NAME: obs}))
         return dict(zip(self.output_names, outs, strict=True))
 
 
@@ -256,7 +269,7 @@ def main(argv: list[str] | None = None) -> Path:
     logging.basicConfig(level=logging.WARNING)
     try:
         out = export_run(args.run_dir, args.format, args.out)
-    except (FileNotFoundError, FileExistsError, ValueError, ImportError) as err:
+    except (OSError, ValueError, ImportError) as err:  # a full disk among them
         parser.error(str(err))
     contract = json.loads(contract_path(out).read_text())
     print(

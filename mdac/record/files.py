@@ -36,11 +36,33 @@ class UnreadableRun(ValueError):
     """A run's file that cannot be read as its format says; the message names the file."""
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Replace ``path`` with ``text`` whole: a kill mid-write leaves the old file."""
-    tmp = Path(path).with_suffix(".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+def write_atomic(path: Path, data: str | bytes) -> None:
+    """Replace ``path`` with ``data`` (text or bytes) whole: a kill or a full disk mid-write
+    leaves the old file (``write_together``)."""
+    write_together({Path(path): data})
+
+
+def write_together(files: dict[Path, str | bytes]) -> None:
+    """Replace each path with its data, all of them or none where a write fails: each is
+    written to ``<name>.tmp`` beside it first, and only then are they moved into place. A
+    failed write (a full disk) removes the temporary files, names its path and leaves every
+    old file as it was."""
+    written = []
+    try:
+        for path, data in files.items():
+            tmp = path.with_name(path.name + ".tmp")
+            written.append((tmp, path))
+            if isinstance(data, bytes):
+                tmp.write_bytes(data)
+            else:
+                tmp.write_text(data)
+    except OSError as err:
+        for tmp, _ in written:
+            tmp.unlink(missing_ok=True)
+        kept = "the previous files are kept" if len(files) > 1 else "the previous file is kept"
+        raise OSError(err.errno, f"could not write {path} ({err.strerror}); {kept}") from err
+    for tmp, path in written:
+        os.replace(tmp, path)
 
 
 def write_json(path: Path, value, indent: int | None = 2) -> None:
