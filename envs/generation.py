@@ -32,11 +32,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from envs.layout import (
+    MAX_VERTICES,
     ROBOT_RADIUS,
     LayoutError,
     MazeLayout,
     MazeSettings,
     _segments_touch,
+    check_world,
     parse_layout,
     wall_distance,
 )
@@ -51,6 +53,14 @@ GENERATOR_VERSION = 1
 # the impossible (e.g. more straights than the world holds).
 MAX_ATTEMPTS = 1000
 START_BACK = 25.0  # the start pose lies this far in front of the corridor's closed end
+# What a level's stored bounds are, written into its record (``generated.bounds``) beside them.
+BOUNDS_NOTE = (
+    "speed_bound (radius_bound as a speed at full steer) and sensing_speed are estimates from "
+    "the continuous geometry, no guarantee above 0.4 v0: the robot turns in whole steps and "
+    "moves a full step between them, so a constant speed below a feature's bound may still "
+    "fail it. Every level is drawn with room for the slowest robot's tightest circle (0.4 v0 "
+    "at full steer)."
+)
 DECIMALS = 2  # coordinates are rounded to 1/100: the same layout file on every machine
 
 
@@ -126,7 +136,8 @@ class CorridorFamily:
                 f"{sorted(set(self.settings) - known)}, missing "
                 f"{sorted(known - set(self.settings))}"
             )
-        MazeSettings(**self.settings).replace(what="corridor family: settings")  # its checks
+        settings = MazeSettings(**self.settings).replace(what="corridor family: settings")
+        check_world(settings, self.world_size, what="corridor family: ")
         if not (0 < self.angle_deg[0] and self.angle_deg[1] <= 150):
             raise LayoutError(
                 f"corridor family: angle_deg must lie in (0, 150], got {list(self.angle_deg)}"
@@ -139,6 +150,54 @@ class CorridorFamily:
         if not 0 <= self.obstacle_rate <= 1:
             raise LayoutError(
                 f"corridor family: obstacle_rate must be in [0, 1], got {self.obstacle_rate}"
+            )
+        self._check_room()
+
+    def _check_room(self) -> None:
+        """Bounds of the parameters against each other and against a layout's limits, checked
+        before any level is drawn: parameters that no draw can satisfy are named here, not
+        found after MAX_ATTEMPTS draws (or never, where one draw is too large to make)."""
+        most = self.max_turns()
+        if self.turns[1] > most:
+            rooms = " with rooms (obstacle_rate > 0)" if self.obstacle_rate > 0 else ""
+            raise LayoutError(
+                f"corridor family: turns {list(self.turns)}: a level of {self.turns[1]} turns "
+                f"has up to {self.max_vertices(self.turns[1])} wall vertices, more than a "
+                f"layout may have ({MAX_VERTICES}): at most {most} turns{rooms}"
+            )
+        size, margin, widest = self.world_size, self.margin, self.width[1]
+        if 2 * (margin + widest) > size:
+            raise LayoutError(
+                f"corridor family: margin={margin:g} and width={list(self.width)} leave no "
+                f"room in world_size={size:g}: a level starts at least margin + width from "
+                f"each edge, so 2 (margin + width's high end) may be at most world_size"
+            )
+        longest = math.sqrt(2) * (size - 2 * margin)
+        if not 0 < self.straight[0] <= longest:
+            raise LayoutError(
+                f"corridor family: straight={list(self.straight)}: the shortest straight must "
+                f"be > 0 and fit the world inside its margins (at most {longest:.2f}, the "
+                f"diagonal of world_size={size:g} less margin={margin:g} on each side)"
+            )
+        if self.gap >= size:
+            raise LayoutError(f"corridor family: gap={self.gap:g} is not below world_size={size:g}")
+        if self.obstacle_rate == 0:
+            return  # no rooms: their parameters are never used
+        w, length = self.room_widening, self.room_length
+        if 2 * w > length:
+            raise LayoutError(
+                f"corridor family: room_widening={w:g}: a room widens and narrows again "
+                f"within its room_length={length:g}, so twice it may be at most room_length"
+            )
+        if self.block >= length:
+            raise LayoutError(
+                f"corridor family: block={self.block:g} must be below room_length={length:g} "
+                "(the block stands inside its room)"
+            )
+        if self.width[0] + 2 * (w + margin) > size:
+            raise LayoutError(
+                f"corridor family: room_widening={w:g}: a room of the narrowest width "
+                f"{self.width[0]:g} is wider than world_size={size:g} within margin={margin:g}"
             )
 
     @classmethod
@@ -159,6 +218,18 @@ class CorridorFamily:
     def generate(self, seed: int) -> MazeLayout:
         """Level ``seed`` of this family (``generate_corridor``)."""
         return generate_corridor(self, seed)
+
+    def max_vertices(self, turns: int) -> int:
+        """Wall vertices of the largest level of ``turns`` turns, as ``parse_layout`` counts
+        them (``_draw``'s rings, each closed: a miter point a turn, 4 points a room per side,
+        the two ends; a 5-point block a room, a room on every straight)."""
+        rooms = turns + 1 if self.obstacle_rate > 0 else 0
+        return 2 * (turns + 2 + 4 * rooms) + 1 + 5 * rooms
+
+    def max_turns(self) -> int:
+        """The most turns a level may have: its walls within MAX_VERTICES."""
+        per_turn = self.max_vertices(1) - self.max_vertices(0)
+        return (MAX_VERTICES - self.max_vertices(0)) // per_turn
 
     def max_segments(self) -> int:
         """Wall segments of the largest level the family can make (``_draw``'s rings: a
@@ -181,6 +252,8 @@ class Feature:
     robot at speed v turns on circles of radius >= v dt / max_turn, so ``speed_bound`` =
     radius_bound x max_turn / dt. ``sensing_speed`` (turns only): the fastest speed at which a
     robot that begins turning when the wall ahead first comes into ray range still clears it.
+    Both are estimates of the continuous geometry (``BOUNDS_NOTE``): the robot's discrete
+    steps can fail a feature at a constant speed below its bound.
     """
 
     kind: str  # "turn" or "block"
@@ -235,6 +308,7 @@ def generate_corridor(family: CorridorFamily, seed: int) -> MazeLayout:
     max_turn = math.radians(float(s["max_turn_deg"]))
     slowest_radius = SPEED_RATE_MIN * float(s["v0"]) * DT / max_turn
     rng = np.random.default_rng(int(seed))
+    refused = None  # the last draw that parse_layout refused, and why
     for _ in range(MAX_ATTEMPTS):
         draw = _draw(family, rng)
         if draw is None:
@@ -250,15 +324,17 @@ def generate_corridor(family: CorridorFamily, seed: int) -> MazeLayout:
             "family": "corridor",
             "seed": int(seed),
             "features": [_feature_dict(f) for f in features],
+            "bounds": BOUNDS_NOTE,
         }
         try:
             return parse_layout(raw, source=f"corridor level {int(seed)}")
-        except LayoutError:
-            continue  # e.g. a block's corner too near a chamfer: rare, draw again
+        except LayoutError as err:
+            refused = err  # e.g. a block's corner too near a chamfer: rare, draw again
+    why = f"; the last draw to reach the layout checks was refused: {refused}" if refused else ""
     raise LayoutError(
         f"corridor family: no drivable level for seed {seed} in {MAX_ATTEMPTS} "
         "draws: with these parameters no draw fits the world, or none is passable at the "
-        "slowest speed (0.4 v0)"
+        f"slowest speed (0.4 v0){why}"
     )
 
 
@@ -324,6 +400,12 @@ def _draw(family: CorridorFamily, rng: np.random.Generator):
     for length, h in zip(lengths, headings, strict=True):  # a heading per straight
         points.append(points[-1] + length * _unit(h))
     points = np.array(points)
+    # Each centreline point lies midway between two wall vertices (an end's corners, a turn's
+    # miter points), so one outside the margins by more than the rounding puts a wall outside
+    # them: the draw is refused below anyway, and this spares the pairwise test its cost.
+    slack = 10.0**-DECIMALS
+    if points.min() < f.margin - slack or points.max() > f.world_size - f.margin + slack:
+        return None
 
     # Rooms only where the straight leaves its turns' arcs room at both ends.
     arc_room = lambda k: (

@@ -224,10 +224,8 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     )
     _check_settings(settings, "settings")
     world_size = _number(raw.get("world_size", 500.0), "world_size")
-    if not 0 < world_size <= MAX_WORLD_SIZE:
-        raise LayoutError(f"world_size must be in (0, {MAX_WORLD_SIZE:g}], got {world_size:g}")
+    check_world(settings, world_size)
     _check_inside_world(walls, start, target, world_size)
-    _check_step(settings, world_size, "settings.v0")
     turns = _turns(raw["turns"], world_size) if raw.get("turns") is not None else None
     generated = raw.get("generated")
     if generated is not None and not (
@@ -249,6 +247,16 @@ def parse_layout(raw: object, source: str = "<dict>") -> MazeLayout:
     _check_start(layout)
     _check_reachable(layout)
     return layout
+
+
+def check_world(settings: MazeSettings, world_size: float, what: str = "") -> None:
+    """A world's size, and its speed against that size: of a layout, and of a generated
+    family before it draws a level (``what`` prefixes the keys named)."""
+    if not 0 < world_size <= MAX_WORLD_SIZE:
+        raise LayoutError(
+            f"{what}world_size must be in (0, {MAX_WORLD_SIZE:g}], got {world_size:g}"
+        )
+    _check_step(settings, world_size, f"{what}settings.v0")
 
 
 def _check_step(settings: MazeSettings, world_size: float, key: str) -> None:

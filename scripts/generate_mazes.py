@@ -21,7 +21,7 @@ import yaml
 from PIL import Image, ImageDraw
 
 from envs.generation import FAMILIES
-from envs.layout import layout_to_dict
+from envs.layout import LayoutError, layout_to_dict
 from envs.rendering import render_layout
 
 log = logging.getLogger(__name__)
@@ -73,19 +73,30 @@ def main(argv: list[str] | None = None) -> list[Path]:
         if not sep:
             parser.error(f"--set {item!r}: expected KEY=VALUE")
         overrides[key] = yaml.safe_load(value)
-    family = FAMILIES[args.family].from_dict(overrides)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        parser.error(f"--out {out}: exists and is not a folder")
+    try:
+        family = FAMILIES[args.family].from_dict(overrides)
+        seeds = parse_seeds(args.seeds)
+        layouts = [family.generate(seed) for seed in seeds]  # refused parameters: nothing written
+    except LayoutError as err:
+        parser.error(str(err))
     written, tiles, titles = [], [], []
-    for seed in parse_seeds(args.seeds):
-        layout = family.generate(seed)
-        path = out / f"{layout.name}.yaml"
-        path.write_text(yaml.safe_dump(layout_to_dict(layout), sort_keys=False))
-        written.append(path)
-        bound = min((f["speed_bound"] for f in layout.generated["features"]), default=None)
-        tiles.append(render_layout(layout, size=TILE))
-        titles.append(f"seed {seed}: tightest bound {bound:.0f}" if bound else f"seed {seed}")
-    sheet(tiles, titles).save(out / "sheet.png")
+    path = out  # what is being written, for the error
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for seed, layout in zip(seeds, layouts, strict=True):
+            path = out / f"{layout.name}.yaml"
+            path.write_text(yaml.safe_dump(layout_to_dict(layout), sort_keys=False))
+            written.append(path)
+            bound = min((f["speed_bound"] for f in layout.generated["features"]), default=None)
+            tiles.append(render_layout(layout, size=TILE))
+            titles.append(f"seed {seed}: tightest bound {bound:.0f}" if bound else f"seed {seed}")
+        path = out / "sheet.png"
+        sheet(tiles, titles).save(path)
+    except OSError as err:  # a full disk, a read-only folder, a file where a folder belongs
+        parser.error(f"could not write {path} ({err.strerror or err})")
     log.info("wrote %d levels and sheet.png to %s", len(written), out)
     print(f"wrote {len(written)} level file(s) and {out / 'sheet.png'}")
     return written
