@@ -135,9 +135,8 @@ def test_resume_after_a_kill_gives_the_rows_of_a_straight_run(tmp_path, switches
             assert [str(s) for s in steps] == straight, rel
 
 
-@pytest.mark.parametrize(
-    "signum", [signal.SIGTERM, pytest.param(signal.SIGINT, marks=pytest.mark.slow)]
-)
+@pytest.mark.slow  # a process, a straight run and a resume: the kill test above stays default
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_a_signalled_run_checkpoints_its_last_step_and_resumes_to_a_straight_run(tmp_path, signum):
     """SIGTERM (a scheduler's preemption) or Ctrl-C: ``python train.py`` checkpoints at the
     next step, exits with the shell's code for the signal, and loses nothing since its last
