@@ -9,11 +9,11 @@ speed: 40           # the paper's v0 on maze 3, every method
 seed: 100
 seeds: 3
 train:
-  episodes: 1500    # per seed and trial: half the paper's 3000
+  episodes: 500     # per seed and trial: a sixth of the paper's 3000 (docs/tuning.md)
 validation:
   mazes: [maze3]
 
 hydra:
   sweeper:
     params:
-      noise.anneal_episodes: interval(300, 1500)
+      noise.anneal_episodes: interval(100, 500)

@@ -3,12 +3,30 @@
 # sweep directory, the budget in trials, and the search space over the knobs every method
 # has. A search preset (conf/experiment/tune_<world>_<method>.yaml) adds its world
 # (conf/tune/<world>.yaml: budget per trial, validation, seeds) and its method's own knobs.
+#
+# The keys that change a tensor's shape (replay and batch size, widths, worker, the target in
+# the observation, updates per step) are fixed, so that every batch of n_jobs trials differs
+# only in values and trains as one stacked process through the batched launcher
+# (mdac.config.members): on 2 cores that is what makes a search affordable. Their values are
+# the field's off-policy defaults where they fit the world (batch 128, replay 1e5, TD3
+# modules) and the first setting that learned maze 3 here (../shared/notes: the paper's
+# widths); a study over them is a second search (hydra.sweeper.params on the command line).
 defaults:
   - override /hydra/sweeper: optuna
+  - override /hydra/launcher: batched
+  - override /worker: td3
 
-threads: 1          # one torch thread per job: several jobs share the machine's cores
+threads: 1          # one torch thread per process: the search leaves the other core free
 train:
   progress: false
+  updates_per_step: 1
+learner:
+  buffer_size: 100000
+  batch_size: 128
+network:
+  hidden: [100, 20]
+obs:
+  target: false
 
 hydra:
   sweep:
@@ -17,21 +35,15 @@ hydra:
     study_name: ${experiment}
     direction: maximize
     objective: validation.objective   # from each trial's summary (mdac.training.validation)
-    n_trials: 30    # the study's size, the same for every method
-    n_jobs: 3       # trials per batch, handed to the launcher together
+    n_trials: 24    # the study's size, the same for every method
+    n_jobs: 4       # trials per batch, handed to the launcher together: one stacked process
     sampler:
       name: TPESampler
       seed: 0
     params:
-      learner.buffer_size: tag(log, interval(1000, 300000))
-      learner.batch_size: choice(16, 64, 128, 256)
       learner.gamma: interval(0.9, 0.995)
       learner.tau: tag(log, interval(0.001, 0.1))
-      learner.lr_actor: tag(log, interval(0.00001, 0.003))
-      learner.lr_critic: tag(log, interval(0.00001, 0.003))
-      network.hidden: "choice([100,20], [64,64], [256,256], [400,300])"
+      learner.lr_actor: tag(log, interval(0.00003, 0.003))
+      learner.lr_critic: tag(log, interval(0.00003, 0.003))
       noise.sigma_init: interval(0.1, 0.8)
       noise.sigma_end: interval(0.0, 0.1)
-      train.updates_per_step: choice(1, 2)
-      worker: choice(ddpg, td3)
-      obs.target: choice(false, true)
