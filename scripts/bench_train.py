@@ -53,14 +53,14 @@ def fps(base: tuple[str, ...], frames: int, warmup: int) -> float:
     return run(make_config(*base, f"train.frames={frames}"))["frames_per_second"]
 
 
-def sb3_ddpg_fps(maze: str, frames: int, warmup: int) -> float:
+def sb3_ddpg_fps(maze: str, frames: int, warmup: int, speed: float | None = None) -> float:
     """The peer: Stable-Baselines3 DDPG on the same Gymnasium maze with the paper's settings."""
     import gymnasium as gym
     import numpy as np
     from stable_baselines3 import DDPG
     from stable_baselines3.common.noise import NormalActionNoise
 
-    env = gym.make(f"mdac/Maze{maze[-1]}-v0")
+    env = gym.make(f"mdac/Maze{maze[-1]}-v0", speed=speed)
     model = DDPG(
         "MlpPolicy",
         env,
@@ -106,6 +106,9 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
     parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
+    parser.add_argument(
+        "--speed", type=float, default=None, help="v0 of every run and the peer (the maze's)"
+    )
     parser.add_argument("--no-peer", action="store_true", help="skip Stable-Baselines3 DDPG")
     parser.add_argument("--skip-full", action="store_true", help="skip the full maze1 runs")
     args = parser.parse_args()
@@ -116,7 +119,7 @@ def main() -> None:
     print(f"{'maze':6} {'method':12} {'path':15} {'frames/s':>9}  ratio")
     single = {}
     for maze in args.mazes:
-        peer = None if args.no_peer else sb3_ddpg_fps(maze, args.frames, args.warmup)
+        peer = None if args.no_peer else sb3_ddpg_fps(maze, args.frames, args.warmup, args.speed)
         if peer:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
@@ -125,6 +128,7 @@ def main() -> None:
                     f"maze.layout={maze}",
                     f"maze.name={maze}",
                     f"method={method}",
+                    *((f"speed={args.speed:g}",) if args.speed else ()),
                     *TIMED,
                     *PATHS[path],
                 )
