@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from jobs import EAGER, ROOT, rows, train_job, train_py
 
-from mdac.record.directory import EPISODES, EVALS
+from mdac.record.directory import EPISODES, EVALS, checkpoint_of
 from mdac.record.files import read_summary
 
 COMMON = (
@@ -47,6 +47,11 @@ def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path,
         assert _files(run) == _files(tmp_path / "alone" / where), where
         summary = read_summary(run / "summary.json")
         assert summary["world"] == alone["world"] and summary["updates"] == alone["updates"]
+        # its checkpoint holds its own seed's state only, not the group's whole stack
+        size, alone_size = (
+            checkpoint_of(r).stat().st_size for r in (run, tmp_path / "alone" / where)
+        )
+        assert 0.9 < size / alone_size < 1.1, (where, size, alone_size)
 
 
 def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd):

@@ -29,7 +29,10 @@ def slice_seeds(state, offset: int, n: int, size: int):
     if isinstance(state, dict):
         return {k: slice_seeds(v, offset, n, size) for k, v in state.items()}
     if _is_per_seed(state, size):
-        return state[offset : offset + n]
+        part = state[offset : offset + n]
+        # A copy that owns its elements: torch.save writes a view's whole storage, so a
+        # view would put every job's memory into each job's checkpoint.
+        return part.clone() if isinstance(part, torch.Tensor) else part
     if isinstance(state, torch.Tensor) and state.dim() > 0:
         raise ValueError(f"a state tensor of shape {tuple(state.shape)} is not per seed of {size}")
     return state
