@@ -391,3 +391,62 @@ def test_both_paths_implement_the_training_agent_interface_with_the_same_return_
         for per_module in losses.values():
             assert set(per_module) == {"loss_actor", "loss_value"}
             assert all(v.shape == (1,) and torch.isfinite(v).all() for v in per_module.values())
+
+
+def _stacked(method: str, compile: bool) -> StackedAgent:
+    return StackedAgent(
+        get_method(method),
+        [0, 1],
+        25,
+        NetworkConfig(),
+        LearnerConfig(),
+        NOISE,
+        robots_per_seed=4,
+        compile_update=compile,
+        algorithm=AlgorithmConfig(),
+    )
+
+
+def test_the_one_call_policy_is_its_sequential_definition_run_in_one_function():
+    """Eagerly bitwise the TensorDictSequential it is built from, noise draws included, and
+    both advance the noise streams alike (exploration on, then off)."""
+    from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+    from mdac.agents.policy import OneCallPolicy
+
+    definition = _stacked("mdac", compile=False)
+    one_call = _stacked("mdac", compile=False)
+    one_call.policy = OneCallPolicy(one_call.policy, compile=False)
+    obs = torch.rand(8, 25, generator=torch.Generator().manual_seed(3))
+    for mode in (ExplorationType.RANDOM, ExplorationType.RANDOM, ExplorationType.DETERMINISTIC):
+        with set_exploration_type(mode):
+            a = definition.policy(TensorDict({"observation": obs}, batch_size=[8]))
+            b = one_call.policy(TensorDict({"observation": obs}, batch_size=[8]))
+        for key in ("manager", "steer", "speed_cmd", "speed_on"):
+            assert torch.equal(a[key], b[key]), (mode, key)
+    streams = lambda agent: [s.step for s in agent.exploration.streams.values()]  # noqa: E731
+    assert streams(definition) == streams(one_call) == [2, 2, 2]
+
+
+@pytest.mark.parametrize("method", ["mdac", pytest.param("double_ddpg", marks=pytest.mark.slow)])
+@pytest.mark.slow  # two compiles (~30 s)
+def test_the_compiled_store_and_update_follows_the_eager_store_then_update(method):
+    """One compiled call (memory write, sample, step) against ``store`` + ``update`` eagerly:
+    the same memories bitwise (the write is a copy), the same modules learning on the same
+    steps, weights equal to float tolerance (the compiler may fuse float operations)."""
+    eager, compiled = _stacked(method, compile=False), _stacked(method, compile=True)
+    for round_ in range(40):
+        data = [
+            transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i) for i in range(2)
+        ]
+        steps = torch.stack(data, 0).reshape(-1)
+        want = eager.store_and_update(steps.clone())
+        got = compiled.store_and_update(steps.clone())
+        assert want.keys() == got.keys(), round_
+        assert torch.equal(eager.memory.table, compiled.memory.table), round_
+        assert torch.equal(eager.memory.size, compiled.memory.size)
+        assert torch.equal(eager.updates, compiled.updates), round_
+    assert compiled._store_and_step.fn is not compiled._store_and_step.eager  # it compiled
+    for group, params in eager.params.items():
+        for name, p in params.items():
+            torch.testing.assert_close(compiled.params[group][name], p, rtol=1e-4, atol=1e-5)

@@ -18,7 +18,7 @@ from typing import Protocol
 
 import torch
 from tensordict import TensorDictBase
-from tensordict.nn import TensorDictSequential
+from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 
 from mdac.agents.exploration import Exploration
 from mdac.methods import ACTION_KEYS, Method
@@ -32,7 +32,7 @@ class TrainingAgent(Protocol):
     """S seeds (index i) of one method, as ``train`` uses them."""
 
     method: Method
-    policy: TensorDictSequential  # exploring, acts for every robot of every seed
+    policy: TensorDictModuleBase  # exploring, acts for every robot of every seed
     eval_policy: TensorDictSequential  # greedy, acts for the S evaluation slots
 
     def store(self, steps: TensorDictBase) -> None:
@@ -40,6 +40,9 @@ class TrainingAgent(Protocol):
 
     def update(self) -> Losses:
         """One gradient step of every module whose memory holds a batch."""
+
+    def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
+        """``store``, then ``updates`` times ``update`` (how the loop calls them)."""
 
     def noise_scale(self, i: int, module: str = "steer") -> float: ...
 
@@ -79,6 +82,14 @@ class SeedBookkeeping:
         action_keys = {m: ACTION_KEYS[m] for m in method.modules}
         self.exploration = Exploration(action_keys, seeds, robots_per_seed, noise, device)
         self.live = torch.ones(len(self.seeds), dtype=torch.bool, device=self.device)
+
+    def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
+        """``store`` the step, then ``updates`` gradient steps (the last one's losses)."""
+        self.store(steps)
+        losses = {}
+        for _ in range(updates):
+            losses = self.update()
+        return losses
 
     def noise_scale(self, i: int, module: str = "steer") -> float:
         return self.exploration.scale(i, module)

@@ -80,11 +80,21 @@ class SeedNoise(nn.Module):
         self.stream, self.sigma = stream, sigma
 
     def forward(self, action: torch.Tensor) -> torch.Tensor:
-        if exploration_type() not in (ExplorationType.RANDOM, None):
+        if not explores():
             return action
-        eps = self.stream.next()  # (S, robots per seed, 1)
-        noisy = action.reshape(eps.shape) + self.sigma.view(-1, 1, 1) * eps
+        return self.perturb(action, self.stream.next(), self.sigma)
+
+    @staticmethod
+    def perturb(action: torch.Tensor, eps: torch.Tensor, sigma: torch.Tensor) -> torch.Tensor:
+        """The noisy action: ``eps`` (S, robots per seed, 1) this step's draws, ``sigma`` (S,)
+        (a pure function of its inputs, so a compiled policy can call it with the draws)."""
+        noisy = action.reshape(eps.shape) + sigma.view(-1, 1, 1) * eps
         return noisy.clamp(-1.0, 1.0).reshape(action.shape)
+
+
+def explores() -> bool:
+    """Is exploration on (TorchRL's exploration type: random, or unset)?"""
+    return exploration_type() in (ExplorationType.RANDOM, None)
 
 
 class Exploration:

@@ -11,9 +11,12 @@ worker's output is masked out before it reaches the env. Each module's action is
 from __future__ import annotations
 
 import torch
-from tensordict.nn import TensorDictModule, TensorDictSequential
+from tensordict import TensorDictBase
+from tensordict.nn import TensorDictModule, TensorDictModuleBase, TensorDictSequential
 from torch import nn
 
+from envs.compilation import CompiledOrEager
+from mdac.agents.exploration import SeedNoise, explores
 from mdac.methods import ACTION_KEYS, GATE_KEY, GATES, Gate, Method
 
 
@@ -56,3 +59,50 @@ def make_policy(
     if gate is not None:
         steps.append(gate)
     return TensorDictSequential(*steps)
+
+
+class OneCallPolicy(TensorDictModuleBase):
+    """A hierarchical actor (``make_policy``'s ``TensorDictSequential``, which stays its
+    definition) run as one call: its modules' own code, in its order, in one function that
+    ``torch.compile`` makes one kernel sequence, instead of seven tensordict round trips a
+    step (about 0.6 ms of a 2.7 ms mdac step when measured).
+
+    The exploration noise's draws are the one thing taken outside: each noise module's
+    stream is advanced here, before the call, exactly as the sequential would advance it
+    (its draws are Python state a compiled function must not hold), and its sigma passed in.
+    Eagerly (``compile=False``) the call is bitwise the sequential's.
+    """
+
+    def __init__(self, policy: TensorDictSequential, compile: bool = True):
+        super().__init__()
+        self.definition = policy
+        self.steps = list(policy.module)
+        self.in_keys = list(policy.in_keys)
+        self.out_keys = list(policy.out_keys)
+        self._act = CompiledOrEager(self.act) if compile else self.act
+
+    def act(self, observation: torch.Tensor, draws: dict[int, tuple] | None):
+        """Every step of the definition on ``observation``; ``draws``: per noise step its
+        (eps, sigma), or None for no noise (exploration off)."""
+        values = {self.in_keys[0]: observation}
+        for i, step in enumerate(self.steps):
+            inputs = [values[k] for k in step.in_keys]
+            if isinstance(step.module, SeedNoise):
+                out = inputs[0] if draws is None else SeedNoise.perturb(inputs[0], *draws[i])
+            else:
+                out = step.module(*inputs)
+            values[step.out_keys[0]] = out
+        return tuple(values[k] for k in self.out_keys)
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        draws = None
+        if explores():
+            draws = {
+                i: (step.module.stream.next(), step.module.sigma)
+                for i, step in enumerate(self.steps)
+                if isinstance(step.module, SeedNoise)
+            }
+        outputs = self._act(tensordict.get(self.in_keys[0]), draws)
+        for key, value in zip(self.out_keys, outputs, strict=True):
+            tensordict.set(key, value)
+        return tensordict

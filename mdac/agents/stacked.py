@@ -37,6 +37,7 @@ Every module's replay memory is a slice of one stacked table (``mdac.agents.memo
 from __future__ import annotations
 
 import copy
+import functools
 
 import torch
 from tensordict import TensorDictBase
@@ -46,9 +47,9 @@ from torch import nn
 from envs.compilation import CompiledOrEager
 from mdac.agents.agent import Losses, SeedBookkeeping
 from mdac.agents.exploration import SeedStream
-from mdac.agents.memory import StackedMemory
+from mdac.agents.memory import StackedMemory, sample_rows, write
 from mdac.agents.networks import make_actors, make_networks
-from mdac.agents.policy import make_policy
+from mdac.agents.policy import OneCallPolicy, make_policy
 from mdac.agents.stacked_update import (
     Params,
     StackedModule,
@@ -159,9 +160,14 @@ class StackedAgent(SeedBookkeeping):
                 seeds, _SMOOTHING_SALT, (*batch_shape, 1), "normal", device
             )
         self._actor_template, self._compile = nets["actor"][0], compile_update
-        self.policy = make_policy(
-            method, self._actor_modules(self.params["actor"]), self.exploration.modules
+        # Compiled, the training policy is one call (``OneCallPolicy``) over actors that are
+        # not compiled themselves; eagerly it is the TensorDictSequential itself.
+        policy = make_policy(
+            method,
+            self._actor_modules(self.params["actor"], compile=False),
+            self.exploration.modules,
         )
+        self.policy = OneCallPolicy(policy) if compile_update else policy
         # Greedy evaluations are snapshots of a seed's actors at its evaluation episode, run
         # later as one batched rollout of S snapshots (the world and greedy policy are
         # deterministic and evaluation draws no random numbers, so the result is the same).
@@ -169,6 +175,12 @@ class StackedAgent(SeedBookkeeping):
         self.eval_policy = make_policy(method, self._actor_modules(self.eval_actor), None)
         step = self.update_step.step
         self._step = CompiledOrEager(step) if compile_update else step
+        if compile_update:
+            self._store_and_step = CompiledOrEager(
+                functools.partial(
+                    store_and_step, self.update_step, self.memory.slices, self.config.batch_size
+                )
+            )
         # The update sees every module of every seed as one (S*K, ...) stack: views, built
         # once (loading a checkpoint copies into the tensors, so they stay valid).
         flat = lambda ps: {n: p.view(S * K, *p.shape[2:]) for n, p in ps.items()}  # noqa: E731
@@ -191,11 +203,12 @@ class StackedAgent(SeedBookkeeping):
                 out[m] = rows.unsqueeze(-1)
         return out
 
-    def _actor_modules(self, stacked: Params) -> dict[str, TensorDictModule]:
+    def _actor_modules(self, stacked: Params, compile: bool | None = None):
+        compile = self._compile if compile is None else compile
         return {
             m: TensorDictModule(
                 StackedActor(
-                    self._actor_template, {n: p[:, k] for n, p in stacked.items()}, self._compile
+                    self._actor_template, {n: p[:, k] for n, p in stacked.items()}, compile
                 ),
                 in_keys=["observation"],
                 out_keys=[ACTION_KEYS[m]],
@@ -208,10 +221,14 @@ class StackedAgent(SeedBookkeeping):
     def store(self, steps: TensorDictBase) -> None:
         """Every module of every live seed stores its share of one env step (``steps``:
         flat, S x robots; ``stored_steps``), each into its slice of the stacked memory."""
+        self.memory.extend(*self._stored(steps))
+
+    def _stored(self, steps: TensorDictBase) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
+        """``steps`` as the memory's fields (S, E, ...) and which module stores which (S, K, E)."""
         S, E, K = len(self.seeds), self.robots, len(self.modules)
         nxt = steps.get("next")
         mine = stored_steps(self.method, steps, self.progress_weights)
-        rows = {
+        fields = {
             "observation": steps.get("observation").view(S, E, -1),
             "action": torch.cat([mine[m].action for m in self.modules], -1).view(S, E, K),
             "reward": torch.cat([mine[m].reward for m in self.modules], -1).view(S, E, K),
@@ -222,12 +239,11 @@ class StackedAgent(SeedBookkeeping):
         for k, m in enumerate(self.modules):
             if mine[m].keep is not None:
                 mask[:, k] &= mine[m].keep.view(S, E)
-        self.memory.extend(rows, mask)
+        return fields, mask
 
     def update(self) -> Losses:
         """One gradient step of every module (of every live seed) whose memory holds a batch."""
-        uniform = self.streams["sample"].next()  # drawn every step, ready or not
-        smoothing = self.streams["smoothing"].next() if "smoothing" in self.streams else None
+        uniform, smoothing = self._draws()  # drawn every step, ready or not
         ready = (self.memory.size >= self.config.batch_size) & self.live.unsqueeze(1)
         if not bool(ready.any()):
             return {}
@@ -235,6 +251,40 @@ class StackedAgent(SeedBookkeeping):
         if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
             batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
         return self.update_on(batch, ready)
+
+    def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
+        """``store``, then ``updates`` times ``update``. Compiled, the store and the first
+        update are one call (``store_and_step``: the same memory rule and the same step),
+        which spares a step its separate store, sample and readiness calls."""
+        if not self._compile:
+            return super().store_and_update(steps, updates)
+        fields, mask = self._stored(steps)
+        uniform, smoothing = self._draws()
+        f, memory = self._flat, self.memory
+        loss_actor, loss_value, ready, memory.cursor, memory.size = self._store_and_step(
+            memory.rows,
+            memory.cursor,
+            memory.size,
+            fields,
+            mask,
+            uniform,
+            smoothing,
+            f["live"],
+            f["target"],
+            f["adam"],
+            self.updates.view(-1),
+            self.live,
+            self.values,
+        )
+        losses = self._losses(loss_actor, loss_value, ready) if bool(ready.any()) else {}
+        for _ in range(updates - 1):
+            losses = self.update()
+        return losses
+
+    def _draws(self) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """This step's batch-index uniforms (S, K, B) and TD3's smoothing noise (or None)."""
+        smoothing = self.streams["smoothing"].next() if "smoothing" in self.streams else None
+        return self.streams["sample"].next(), smoothing
 
     def update_on(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
         """``update``'s gradient step on given batches (S*K, B, ...) for the ``active`` (S, K)
@@ -249,6 +299,10 @@ class StackedAgent(SeedBookkeeping):
             batch,
             self.values,
         )
+        return self._losses(loss_actor, loss_value, active)
+
+    def _losses(self, loss_actor, loss_value, active: torch.Tensor) -> Losses:
+        """Per module its (S,) actor and value losses, NaN where it did not learn."""
         S, K = active.shape
         nan = torch.full_like(loss_actor, float("nan"))
         on = active.reshape(-1)
@@ -318,3 +372,36 @@ def _per_seed(value, seeds: int, name: str) -> list:
 
 def _map(groups: dict[str, Params], fn) -> dict[str, Params]:
     return {g: {n: fn(p) for n, p in ps.items()} for g, ps in groups.items()}
+
+
+def store_and_step(
+    update: StackedUpdate,
+    slices: dict[str, slice],
+    batch_size: int,
+    rows: torch.Tensor,
+    cursor: torch.Tensor,
+    size: torch.Tensor,
+    fields: dict[str, torch.Tensor],
+    mask: torch.Tensor,
+    uniform: torch.Tensor,
+    smoothing: torch.Tensor | None,
+    live: dict[str, Params],
+    target: dict[str, Params],
+    adam: dict[str, dict[str, Params]],
+    steps: torch.Tensor,
+    seeds_live: torch.Tensor,
+    values: dict[str, torch.Tensor],
+):
+    """A step's store and update as one function of tensors (to compile as one): the memory
+    ``write``, then one ``StackedUpdate.step`` of every module whose memory holds a batch (a
+    module that does not is masked out of the step, which leaves it bitwise as it was).
+    Returns the losses, which modules learned (S, K), and the memories' cursor and size."""
+    cursor, size = write(rows, cursor, size, fields, mask)
+    ready = (size >= batch_size) & seeds_live.unsqueeze(1)
+    batch = sample_rows(rows, size, uniform, slices)
+    if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
+        batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
+    loss_actor, loss_value = update.step(
+        live, target, adam, steps, ready.reshape(-1), batch, values
+    )
+    return loss_actor, loss_value, ready, cursor, size

@@ -203,11 +203,7 @@ class TrainingRun:
             _, c, _ = self.seed(i)
             if not self.spent(i):
                 c.frames += self.robots
-        self.agent.store(steps)
-        losses = {}
-        for _ in range(self.jobs[0].config.train.updates_per_step):
-            losses = self.agent.update()
-        return losses
+        return self.agent.store_and_update(steps, self.jobs[0].config.train.updates_per_step)
 
     def record_episodes(self, steps, losses: Losses) -> None:
         """Each episode that ended: its CSV row and logger scalars, the noise annealing, its
