@@ -5,6 +5,8 @@
     python scripts/bench_train.py --mazes maze1 --paths fused --seeds 16 --no-peer
     python scripts/bench_train.py --mazes maze1 --paths fused+compiled --seeds 16 \
         --batched-methods ddpg double_ddpg mdac --no-peer --skip-full   # docs/performance.md
+    python scripts/bench_train.py --mazes maze1 --methods mdac ddpg --paths fused+compiled \
+        --seeds 16 --speed 20 --threads 1 --frames 6000 --skip-full [--busy]  # against SB3
 
 Prints frames/s of ddpg, double_ddpg and mdac (1 robot, one gradient step per module per
 env step, batch 16) on each update path; of seed-batched runs at S seeds (aggregate over
@@ -12,14 +14,18 @@ the seeds, and the ratio to the single-seed run of that method); of Stable-Basel
 on the same Gymnasium maze with the paper's hyperparameters (the peer, with every ratio to
 it); and the wall clock of one full maze1 run (1000 episodes, the default config) per method.
 
-Each frames/s figure is a real ``mdac.training.train`` run of ``--frames`` env steps
-(evaluation and checkpoints off) after a warm-up run that pays any compile.
+Each frames/s figure is marginal, as train.py's: real ``mdac.training.run_job`` runs of
+``--warmup`` and of ``--frames`` env steps (evaluation and checkpoints off, after one more
+run that pays any compile), their difference in frames over their difference in wall clock.
 """
 
 from __future__ import annotations
 
 import argparse
+import atexit
 import platform
+import subprocess
+import sys
 import tempfile
 import time
 
@@ -48,9 +54,17 @@ def run(settings: RunConfig) -> dict:
         return run_job(settings, tmp)
 
 
-def fps(base: tuple[str, ...], frames: int, warmup: int) -> float:
-    run(make_config(*base, f"train.frames={warmup}"))
-    return run(make_config(*base, f"train.frames={frames}"))["frames_per_second"]
+def fps(base: tuple[str, ...], frames: int, warmup: int, seeds: int = 1) -> float:
+    """Marginal frames/s of whole runs: (frames - warmup) / (wall(frames) - wall(warmup)),
+    after an untimed run that pays the compiles, so each run's fixed costs (building the
+    env and agent, the final checkpoint and greedy episode) cancel out."""
+    run(make_config(*base, f"train.frames={warmup}"))  # frames count per seed
+    walls = []
+    for n in (warmup, frames):
+        start = time.perf_counter()
+        run(make_config(*base, f"train.frames={n}"))
+        walls.append(time.perf_counter() - start)
+    return seeds * (frames - warmup) / (walls[1] - walls[0])  # all seeds together
 
 
 def sb3_ddpg_fps(maze: str, frames: int, warmup: int, speed: float | None = None) -> float:
@@ -104,18 +118,32 @@ def main() -> None:
         help="the methods of the seed-batched runs",
     )
     parser.add_argument("--frames", type=int, default=3000, help="timed env steps per figure")
-    parser.add_argument("--warmup", type=int, default=300, help="untimed env steps first")
+    parser.add_argument(
+        "--warmup", type=int, default=1000, help="env steps of the shorter run (and the compile)"
+    )
     parser.add_argument("--threads", type=int, default=None, help="torch.set_num_threads")
     parser.add_argument(
         "--speed", type=float, default=None, help="v0 of every run and the peer (the maze's)"
     )
     parser.add_argument("--no-peer", action="store_true", help="skip Stable-Baselines3 DDPG")
+    parser.add_argument(
+        "--busy",
+        action="store_true",
+        help="a second process keeps one core busy all along (a shared machine)",
+    )
     parser.add_argument("--skip-full", action="store_true", help="skip the full maze1 runs")
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
+    if args.busy:  # a plain Python loop: one core's worth of load, ended with this process
+        spin = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        atexit.register(spin.kill)
 
-    print(f"# {platform.machine()}, {torch.get_num_threads()} threads, torch {torch.__version__}")
+    load = ", a second process busy" if args.busy else ""
+    print(
+        f"# {platform.machine()}, {torch.get_num_threads()} threads, torch {torch.__version__}"
+        f"{load}"
+    )
     print(f"{'maze':6} {'method':12} {'path':15} {'frames/s':>9}  ratio")
     single = {}
     for maze in args.mazes:
@@ -139,7 +167,8 @@ def main() -> None:
     for method in args.batched_methods:
         for seeds in args.seeds:
             base = (f"method={method}", f"seeds={seeds}", *TIMED, *PATHS[FAST])
-            f = fps(base, max(args.frames // seeds * 4, 500), args.warmup)
+            short = max(args.warmup // 4, 100)  # per seed: frames count per seed
+            f = fps(base, short + max(args.frames // seeds * 4, 500), short, seeds)
             one = single.get(("maze1", method, FAST))
             ratio = f"{f / one:.2f}x single-seed {method}" if one else ""
             print(f"{'maze1':6} {method:12} {f'S={seeds} seeds':15} {f:9.1f}  {ratio}", flush=True)
