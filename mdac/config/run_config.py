@@ -47,7 +47,9 @@ class RunConfig:
     seeds: int = identity_field(1)  # train seeds seed..seed+seeds-1 in one process, batched
     speed: float | None = identity_field(None)  # default speed v0; null: the maze's own
     device: str = "cpu"  # torch device of the env, networks and replay buffers (e.g. cuda)
-    threads: int | None = None  # torch.set_num_threads; null: torch's (1 suits parallel jobs)
+    # torch.set_num_threads; null: torch's (one per core). 1: at these network sizes one
+    # thread is the fastest quiet and 6x faster beside a busy process (docs/performance.md)
+    threads: int | None = 1
     experiment: str | None = None  # the experiment preset's name (conf/experiment/)
     resume: bool = False  # continue from the checkpoint in the run directory
     maze: MazeConfig = section_field(MazeConfig)
