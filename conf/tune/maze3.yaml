@@ -10,6 +10,7 @@ seed: 100
 seeds: 3
 train:
   episodes: 500     # per seed and trial: a sixth of the paper's 3000 (docs/tuning.md)
+  frames: 40000     # ... or 40,000 env steps, whichever ends first: a trial's cost bounded
 validation:
   mazes: [maze3]
 

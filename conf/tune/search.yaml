@@ -35,7 +35,7 @@ hydra:
     study_name: ${experiment}
     direction: maximize
     objective: validation.objective   # from each trial's summary (mdac.training.validation)
-    n_trials: 24    # the study's size, the same for every method
+    n_trials: 16    # the study's size, the same for every method
     n_jobs: 4       # trials per batch, handed to the launcher together: one stacked process
     sampler:
       name: TPESampler
