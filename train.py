@@ -12,46 +12,159 @@
 Outputs go to the run directory Hydra names (see conf/config.yaml, hydra.run.dir):
 episodes.csv, eval.csv, greedy_episode.csv, summary.json, checkpoint.pt, config.yaml, logs/;
 with seeds > 1 each seed's CSVs and summary go to <run dir>/seed<k>/.
+
+A refused command line, config or run (a value out of range, a layout that does not
+validate, an unknown option, a run already in the directory) is one line on stderr and exit
+status 2; Ctrl-C or SIGTERM during training checkpoints and says how to resume (exit status
+128 + the signal's number). A traceback is a bug.
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
+import os
 import shutil
+import signal
+import sys
 from pathlib import Path
 
-import hydra
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
-
-from mdac.composition import hydra_files, register, typed
-from mdac.record.directory import RunDirectory
-from mdac.training.job import run_job
-from mdac.training.stop import Stopped
-
 log = logging.getLogger("train")
-register()  # the schema (mdac/config/) conf/config.yaml is composed onto, and its resolvers
+
+USAGE_ERROR = 2  # the exit status of a refusal: the shell's "usage error"
+INTERRUPTED = 128 + signal.SIGINT  # the shell's status of a Ctrl-C
 
 
-@hydra.main(version_base="1.3", config_path="conf", config_name="config")
-def main(cfg: DictConfig) -> dict:
+def job(cfg) -> dict:
+    """Hydra's task function: train the composed config in the run directory Hydra made (in
+    a sweep, once per job). Only a bug leaves it as an exception."""
+    from hydra.core.hydra_config import HydraConfig
+    from hydra.types import RunMode
+
     hydra_cfg = HydraConfig.get()
     run_dir = Path(hydra_cfg.runtime.output_dir)
     try:
+        from mdac.composition import hydra_files, typed
+        from mdac.training.job import run_job  # torch: seconds, a Ctrl-C among them
+
         return run_job(typed(cfg), run_dir, hydra_files(cfg, hydra_cfg))
-    except Stopped as stop:  # SIGTERM / Ctrl-C: checkpointed; the shell's code for the signal
-        log.error("%s", stop)
-        raise SystemExit(128 + stop.signum) from None
-    except BaseException:
+    except BaseException as err:
+        stop = sys.modules.get("mdac.training.stop")  # (not imported: not a Stopped)
+        if stop is not None and isinstance(err, stop.Stopped):  # SIGTERM / Ctrl-C in the loop:
+            log.error("%s", err)  # checkpointed; the shell's status for the signal
+            raise SystemExit(128 + err.signum) from None
         _remove_if_empty(run_dir)
-        raise
+        if isinstance(err, KeyboardInterrupt):  # before the loop listens (imports, compiling)
+            _leave(_interrupted(run_dir), INTERRUPTED)
+        reason = refusal(err)
+        if reason is None or hydra_cfg.mode == RunMode.MULTIRUN:  # a sweeper decides (a
+            raise  # search records a refused trial and goes on); main says it if it stops
+        _leave(reason, USAGE_ERROR)
 
 
 def _remove_if_empty(run_dir: Path) -> None:
     """Hydra makes the run directory (and its train.log) before the job runs: a job refused
     before it wrote anything (its lock aside) leaves no empty run directory behind."""
+    from mdac.record.directory import RunDirectory
+
     if RunDirectory(run_dir).is_empty():
         shutil.rmtree(run_dir, ignore_errors=True)
+
+
+def _interrupted(run_dir: Path) -> str:
+    from mdac.record.directory import RunDirectory
+
+    if RunDirectory(run_dir).checkpoint.exists():
+        return (
+            f"interrupted (Ctrl-C) outside the training loop: {run_dir} keeps its last "
+            "checkpoint; the same command with resume=true continues it"
+        )
+    return (
+        f"interrupted (Ctrl-C) before the first checkpoint of {run_dir}: nothing to resume; "
+        "the same command starts the run again"
+    )
+
+
+def refusal(err: BaseException) -> str | None:
+    """The one line for an error that refuses the command, not a bug: the project's own
+    checks (a config value, a layout, a checkpoint or run record, a busy or taken run
+    directory) and Hydra's (an unknown group option or key, an override it cannot parse or
+    type, a plugin that cannot be made for want of its package). None: a bug."""
+    from hydra.errors import (
+        CompactHydraException,
+        InstantiationException,
+        MissingConfigException,
+    )
+    from omegaconf.errors import OmegaConfBaseException
+
+    from envs.layout import LayoutError
+    from mdac.composition import missing_plugin
+    from mdac.config import ConfigError, omegaconf_message
+
+    if isinstance(err, MissingConfigException) and err.missing_cfg_file:
+        return missing_plugin(err.missing_cfg_file, err.options)
+    if isinstance(err, InstantiationException):
+        return str(err) if isinstance(err.__cause__, ImportError) else None
+    if isinstance(err, CompactHydraException):
+        cause = err.__cause__
+        if isinstance(cause, OmegaConfBaseException):  # the key first, then Hydra's words
+            return f"{omegaconf_message(cause)} ({' '.join(str(err).split())})"
+        return str(err)
+    if isinstance(err, (ConfigError, LayoutError)):
+        return str(err)
+    from mdac.record.checkpoint import CheckpointError
+    from mdac.record.files import UnreadableRun
+    from mdac.record.lock import RunDirectoryBusy
+    from mdac.training.start import RunExists
+
+    if isinstance(err, (CheckpointError, UnreadableRun, RunDirectoryBusy, RunExists)):
+        return str(err)
+    return None
+
+
+def _leave(message: str, status: int) -> None:
+    print(f"train.py: {message}", file=sys.stderr, flush=True)
+    raise SystemExit(status) from None
+
+
+@contextlib.contextmanager
+def _errors_raised():
+    """Hydra prints an error outside the job (composing, a launcher, a sweeper) with a
+    traceback and exits 1; told to raise it (its HYDRA_FULL_ERROR), ``main`` says it in one
+    line where it is a refusal."""
+    before = os.environ.get("HYDRA_FULL_ERROR")
+    os.environ["HYDRA_FULL_ERROR"] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ["HYDRA_FULL_ERROR"]
+        else:
+            os.environ["HYDRA_FULL_ERROR"] = before
+
+
+def main() -> None:
+    """``python train.py``: Hydra composes conf/ with the command line and runs ``job`` (or
+    a sweep of jobs), every refusal one line (exit 2)."""
+    try:
+        import hydra
+
+        from mdac.composition import CONF_DIR, CONF_NAME, register
+
+        register()  # the schema (mdac/config/) conf/config.yaml is composed onto, its resolvers
+        with _errors_raised():
+            hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name=CONF_NAME)(job)()
+    except KeyboardInterrupt:
+        _leave(  # outside the loop of train.py's job: composing, a launcher's own loop
+            "interrupted (Ctrl-C) outside the training loop: the same command with resume=true "
+            "continues each job from its last checkpoint (one without starts afresh)",
+            INTERRUPTED,
+        )
+    except Exception as err:
+        reason = refusal(err)
+        if reason is None:
+            raise
+        _leave(reason, USAGE_ERROR)
 
 
 if __name__ == "__main__":

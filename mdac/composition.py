@@ -19,6 +19,7 @@ from mdac.config import ConfigError, RunConfig, free_keys, omegaconf_message
 from mdac.record.directory import HYDRA_CONFIG, HYDRA_HYDRA, HYDRA_OVERRIDES
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
+CONF_NAME = "config"  # its primary config, conf/config.yaml
 
 
 def _variant_tag(worker: str, reward: str, target: bool) -> str:
@@ -77,6 +78,30 @@ def _overrides_tag(dirname: str) -> str:
     return "/" + name
 
 
+# Hydra plugins that come with an extra of pyproject.toml, by the config Hydra looks them up
+# as: a command that names one that is not installed is told which extra installs it (our
+# own hydra/sweeper=optuna is always found; without Optuna it says so when made).
+PLUGIN_EXTRAS = {
+    "hydra/launcher/joblib": "sweeps",
+    "hydra/launcher/submitit_local": "sweeps",
+    "hydra/launcher/submitit_slurm": "sweeps",
+    "hydra/launcher/ray": "ray",
+}
+
+
+def missing_plugin(config: str, options) -> str:
+    """The one line for a config Hydra did not find (``hydra/launcher/joblib``, or a
+    ``maze/maze9``), with the options it has and, for a plugin of an extra, how to install it."""
+    group, _, option = config.rpartition("/")
+    line = f"{group}={option}: not an option of {group}" + (
+        f" ({', '.join(options)})" if options else ""
+    )
+    extra = PLUGIN_EXTRAS.get(config)
+    if extra:
+        line += f"; it comes with the {extra!r} extra: pip install -e '.[{extra}]'"
+    return line
+
+
 RESOLVERS = {
     # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
     "speed_tag": lambda v: "default" if v is None else f"{v:g}",
@@ -111,7 +136,7 @@ def compose(*overrides: str) -> DictConfig:
 
     register()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return hydra_compose("config", overrides=list(overrides), return_hydra_config=True)
+        return hydra_compose(CONF_NAME, overrides=list(overrides), return_hydra_config=True)
 
 
 def without_hydra(cfg: DictConfig) -> DictConfig:

@@ -8,6 +8,7 @@ import importlib
 import json
 import logging
 import runpy
+import signal
 import sys
 from pathlib import Path
 
@@ -150,8 +151,9 @@ def test_a_trial_killed_mid_run_is_run_again_into_its_directory_from_its_checkpo
         raise KeyboardInterrupt
 
     monkeypatch.setattr(RunWriter, "checkpoint", stop_after_the_first_checkpoint)
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(SystemExit) as stopped:  # train.py: one line, the shell's status
         train_py(*command)
+    assert stopped.value.code == 128 + signal.SIGINT
     monkeypatch.undo()
     (killed,) = study_of(sweep).get_trials()
     run = sweep / "trial0"

@@ -15,7 +15,7 @@ from envs import MazeEnv
 from envs.generation import FAMILIES, CorridorFamily
 from envs.layout import LayoutError, MazeLayout, resolve_layout
 from envs.levels import INFINITE, LevelSet
-from mdac.config import RunConfig
+from mdac.config import ConfigError, RunConfig
 from mdac.config.members import check_group, group_seeds, per_seed
 from mdac.methods import get_method
 
@@ -141,7 +141,7 @@ def check_observation_width(env: MazeEnv, width: int, what: str) -> None:
     """Refuse an evaluation env whose observation is not the ``width`` the policy reads."""
     have = env.observation_spec["observation"].shape[-1]
     if have != width:
-        raise ValueError(
+        raise ConfigError(
             f"{what}: its observation has width {have} "
             f"(pose_in_obs={env.layout.settings.pose_in_obs}), the policy expects {width}"
         )

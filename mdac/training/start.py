@@ -19,7 +19,7 @@ import torch
 
 from envs.layout import MazeLayout
 from envs.levels import LevelSet
-from mdac.config import RunConfig, identity_keys, select
+from mdac.config import ConfigError, RunConfig, identity_keys, select
 from mdac.record.checkpoint import counters_of, read_checkpoint
 from mdac.record.directory import CHECKPOINT, RunDirectory
 from mdac.record.files import read_summary
@@ -29,6 +29,10 @@ from mdac.record.upgrade import stored_config
 from mdac.training.builders import make_layout
 
 log = logging.getLogger(__name__)
+
+
+class RunExists(FileExistsError):
+    """A fresh run asked for in a directory that holds one (``resume=true`` continues it)."""
 
 
 class RunStart(NamedTuple):
@@ -95,7 +99,7 @@ def load_resume_point(directory: RunDirectory, config: RunConfig, world: dict) -
             log.info("resume=true but no checkpoint in %s: starting fresh", run_dir)
         return None
     if not config.resume:
-        raise FileExistsError(
+        raise RunExists(
             f"{run_dir} already holds a run ({CHECKPOINT}). Pass resume=true to continue it, "
             "or choose another directory with hydra.run.dir=..."
         )
@@ -117,7 +121,7 @@ def _check_same_run(saved: dict, config: RunConfig) -> None:
         }
     if changed:
         detail = ", ".join(f"{k}: {a!r} -> {b!r}" for k, (a, b) in sorted(changed.items()))
-        raise ValueError(
+        raise ConfigError(
             f"resume=true with settings that differ from the checkpoint's: {detail} (what "
             "shaped the run so far stays; only budgets and intervals may change)"
         )
@@ -135,13 +139,13 @@ def _leaves(node, key: str) -> dict:
 
 def _check_same_world(saved: dict | None, now: dict) -> None:
     if saved is None:
-        raise ValueError(
+        raise ConfigError(
             "the checkpoint records no world (written before runs stored theirs): "
             "it cannot be resumed safely; start a new run"
         )
     changes = world_changes(saved, now)
     if changes:
-        raise ValueError(
+        raise ConfigError(
             f"resume=true in a different world than the checkpoint's ({saved['source']}): "
             + "; ".join(changes)
         )
