@@ -4,6 +4,7 @@
     python train.py maze=maze2 method=double_ddpg speed=60 seed=3
     python train.py train.episodes=50                 # a short run
     python train.py ... resume=true                   # continue a stopped run (same command)
+    python train.py maze.layout=my_maze.yaml          # your own layout file (docs/envs.md)
     python train.py -m seed=0,1,2 method=ddpg,mdac    # a Hydra multirun sweep
     python train.py seeds=16                          # 16 seeds in one process (batched)
     python train.py logger=wandb                      # Weights & Biases, offline by default
@@ -27,12 +28,14 @@ import os
 import shutil
 import signal
 import sys
+import textwrap
 from pathlib import Path
 
 log = logging.getLogger("train")
 
 USAGE_ERROR = 2  # the exit status of a refusal: the shell's "usage error"
 INTERRUPTED = 128 + signal.SIGINT  # the shell's status of a Ctrl-C
+HELP = ("--help", "-h")
 
 
 def job(cfg) -> dict:
@@ -143,9 +146,62 @@ def _errors_raised():
             os.environ["HYDRA_FULL_ERROR"] = before
 
 
+def usage() -> str:
+    """``--help``: the examples, conf/'s groups and every key of the schema with its default
+    and its one-line help (``mdac.config.help``), without loading torch or composing."""
+    from mdac.composition import config_groups, default_options
+    from mdac.config.help import key_help
+
+    head, _, rest = __doc__.partition("\n\n")
+    examples, _, outputs = rest.partition("\n\n")
+    defaults = default_options()
+    lines = [
+        "usage: python train.py [GROUP=OPTION ...] [KEY=VALUE ...]   "
+        "(-m KEY=A,B,...: a sweep, one job a value)",
+        "",
+        head,
+        "",
+        examples,
+        "",
+        "Groups (conf/<group>/<option>.yaml; + adds one the defaults do not name):",
+    ]
+    for group, options in config_groups().items():
+        default = defaults.get(group)
+        name = group if default else f"+{group}"
+        listed = ", ".join(options) + (f" (default {default})" if default else "")
+        lines += _row(f"  {name}=", listed)
+    lines += ["", "Keys (the schema, mdac/config/; default after =):"]
+    for key in key_help():
+        lines += _row(f"  {key.key}={key.default}", key.help)
+    lines += [
+        "",
+        outputs,
+        "",
+        "python train.py --cfg job prints the composed config (with your overrides);",
+        "--hydra-help: Hydra's own flags. More: docs/training.md, docs/sweeps.md.",
+    ]
+    return "\n".join(lines)
+
+
+def _row(name: str, text: str, column: int = 44, width: int = 100) -> list[str]:
+    """``name`` and its ``text`` beside it, wrapped under the column (below, if too long)."""
+    if not text:
+        return [name]
+    wrapped = textwrap.wrap(text, width - column)
+    first = (
+        [name.ljust(column) + wrapped[0]]
+        if len(name) < column
+        else [name, " " * column + wrapped[0]]
+    )
+    return first + [" " * column + line for line in wrapped[1:]]
+
+
 def main() -> None:
-    """``python train.py``: Hydra composes conf/ with the command line and runs ``job`` (or
-    a sweep of jobs), every refusal one line (exit 2)."""
+    """``python train.py``: ``--help`` at once; else Hydra composes conf/ with the command
+    line and runs ``job`` (or a sweep of jobs), every refusal one line (exit 2)."""
+    if any(arg in HELP for arg in sys.argv[1:]):  # before Hydra and torch load
+        print(usage())
+        return
     try:
         import hydra
 

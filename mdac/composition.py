@@ -102,6 +102,25 @@ def missing_plugin(config: str, options) -> str:
     return line
 
 
+def config_groups() -> dict[str, list[str]]:
+    """conf/'s groups and their options (``maze``: corridor, maze1, ...), as Hydra finds
+    them, in the order of their names."""
+    return {
+        d.name: sorted(p.stem for p in d.glob("*.yaml"))
+        for d in sorted(CONF_DIR.iterdir())
+        if d.is_dir() and any(d.glob("*.yaml"))
+    }
+
+
+def default_options() -> dict[str, str]:
+    """The option conf/config.yaml's defaults list takes of each group it names (``maze``:
+    maze1); the other groups are added with a ``+`` (``+experiment=maze1_speeds``)."""
+    import yaml
+
+    defaults = yaml.safe_load((CONF_DIR / f"{CONF_NAME}.yaml").read_text())["defaults"]
+    return {k: v for d in defaults if isinstance(d, dict) for k, v in d.items()}
+
+
 RESOLVERS = {
     # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
     "speed_tag": lambda v: "default" if v is None else f"{v:g}",

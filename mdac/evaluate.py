@@ -30,10 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from envs.layout import layout_digest
-from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
 from mdac.methods import get_method
 from mdac.record.directory import evaluation_dir
-from mdac.training.greedy import greedy_summary
 
 
 def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
@@ -69,7 +67,9 @@ def _figures(result: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m mdac.evaluate", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("run_dir", help="a training run directory (holds checkpoint.pt)")
     parser.add_argument(
         "--episodes",
@@ -105,6 +105,10 @@ def main(argv: list[str] | None = None) -> dict:
 
     if not Path(args.run_dir).is_dir():
         parser.error(f"{args.run_dir} is not a directory")
+    # torch and the policies: after the command line is read (--help, a usage error at once)
+    from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
+    from mdac.training.greedy import greedy_summary
+
     try:
         settings, policy, env, counters = load_run(args.run_dir, args.device)
         world = env.levels if env.levels is not None else env.layout

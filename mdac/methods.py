@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-import torch
+if TYPE_CHECKING:  # the gates work on tensors, but the config (train.py --help) needs no torch
+    import torch
 
 # The paper's module names (M0 manager, M1 steering worker, M2 speed worker), and the
 # tensordict key each one writes (the env's action keys, and the manager's decision).
@@ -36,7 +38,7 @@ class Gate:
 
 
 def _always(steer: torch.Tensor) -> torch.Tensor:
-    return torch.ones_like(steer, dtype=torch.bool)
+    return steer.new_ones(steer.shape, dtype=bool)
 
 
 def _manager_enables(manager: torch.Tensor) -> torch.Tensor:
@@ -54,9 +56,9 @@ GATES: dict[str, Gate | None] = {
 class Method:
     """What acts, and through which gate."""
 
-    name: str
+    name: str  # its name in run directories and reports (conf/method/<name>.yaml)
     modules: tuple[str, ...]  # among manager, steer, speed; in acting order
-    gate: str  # a key of GATES
+    gate: str  # a key of GATES: none, always, or manager (the speed acts where m > 0)
 
     def __post_init__(self):
         self.modules = tuple(self.modules)

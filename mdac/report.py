@@ -41,7 +41,9 @@ from mdac.analysis.rollouts import TEST_LEVELS
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m mdac.report", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("sweep_dir", help="a sweep's output directory (or a kept runs/ copy)")
     parser.add_argument("--out", default=None, help="output folder (default <sweep>/report)")
     parser.add_argument("--smooth", type=int, default=20, help="moving-average window (episodes)")

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import sys
+import argparse
 from pathlib import Path
 
 from PIL import Image
@@ -11,8 +11,12 @@ from envs import available_mazes, load_layout
 from envs.rendering import render_layout
 
 
-def main(out_dir: str = "docs") -> None:
-    out = Path(out_dir)
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split(":")[0])
+    parser.add_argument(
+        "out_dir", nargs="?", default="docs", help="where <maze>.png go (default: docs)"
+    )
+    out = Path(parser.parse_args(argv).out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for maze in available_mazes():
         path = out / f"{maze}.png"
@@ -21,4 +25,4 @@ def main(out_dir: str = "docs") -> None:
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:])
+    main()

@@ -1,11 +1,14 @@
 """``python train.py`` as a user meets it: a refusal is one line and exit status 2, a missing
-plugin names the extra that installs it, Ctrl-C says how to resume. Each through train.py's
-``__main__`` in this process."""
+plugin names the extra that installs it, Ctrl-C says how to resume, ``--help`` gives every
+key of the schema with its help. Each through train.py's ``__main__`` in this process."""
 
 from __future__ import annotations
 
 import _thread
+import importlib
+import runpy
 import signal
+import sys
 import threading
 import time
 import tomllib
@@ -14,6 +17,7 @@ import pytest
 from jobs import EAGER, ROOT, train_py
 
 from mdac.composition import PLUGIN_EXTRAS, compose
+from mdac.config.help import key_help
 from mdac.record.directory import LOCK
 
 TINY = (*EAGER, "method=ddpg", "train.episodes=2")
@@ -110,3 +114,33 @@ def test_ctrl_c_before_the_loop_listens_exits_130_saying_what_to_run(tmp_path, c
     assert "Traceback" not in out + err and "KeyboardInterrupt" not in out + err
     assert "interrupted (Ctrl-C)" in err or "stopped by SIGINT" in out + err
     assert "resume=true" in out + err or "starts the run again" in err
+
+
+def test_help_lists_every_key_of_the_schema_with_its_help_and_examples(capsys):
+    train_py("--help")
+    text = capsys.readouterr().out
+    keys = key_help()
+    assert all(k.help for k in keys), [k.key for k in keys if not k.help]
+    for k in keys:
+        assert f"  {k.key}={k.default}" in text, k.key
+    gamma = next(k for k in keys if k.key == "learner.gamma")
+    assert (gamma.default, gamma.help) == ("0.9", "discount")
+    assert "python train.py maze=maze2 method=double_ddpg" in text
+    assert "maze=" in text and "corridor, maze1, maze2, maze3 (default maze1)" in text
+
+
+@pytest.mark.parametrize("command", ["mdac.evaluate", "mdac.report", "mdac.export"])
+def test_a_command_s_usage_names_it_as_it_is_run(command, capsys):
+    main = importlib.import_module(command).main
+    with pytest.raises(SystemExit) as exit_:
+        main(["--help"])
+    assert exit_.value.code == 0
+    assert capsys.readouterr().out.startswith(f"usage: python -m {command} ")
+
+
+def test_render_mazes_help_writes_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "argv", ["render_mazes.py", "--help"])
+    with pytest.raises(SystemExit) as exit_:
+        runpy.run_path(str(ROOT / "scripts" / "render_mazes.py"), run_name="__main__")
+    assert exit_.value.code == 0 and list(tmp_path.iterdir()) == []

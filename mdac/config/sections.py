@@ -72,8 +72,8 @@ class LearnerConfig:
     batch_size: int = 16  # transitions per gradient step
     gamma: float = 0.9  # discount
     tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
-    lr_actor: float = 1e-4
-    lr_critic: float = 1e-4
+    lr_actor: float = 1e-4  # Adam's learning rate of every actor
+    lr_critic: float = 1e-4  # ... and of every critic
     adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
     adam_eps: float = 1e-8  # Adam's denominator term
 
@@ -218,9 +218,9 @@ class TrainConfig:
 
 @dataclasses.dataclass
 class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma_init, ...)
-    sigma_init: float | None = None
-    sigma_end: float | None = None
-    anneal_episodes: int | None = None
+    sigma_init: float | None = None  # this module's noise.sigma_init
+    sigma_end: float | None = None  # this module's noise.sigma_end
+    anneal_episodes: int | None = None  # this module's noise.anneal_episodes
 
 
 @dataclasses.dataclass
@@ -259,9 +259,9 @@ class ObsConfig:
 
 @dataclasses.dataclass
 class ModuleWeights:
-    manager: float = 0.0
-    steer: float = 0.0
-    speed: float = 0.0
+    manager: float = 0.0  # the manager's weight of the progress reward
+    steer: float = 0.0  # the steering worker's
+    speed: float = 0.0  # the speed worker's
 
 
 REWARDS = ("shared", "per_module")
