@@ -48,9 +48,11 @@ def job(cfg) -> dict:
     run_dir = Path(hydra_cfg.runtime.output_dir)
     try:
         from mdac.composition import hydra_files, typed
+
+        config = typed(cfg)  # checked before torch loads: a refused value costs a second
         from mdac.training.job import run_job  # torch: seconds, a Ctrl-C among them
 
-        return run_job(typed(cfg), run_dir, hydra_files(cfg, hydra_cfg))
+        return run_job(config, run_dir, hydra_files(cfg, hydra_cfg))
     except BaseException as err:
         stop = sys.modules.get("mdac.training.stop")  # (not imported: not a Stopped)
         if stop is not None and isinstance(err, stop.Stopped):  # SIGTERM / Ctrl-C in the loop:

@@ -252,6 +252,8 @@ def test_tensorboard_logger_without_the_package_says_how_to_get_it(tmp_path, mon
         pytest.skip("tensorboard is installed here")
     with pytest.raises(ImportError, match=r"pip install -e '\.\[tensorboard\]'"):
         make_logger("tensorboard", tmp_path, "x")
+    with pytest.raises(ValueError, match=r"pip install -e '\.\[tensorboard\]'"):  # at once
+        config("logger.backend=tensorboard").check()
 
 
 def test_unknown_logger_backend_lists_the_choices(tmp_path):

@@ -53,6 +53,7 @@ from mdac.config.sections import (
     TrainConfig,
     ValidationConfig,
     algorithm_names,
+    missing_backend,
 )
 
 __all__ = [
@@ -87,4 +88,5 @@ __all__ = [
     "omegaconf_message",
     "select",
     "algorithm_names",
+    "missing_backend",
 ]

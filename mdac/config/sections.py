@@ -267,6 +267,23 @@ class ModuleWeights:
 REWARDS = ("shared", "per_module")
 LOGGER_BACKENDS = ("csv", "wandb", "tensorboard", "none")
 WANDB_MODES = ("offline", "online", "disabled")
+# A logger backend whose package comes with an extra of pyproject.toml: (module, extra).
+BACKEND_EXTRAS = {"tensorboard": ("tensorboard", "tensorboard")}
+
+
+def missing_backend(backend: str) -> str | None:
+    """Why ``logger=<backend>`` cannot log here (its package is not installed), else None."""
+    if backend not in BACKEND_EXTRAS:
+        return None
+    import importlib.util
+
+    module, extra = BACKEND_EXTRAS[backend]
+    if importlib.util.find_spec(module) is not None:
+        return None
+    return (
+        f"logger={backend} needs the {module} package: pip install -e '.[{extra}]' "
+        f"(or pip install {module})"
+    )
 
 
 @dataclasses.dataclass
@@ -339,3 +356,6 @@ class LoggerConfig:
             raise ValueError(f"logger.backend={self.backend!r}: expected one of {LOGGER_BACKENDS}")
         if self.mode not in WANDB_MODES:
             raise ValueError(f"logger.mode={self.mode!r}: expected one of {WANDB_MODES}")
+        missing = missing_backend(self.backend)  # refused before the run writes anything
+        if missing:
+            raise ValueError(missing)

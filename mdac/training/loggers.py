@@ -8,7 +8,7 @@ from pathlib import Path
 
 from torchrl.record.loggers import CSVLogger, Logger
 
-from mdac.config import LOGGER_BACKENDS, WANDB_MODES
+from mdac.config import LOGGER_BACKENDS, WANDB_MODES, missing_backend
 from mdac.record.directory import RunDirectory
 from mdac.record.files import write_atomic
 
@@ -45,13 +45,9 @@ def make_logger(
             log_env_packages=False,
         )
     elif backend == "tensorboard":
-        import importlib.util
-
-        if importlib.util.find_spec("tensorboard") is None:
-            raise ImportError(
-                "logger=tensorboard needs the tensorboard package: "
-                "pip install -e '.[tensorboard]' (or pip install tensorboard)"
-            )
+        missing = missing_backend(backend)
+        if missing:
+            raise ImportError(missing)
         from torchrl.record.loggers.tensorboard import TensorboardLogger
 
         logger = TensorboardLogger(exp_name, log_dir=str(directory.logs))
