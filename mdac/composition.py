@@ -121,6 +121,18 @@ def default_options() -> dict[str, str]:
     return {k: v for d in defaults if isinstance(d, dict) for k, v in d.items()}
 
 
+def layout_name(layout: str | None, family: str | None = None) -> str:
+    """A drawn maze's name from its layout (conf/maze/maze*.yaml's ``name``, unless the
+    command sets ``maze.name``): a shipped layout's own (maze2), a layout file's stem
+    (``my_maze`` for ``mazes/my_maze.yaml``; other characters than ``SAFE``'s made ``_``), so
+    that a file names its run's directory, its progress bar and its report; a family's name
+    where there is no layout."""
+    if layout is None:
+        return str(family)
+    path = Path(str(layout))
+    return SAFE.sub("_", path.stem) if path.suffix in (".yaml", ".yml") else str(layout)
+
+
 RESOLVERS = {
     # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
     "speed_tag": lambda v: "default" if v is None else f"{v:g}",
@@ -130,6 +142,7 @@ RESOLVERS = {
     "seed_tag": lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
     # corridor_levels200, corridor_levelsinfinite: a level set's size names its runs' folder
     "levels_tag": lambda levels: "" if levels is None else f"_levels{levels}",
+    "layout_name": layout_name,
     # learner.gamma=0.99 for a job that sets a key the rest of the path does not name
     "overrides_tag": _overrides_tag,
     # Hydra's override_dirname.exclude_keys, derived from the schema (not a second list)

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import itertools
 import json
+import logging
 import re
 
 import pytest
 from hydra.core.override_parser.overrides_parser import OverridesParser
-from jobs import EAGER, ROOT, rows, sweep_dirs, train_py
+from jobs import EAGER, ROOT, rows, sweep_dirs, train_job, train_py
 
 from mdac.composition import OVERRIDES_MAX, compose, dirname_excluded
 from mdac.config import free_keys, identity_keys
@@ -176,3 +177,24 @@ def test_a_sweep_resumed_with_a_larger_budget_continues_each_job_in_its_own_dire
         assert [h["ended"]["episodes"] for h in summary["history"]] == [[2], [3]]
         assert f"gamma: {gamma}\n" in (run / "config.yaml").read_text()
     assert sorted(p.parent.name for p in tmp_path.rglob("checkpoint.pt")) == ["seed0", "seed0"]
+
+
+def test_a_layout_file_names_its_run_and_the_run_says_its_budget_as_it_starts(
+    tmp_path, write_layout, caplog
+):
+    """``maze.layout=my_maze.yaml``: the maze is my_maze (its directory, progress bar and
+    report), unless the command names it; the budget is the maze group's (maze1's by
+    default), said with the directory in the run's first line."""
+    layout = write_layout("my_maze")
+    cfg = compose(f"maze.layout={layout}")
+    assert cfg.maze.name == "my_maze" and cfg.hydra.run.dir.startswith("outputs/my_maze/mdac/")
+    assert run_dir(f"maze.layout={layout}", "maze.name=mine").startswith("outputs/mine/mdac/")
+    assert run_dir("maze=maze3").startswith("outputs/maze3/mdac/")  # a shipped maze's own
+    run = tmp_path / "run"
+    with caplog.at_level(logging.INFO, logger="mdac.training.job"):
+        train_job(run, f"maze.layout={layout}", "method=ddpg", "train.episodes=1")
+    said = [r.getMessage() for r in caplog.records]
+    assert said[0] == (
+        f"training ddpg on my_maze ({layout}) at v0 40, train.episodes=1 (a seed), "
+        f"noise.anneal_episodes=800; run directory: {run}"
+    )

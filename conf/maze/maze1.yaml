@@ -1,9 +1,9 @@
-name: maze1
+name: ${layout_name:${maze.layout},${maze.family}}  # maze1, or a layout file's stem
 layout: maze1            # a shipped layout name or the path to a layout .yaml file
 family: null             # or generated levels instead (conf/maze/corridor.yaml)
 levels: null
 family_parameters: {}
-episodes: 1000            # the paper's episode budget for this maze
+episodes: 1000            # the paper's episode budget for this maze (and a layout file's)
 noise_anneal_episodes: 800  # exploration noise reaches sigma_end after this many episodes
 settings:                 # overrides of the layout's settings; null keeps the layout's value
   step_reward: null       # reward of an ordinary step

@@ -1,4 +1,4 @@
-name: maze2
+name: ${layout_name:${maze.layout},${maze.family}}  # maze2, or a layout file's stem
 layout: maze2            # a shipped layout name or the path to a layout .yaml file
 family: null             # or generated levels instead (conf/maze/corridor.yaml)
 levels: null

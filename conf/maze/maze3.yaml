@@ -1,4 +1,4 @@
-name: maze3
+name: ${layout_name:${maze.layout},${maze.family}}  # maze3, or a layout file's stem
 layout: maze3            # a shipped layout name or the path to a layout .yaml file
 family: null             # or generated levels instead (conf/maze/corridor.yaml)
 levels: null

@@ -162,7 +162,7 @@ class AlgorithmConfig:
 
 @dataclasses.dataclass
 class MazeConfig:
-    name: str = "maze1"  # the maze's name, in run directories and titles
+    name: str = "maze1"  # the maze's name, in run directories and titles (a layout file's stem)
     layout: str | None = identity_field("maze1")  # a shipped layout name or a layout .yaml's path
     episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
     noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')

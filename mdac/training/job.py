@@ -55,6 +55,8 @@ def run_jobs(specs: list[JobSpec]) -> list[dict]:
     summaries: list[dict | None] = [None] * len(specs)
     with contextlib.ExitStack() as held:  # every job's lock, for the whole group
         starts = [held.enter_context(start_run(s.config, s.run_dir)) for s in specs]
+        for start in starts:
+            log.info("%s", _announce(start))
         stacks: dict[int, list[int]] = {}  # the step a job resumes from -> its jobs
         for i, start in enumerate(starts):
             if start.finished is not None:  # resuming a finished run changes nothing
@@ -74,6 +76,18 @@ def run_jobs(specs: list[JobSpec]) -> list[dict]:
     for spec in specs:
         log.info("run directory: %s", spec.run_dir)
     return summaries
+
+
+def _announce(start: RunStart) -> str:
+    """What a job is about to train and where, said before it starts (a layout file takes
+    its maze group's budget: the line shows which)."""
+    c, settings = start.config, start.layout.settings
+    how = "resuming" if start.restored is not None else "training"
+    return (
+        f"{how} {c.method.name} on {c.maze.name} ({start.world.get('source', c.maze.family)}) "
+        f"at v0 {settings.v0:g}, train.episodes={c.train.episodes} (a seed), "
+        f"noise.anneal_episodes={c.noise.anneal_episodes}; run directory: {start.directory.path}"
+    )
 
 
 def _resume_step(start: RunStart) -> int:
