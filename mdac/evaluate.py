@@ -24,12 +24,12 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 from pathlib import Path
 
 import numpy as np
 
 from envs.layout import layout_digest
+from mdac.analysis.formatting import strict_json
 from mdac.methods import get_method
 from mdac.record.directory import evaluation_dir
 
@@ -191,7 +191,7 @@ def main(argv: list[str] | None = None) -> dict:
             f"{result['mean_speed']:.1f}"
         )
         world_name = env.layout.name
-    (out / "report.json").write_text(json.dumps(report, indent=2, default=str))
+    (out / "report.json").write_text(strict_json(report))
     print(
         f"{method.name} (trained on {settings.maze.name}) on {world_name}: {summary}; "
         f"pictures and report.json in {out}"

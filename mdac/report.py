@@ -17,7 +17,8 @@ runs of different settings are never pooled). Written into ``--out``:
 - ``results.md`` / ``results.json``: the table (its metrics, with their definitions,
   declared once in ``mdac.analysis.metrics.METRICS``), each figure the mean over seeds with
   a 95% percentile-bootstrap CI over seeds (scipy); and, where two methods ran in the same
-  condition, their difference (e.g. mdac - double_ddpg) with its CI.
+  condition, their difference (e.g. mdac - double_ddpg) with its CI. Strict JSON: a figure
+  with no value is null (``mdac.analysis.formatting.strict_json``).
 
 A report of several mazes names the maze in every label and draws the curves one panel per
 maze; where the jobs also differ in a setting (``worker=td3``, ...), one panel per maze and

@@ -91,3 +91,21 @@ def test_the_committed_generalization_tables_are_written_again_to_the_byte():
     rows = json.loads((folder / "generalization.json").read_text())["rows"]
     text = (folder / "generalization.md").read_text()
     assert summary_table(rows)[1] in text and differences_table(rows)[1] in text
+
+
+def test_a_report_s_json_writes_a_missing_figure_as_null_never_a_bare_nan():
+    text = formatting.strict_json({"mean": math.nan, "bounds": (-math.inf, 1.5), "n": 0})
+    assert json.loads(text) == {"mean": None, "bounds": [None, 1.5], "n": 0}
+    assert "NaN" not in text and "Infinity" not in text
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted(ROOT.glob("docs/results*/*/*.json")),
+    ids=lambda path: str(path.relative_to(ROOT / "docs")),
+)
+def test_every_committed_report_json_is_strict_json(path):
+    def refuse(constant):
+        raise ValueError(f"{path}: {constant} is not JSON")
+
+    json.loads(path.read_text(), parse_constant=refuse)

@@ -12,6 +12,7 @@ each is one function below, built on ``number`` and ``interval``.
 
 from __future__ import annotations
 
+import json
 import math
 
 DASH = "–"  # a cell or figure with no value
@@ -86,3 +87,21 @@ def contrast_cell(stat: dict, digits: int) -> str:
         return f"{number(stat['mean'], digits, signed=True)} (n = {stat['n']}, no CI)"
     text = interval(stat, digits, signed=True)
     return f"**{text}**" if excludes_zero(stat) else text
+
+
+def strict_json(value) -> str:
+    """A report's JSON file (results.json, generalization.json, an evaluation's report.json)
+    as strict JSON: every missing figure (NaN, an infinity) written ``null``, which any
+    parser reads (JavaScript's, Python's ``allow_nan=False``), where ``json.dumps`` would
+    write a bare ``NaN``; anything else JSON has no type for as its text."""
+    return json.dumps(_nulled(value), indent=2, allow_nan=False, default=str)
+
+
+def _nulled(node):
+    if isinstance(node, dict):
+        return {k: _nulled(v) for k, v in node.items()}
+    if isinstance(node, (list, tuple)):
+        return [_nulled(v) for v in node]
+    if isinstance(node, float) and not math.isfinite(node):
+        return None
+    return node

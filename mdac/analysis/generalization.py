@@ -15,7 +15,6 @@ and routes coloured by speed on unseen levels.
 from __future__ import annotations
 
 import csv
-import json
 import logging
 import math
 from pathlib import Path
@@ -23,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from envs.levels import INFINITE, LevelSet
-from mdac.analysis.formatting import contrast_cell, levels_cell, p_value
+from mdac.analysis.formatting import contrast_cell, levels_cell, p_value, strict_json
 from mdac.analysis.plots import draw_maze, pyplot
 from mdac.analysis.rollouts import ROUTES_KEPT, TEST_LEVELS, ZERO_SHOT, is_level_run
 from mdac.analysis.runs import RunRecord
@@ -292,12 +291,9 @@ def generalization(
         "greedy episode on its maze, the test levels, and zero-shot on the other paper maze. "
         "Mean over seeds [95% bootstrap CI over seeds].\n\n" + markdown
     )
-    strict = {
-        "rows": _finite(rows),
-        "table": _finite(table),
-        "differences": _finite(contrasts),
-    }  # NaN -> null: strict JSON
-    (out / "generalization.json").write_text(json.dumps(strict, indent=2, default=str))
+    (out / "generalization.json").write_text(
+        strict_json({"rows": rows, "table": table, "differences": contrasts})
+    )
     plot_levels_curve(
         [r for r in table if _order(r["levels"]) > 0],
         out / "test_success_vs_levels.png",
@@ -307,15 +303,6 @@ def generalization(
     evaluated = {r.path: r for r in runs if is_level_run(r) and r.path in evaluations}
     plot_test_routes(list(evaluated.values()), evaluations, out / "routes_test_levels.png", title)
     return {"rows": rows, "table": table, "differences": contrasts, "markdown": markdown}
-
-
-def _finite(node):
-    """``node`` with every non-finite float as None."""
-    if isinstance(node, dict):
-        return {k: _finite(v) for k, v in node.items()}
-    if isinstance(node, list):
-        return [_finite(v) for v in node]
-    return None if isinstance(node, float) and not math.isfinite(node) else node
 
 
 def plot_levels_curve(table: list[dict], path: Path, title: str, levels: int) -> None:

@@ -10,14 +10,11 @@ policies run (the test on held-out levels) by ``.rollouts``.
 
 from __future__ import annotations
 
-import json
 import logging
 from pathlib import Path
 
-import numpy as np
-
 from mdac.analysis import metrics
-from mdac.analysis.formatting import table_cell
+from mdac.analysis.formatting import strict_json, table_cell
 from mdac.analysis.generalization import generalization, tested_runs
 from mdac.analysis.plots import (
     condition_label,
@@ -180,7 +177,7 @@ def report(
     if keep:  # last: with each seed's evaluation on held-out levels
         keep_runs(runs, root, out / "runs")
     (out / "results.json").write_text(
-        json.dumps(
+        strict_json(
             {
                 "source": str(root),
                 "runs_read": sorted({str(r.job) for r in runs}),
@@ -188,9 +185,7 @@ def report(
                 "metrics": metrics.definitions(),
                 "conditions": rows,
                 "differences": contrasts,
-            },
-            indent=2,
-            default=lambda x: None if isinstance(x, float) and not np.isfinite(x) else str(x),
+            }
         )
     )
     log.info(
