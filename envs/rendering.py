@@ -82,6 +82,14 @@ def render_frame(
     return np.asarray(image)
 
 
+def frame_extent(layout: MazeLayout, size: int = 500) -> tuple[float, float, float, float]:
+    """The world coordinates ``render_frame``'s picture spans, (x_min, x_max, y_min, y_max):
+    what a plot takes to draw it on the world's axes (matplotlib's ``imshow(extent=...)``)."""
+    view = _View(layout, size)
+    (x0, y0), (x1, y1) = view.lo, view.lo + np.array([view.width, view.height]) / view.scale
+    return float(x0), float(x1), float(y0), float(y1)
+
+
 def render_layout(layout: MazeLayout, size: int = 500) -> np.ndarray:
     """The maze with the robot at its start pose and its start readings."""
     from envs.physics import MazePhysics

@@ -34,12 +34,31 @@ from mdac.methods import get_method
 from mdac.record.directory import evaluation_dir
 
 
-def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def plot_route(picture: np.ndarray, extent, path: Path, title: str) -> None:
+    """route.png: the rendered route (``envs.rendering.render_frame``) on the world's x and y
+    axes, titled with the run, the world and the episode's outcome."""
+    plt = _pyplot()
+    height, width = picture.shape[:2]
+    fig, ax = plt.subplots(figsize=(6, 6 * height / width + 0.6), dpi=120)
+    ax.imshow(picture, extent=extent)
+    ax.set(xlabel="x", ylabel="y", title=title)
+    ax.title.set_fontsize(9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3), dpi=120)
     ax.plot(np.arange(1, len(speeds) + 1), speeds, lw=1.5)
     ax.axhline(v0, color="grey", lw=0.8, ls="--", label=f"v0 = {v0:g}")
@@ -210,14 +229,23 @@ def _pictures(
     video: str | None = None,
 ) -> None:
     """route.png (the greedy route on the maze), speed.png, and optionally a video."""
-    from PIL import Image
-
-    from envs.rendering import render_frame
+    from envs.rendering import frame_extent, render_frame
 
     title = f"{method} on {where}, v0 = {v0:g}"
     poses = episode["poses"]
     route_img = render_frame(layout, poses[-1], None, size=500, route=poses[:, :2])
-    Image.fromarray(route_img).save(out / f"{prefix}route.png")
+    steps = episode["steps"]
+    outcome = (
+        f"reached the target in {steps} steps"
+        if episode["success"]
+        else f"ended after {steps} steps, short of the target"
+    )
+    plot_route(
+        route_img,
+        frame_extent(layout),
+        out / f"{prefix}route.png",
+        f"{title}: greedy route, {outcome}",
+    )
     plot_speed(episode["speeds"], v0, out / f"{prefix}speed.png", title)
     if video:
         from envs.rendering import save_episode

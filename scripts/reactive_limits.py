@@ -22,6 +22,12 @@ from drivers import reactive_steer  # noqa: E402
 
 from envs.reference import ReferenceMaze  # noqa: E402
 
+# Printed first: what a row's entries mean.
+LEGEND = (
+    "each row: turn rate, maze, then speed:outcome of the reactive driver at that constant "
+    "speed; S reached the target, c collided, t ran out of steps (max_steps)"
+)
+
 
 def drive(maze: str, speed: float, turn: float) -> str:
     env = ReferenceMaze.from_name(maze, v0=speed, max_turn_deg=turn)
@@ -38,6 +44,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--turns", type=float, nargs="+", default=[5.0, 6.0])
     parser.add_argument("--mazes", nargs="+", default=["maze1", "maze2", "maze3"])
     args = parser.parse_args(argv)
+    print(LEGEND, flush=True)
     for turn in args.turns:
         for maze in args.mazes:
             row = " ".join(f"{v:g}:{drive(maze, float(v), turn)}" for v in args.speeds)

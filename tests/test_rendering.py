@@ -56,3 +56,20 @@ def test_episode_saves_as_video(tmp_path, suffix):
 def test_unknown_video_suffix_is_refused(tmp_path):
     with pytest.raises(ValueError, match=r"unsupported video suffix '\.avi'"):
         save_episode([np.zeros((4, 4, 3), np.uint8)], tmp_path / "x.avi")
+
+
+def test_a_frame_s_extent_puts_each_wall_pixel_at_its_world_coordinates():
+    """``frame_extent`` is what the evaluation's route.png draws the frame on: maze1's
+    target, [260, 300] x [160, 200], is where its green pixels are."""
+    from envs import load_layout
+    from envs.rendering import frame_extent, render_frame
+
+    layout = load_layout("maze1")
+    frame = render_frame(layout, (40.0, 40.0, 0.0))
+    x0, x1, y0, y1 = frame_extent(layout)
+    height, width = frame.shape[:2]
+    ys, xs = np.nonzero((frame == TARGET).all(-1))
+    world_x = x0 + (xs + 0.5) / width * (x1 - x0)
+    world_y = y1 - (ys + 0.5) / height * (y1 - y0)  # image rows run down, y up
+    assert abs(world_x.min() - 260) < 1.5 and abs(world_x.max() - 300) < 1.5
+    assert abs(world_y.min() - 160) < 1.5 and abs(world_y.max() - 200) < 1.5

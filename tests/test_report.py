@@ -402,3 +402,22 @@ def test_a_metric_is_declared_once_and_every_table_reads_it(tmp_path, monkeypatc
     assert results["metrics"] == {m.name: m.definition for m in renamed}
     assert list(results["conditions"][0]["per_seed"][0]) == [m.name for m in renamed]
     assert list(results["differences"][0]["stats"]) == [m.name for m in renamed if m.differences]
+
+
+def test_a_curve_figure_says_what_its_band_is_and_no_window_longer_than_its_runs(tmp_path):
+    from mdac.analysis.plots import plot_curves, plot_success
+    from mdac.analysis.runs import find_runs
+
+    runs = sorted(find_runs(COMMITTED), key=lambda r: r.seed)
+    condition = runs[0].condition
+    short = [  # a 15-episode run of the same seeds
+        dataclasses.replace(r, episodes={k: v[:15] for k, v in r.episodes.items()})
+        for r in runs
+        if r.condition == condition
+    ]
+    title = plot_curves({condition: short}, "return", "reward", tmp_path / "r.png", 20, "t")
+    assert "15-episode trailing mean" in title and "20" not in title
+    assert "95% bootstrap CI of that mean over seeds" in title.replace("\n", " ")
+    title = plot_success({condition: short}, tmp_path / "s.png", "t")
+    assert "last 5 evaluations" in title and "95% bootstrap" in title.replace("\n", " ")
+    assert (tmp_path / "r.png").exists() and (tmp_path / "s.png").exists()

@@ -67,6 +67,7 @@ def test_each_method_trains_through_train_py(method_run, method, modules):
         assert updates["speed"] < updates["steer"]
     greedy = rows(tmp_path / "greedy_episode.csv")
     assert len(greedy) == summary["final_greedy"]["steps"] + 1  # start pose + one per step
+    assert float(greedy[0]["speed"]) == 40.0  # the start: maze1's v0, the speed it starts at
     assert (tmp_path / "config.yaml").exists() and (tmp_path / "logs").is_dir()
 
 

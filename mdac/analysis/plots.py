@@ -82,16 +82,40 @@ def _curve_axes(groups: dict, height: float):
     return plt, fig, list(zip(axes.flat, panels.items(), strict=False)), colors, series
 
 
-def _finish_curves(plt, fig, title: str, path: Path) -> None:
+def _finish_curves(plt, fig, title: str, path: Path) -> str:
     if len(fig.axes) > 1:
         fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+    return title
 
 
-def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, title: str):
+# What a curve figure's band is (mdac.analysis.statistics.bootstrap_band), said on it.
+BAND = "band: the 95% bootstrap CI of that mean over seeds"
+
+
+def _note(text: str) -> str:
+    """A curve figure's note under its title, in lines its width holds."""
+    import textwrap
+
+    return textwrap.fill(text, 90)
+
+
+def _window(smooth: int, lengths) -> int:
+    """The moving average's window as a figure may name it: never longer than its runs."""
+    return max(1, min(smooth, max(lengths, default=1)))
+
+
+def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, title: str) -> str:
+    """Each condition's per-episode ``key``: every seed raw (light), and the mean over seeds
+    of each seed's trailing ``smooth``-episode mean, with its band. Returns the figure's
+    title, which says so."""
     plt, fig, panels, colors, series = _curve_axes(groups, 4.2)
+    window = _window(smooth, [len(r.episodes[key]) for runs in groups.values() for r in runs])
+    note = _note(
+        f"light: each seed; line: the mean over seeds of its {window}-episode trailing mean; {BAND}"
+    )
     for ax, (panel, conditions) in panels:
         for condition, runs in conditions.items():
             color = colors[condition]
@@ -103,17 +127,21 @@ def plot_curves(groups: dict, key: str, ylabel: str, path: Path, smooth: int, ti
             mean, low, high = bootstrap_band(np.stack([moving_average(row, smooth) for row in raw]))
             ax.plot(x, mean, color=color, lw=1.8, label=f"{series[condition]} ({len(runs)} seeds)")
             ax.fill_between(x, low, high, color=color, alpha=0.15, lw=0)
-        ax.set(
-            xlabel="episode",
-            ylabel=ylabel,
-            title=panel or f"{title} (smoothed over {smooth} episodes)",
-        )
+        ax.set(xlabel="episode", ylabel=ylabel, title=panel or f"{title}\n{note}")
+        ax.title.set_fontsize(9)
         ax.legend(loc="best", fontsize=7)
-    _finish_curves(plt, fig, f"{title} (smoothed over {smooth} episodes)", path)
+    return _finish_curves(plt, fig, f"{title}\n{note}", path)
 
 
-def plot_success(groups: dict, path: Path, title: str, window: int = 5):
+def plot_success(groups: dict, path: Path, title: str, window: int = 5) -> str:
+    """Each condition's greedy success rate at each evaluation: the mean over seeds of each
+    seed's mean over its last ``window`` evaluations, with its band. Returns the figure's
+    title, which says so."""
     plt, fig, panels, colors, series = _curve_axes(groups, 3.6)
+    window = _window(
+        window, [len(r.evals["episode"]) for rs in groups.values() for r in rs if r.evals]
+    )
+    note = _note(f"line: the mean over seeds of the mean of its last {window} evaluations; {BAND}")
     for ax, (panel, conditions) in panels:
         for condition, runs in conditions.items():
             runs = [r for r in runs if r.evals]
@@ -130,10 +158,11 @@ def plot_success(groups: dict, path: Path, title: str, window: int = 5):
             xlabel="episode",
             ylabel="greedy success rate",
             ylim=(-0.03, 1.03),
-            title=panel or f"{title} (mean of the last {window} evaluations)",
+            title=panel or f"{title}\n{note}",
         )
+        ax.title.set_fontsize(9)
         ax.legend(loc="best", fontsize=7)
-    _finish_curves(plt, fig, f"{title} (mean of the last {window} evaluations)", path)
+    return _finish_curves(plt, fig, f"{title}\n{note}", path)
 
 
 def _panel_title(text: str) -> str:

@@ -158,13 +158,14 @@ def truncate_csv(path: Path, max_episode: int) -> None:
 
 def greedy_columns(episode: dict) -> dict[str, np.ndarray]:
     """A greedy episode (``mdac.training.greedy``) as ``greedy_episode.csv`` holds it: x, y,
-    theta and speed per row, row t after step t (row 0 the start: no speed yet, NaN)."""
+    theta and speed per row, row t after step t at the speed step t drove; row 0 the start,
+    at the speed the robot starts with (v0). (Files written before held NaN in row 0.)"""
     poses = episode["poses"]
     return {
         "x": poses[:, 0],
         "y": poses[:, 1],
         "theta": poses[:, 2],
-        "speed": np.concatenate([[np.nan], episode["speeds"]]),
+        "speed": np.concatenate([[episode["start_speed"]], episode["speeds"]]),
     }
 
 

@@ -19,10 +19,12 @@ from envs.robot import N_RAYS
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
     """One greedy episode (exploration off) of every robot of ``env``, each to its own end:
-    success, steps, return, mean speed, poses and readings (T + 1 frames), speeds."""
+    success, steps, return, mean speed, poses and readings (T + 1 frames), the speed it
+    starts at and the speed of each step (T)."""
     n, max_steps = env.batch_size.numel(), env.layout.settings.max_steps
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = env.reset()
+        start_speed = td["speed"].reshape(n).cpu()
         poses, obs, speeds, rewards, success = [td["pose"]], [td["observation"]], [], [], []
         ended_at = torch.full((n,), -1, dtype=torch.int64)
         for t in range(max_steps):
@@ -53,6 +55,7 @@ def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
                 "mean_speed": math.fsum(speeds[:steps, i, 0].tolist()) / steps,
                 "poses": poses[: steps + 1, i].numpy(),
                 "readings": obs[: steps + 1, i, :N_RAYS].numpy(),
+                "start_speed": float(start_speed[i]),
                 "speeds": speeds[:steps, i, 0].numpy(),
             }
         )
