@@ -38,7 +38,9 @@ class Gate:
 
 
 def _always(steer: torch.Tensor) -> torch.Tensor:
-    return steer.new_ones(steer.shape, dtype=bool)
+    import torch  # loaded by then; here, so that the config needs no torch to load
+
+    return torch.ones_like(steer, dtype=torch.bool)
 
 
 def _manager_enables(manager: torch.Tensor) -> torch.Tensor:
