@@ -19,6 +19,7 @@ from mdac.config import ConfigError, RunConfig, free_keys, omegaconf_message
 from mdac.record.directory import HYDRA_CONFIG, HYDRA_HYDRA, HYDRA_OVERRIDES
 
 CONF_DIR = Path(__file__).resolve().parent.parent / "conf"  # the Hydra config train.py reads
+CONF_NAME = "config"  # its primary config, conf/config.yaml
 
 
 def _variant_tag(worker: str, reward: str, target: bool) -> str:
@@ -77,6 +78,61 @@ def _overrides_tag(dirname: str) -> str:
     return "/" + name
 
 
+# Hydra plugins that come with an extra of pyproject.toml, by the config Hydra looks them up
+# as: a command that names one that is not installed is told which extra installs it (our
+# own hydra/sweeper=optuna is always found; without Optuna it says so when made).
+PLUGIN_EXTRAS = {
+    "hydra/launcher/joblib": "sweeps",
+    "hydra/launcher/submitit_local": "sweeps",
+    "hydra/launcher/submitit_slurm": "sweeps",
+    "hydra/launcher/ray": "ray",
+}
+
+
+def missing_plugin(config: str, options) -> str:
+    """The one line for a config Hydra did not find (``hydra/launcher/joblib``, or a
+    ``maze/maze9``), with the options it has and, for a plugin of an extra, how to install it."""
+    group, _, option = config.rpartition("/")
+    line = f"{group}={option}: not an option of {group}" + (
+        f" ({', '.join(options)})" if options else ""
+    )
+    extra = PLUGIN_EXTRAS.get(config)
+    if extra:
+        line += f"; it comes with the {extra!r} extra: pip install -e '.[{extra}]'"
+    return line
+
+
+def config_groups() -> dict[str, list[str]]:
+    """conf/'s groups and their options (``maze``: corridor, maze1, ...), as Hydra finds
+    them, in the order of their names."""
+    return {
+        d.name: sorted(p.stem for p in d.glob("*.yaml"))
+        for d in sorted(CONF_DIR.iterdir())
+        if d.is_dir() and any(d.glob("*.yaml"))
+    }
+
+
+def default_options() -> dict[str, str]:
+    """The option conf/config.yaml's defaults list takes of each group it names (``maze``:
+    maze1); the other groups are added with a ``+`` (``+experiment=maze1_speeds``)."""
+    import yaml
+
+    defaults = yaml.safe_load((CONF_DIR / f"{CONF_NAME}.yaml").read_text())["defaults"]
+    return {k: v for d in defaults if isinstance(d, dict) for k, v in d.items()}
+
+
+def layout_name(layout: str | None, family: str | None = None) -> str:
+    """A drawn maze's name from its layout (conf/maze/maze*.yaml's ``name``, unless the
+    command sets ``maze.name``): a shipped layout's own (maze2), a layout file's stem
+    (``my_maze`` for ``mazes/my_maze.yaml``; other characters than ``SAFE``'s made ``_``), so
+    that a file names its run's directory, its progress bar and its report; a family's name
+    where there is no layout."""
+    if layout is None:
+        return str(family)
+    path = Path(str(layout))
+    return SAFE.sub("_", path.stem) if path.suffix in (".yaml", ".yml") else str(layout)
+
+
 RESOLVERS = {
     # v0_40 (the schema makes speed a float: 40.0), v0_default for the maze's own
     "speed_tag": lambda v: "default" if v is None else f"{v:g}",
@@ -86,6 +142,7 @@ RESOLVERS = {
     "seed_tag": lambda seed, n: f"seed{seed}" if n == 1 else f"seeds{seed}-{seed + n - 1}",
     # corridor_levels200, corridor_levelsinfinite: a level set's size names its runs' folder
     "levels_tag": lambda levels: "" if levels is None else f"_levels{levels}",
+    "layout_name": layout_name,
     # learner.gamma=0.99 for a job that sets a key the rest of the path does not name
     "overrides_tag": _overrides_tag,
     # Hydra's override_dirname.exclude_keys, derived from the schema (not a second list)
@@ -111,7 +168,7 @@ def compose(*overrides: str) -> DictConfig:
 
     register()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return hydra_compose("config", overrides=list(overrides), return_hydra_config=True)
+        return hydra_compose(CONF_NAME, overrides=list(overrides), return_hydra_config=True)
 
 
 def without_hydra(cfg: DictConfig) -> DictConfig:

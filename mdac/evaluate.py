@@ -24,24 +24,41 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 from pathlib import Path
 
 import numpy as np
 
 from envs.layout import layout_digest
-from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
+from mdac.analysis.formatting import strict_json
 from mdac.methods import get_method
 from mdac.record.directory import evaluation_dir
-from mdac.training.greedy import greedy_summary
 
 
-def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    return plt
+
+
+def plot_route(picture: np.ndarray, extent, path: Path, title: str) -> None:
+    """route.png: the rendered route (``envs.rendering.render_frame``) on the world's x and y
+    axes, titled with the run, the world and the episode's outcome."""
+    plt = _pyplot()
+    height, width = picture.shape[:2]
+    fig, ax = plt.subplots(figsize=(6, 6 * height / width + 0.6), dpi=120)
+    ax.imshow(picture, extent=extent)
+    ax.set(xlabel="x", ylabel="y", title=title)
+    ax.title.set_fontsize(9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_speed(speeds: np.ndarray, v0: float, path: Path, title: str) -> None:
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3), dpi=120)
     ax.plot(np.arange(1, len(speeds) + 1), speeds, lw=1.5)
     ax.axhline(v0, color="grey", lw=0.8, ls="--", label=f"v0 = {v0:g}")
@@ -69,7 +86,9 @@ def _figures(result: dict) -> dict:
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m mdac.evaluate", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("run_dir", help="a training run directory (holds checkpoint.pt)")
     parser.add_argument(
         "--episodes",
@@ -105,6 +124,10 @@ def main(argv: list[str] | None = None) -> dict:
 
     if not Path(args.run_dir).is_dir():
         parser.error(f"{args.run_dir} is not a directory")
+    # torch and the policies: after the command line is read (--help, a usage error at once)
+    from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
+    from mdac.training.greedy import greedy_summary
+
     try:
         settings, policy, env, counters = load_run(args.run_dir, args.device)
         world = env.levels if env.levels is not None else env.layout
@@ -187,7 +210,7 @@ def main(argv: list[str] | None = None) -> dict:
             f"{result['mean_speed']:.1f}"
         )
         world_name = env.layout.name
-    (out / "report.json").write_text(json.dumps(report, indent=2, default=str))
+    (out / "report.json").write_text(strict_json(report))
     print(
         f"{method.name} (trained on {settings.maze.name}) on {world_name}: {summary}; "
         f"pictures and report.json in {out}"
@@ -206,14 +229,23 @@ def _pictures(
     video: str | None = None,
 ) -> None:
     """route.png (the greedy route on the maze), speed.png, and optionally a video."""
-    from PIL import Image
-
-    from envs.rendering import render_frame
+    from envs.rendering import frame_extent, render_frame
 
     title = f"{method} on {where}, v0 = {v0:g}"
     poses = episode["poses"]
     route_img = render_frame(layout, poses[-1], None, size=500, route=poses[:, :2])
-    Image.fromarray(route_img).save(out / f"{prefix}route.png")
+    steps = episode["steps"]
+    outcome = (
+        f"reached the target in {steps} steps"
+        if episode["success"]
+        else f"ended after {steps} steps, short of the target"
+    )
+    plot_route(
+        route_img,
+        frame_extent(layout),
+        out / f"{prefix}route.png",
+        f"{title}: greedy route, {outcome}",
+    )
     plot_speed(episode["speeds"], v0, out / f"{prefix}speed.png", title)
     if video:
         from envs.rendering import save_episode

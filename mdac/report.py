@@ -17,7 +17,8 @@ runs of different settings are never pooled). Written into ``--out``:
 - ``results.md`` / ``results.json``: the table (its metrics, with their definitions,
   declared once in ``mdac.analysis.metrics.METRICS``), each figure the mean over seeds with
   a 95% percentile-bootstrap CI over seeds (scipy); and, where two methods ran in the same
-  condition, their difference (e.g. mdac - double_ddpg) with its CI.
+  condition, their difference (e.g. mdac - double_ddpg) with its CI. Strict JSON: a figure
+  with no value is null (``mdac.analysis.formatting.strict_json``).
 
 A report of several mazes names the maze in every label and draws the curves one panel per
 maze; where the jobs also differ in a setting (``worker=td3``, ...), one panel per maze and
@@ -41,7 +42,9 @@ from mdac.analysis.rollouts import TEST_LEVELS
 
 
 def main(argv: list[str] | None = None) -> dict:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m mdac.report", description=__doc__.split("\n\n")[0]
+    )
     parser.add_argument("sweep_dir", help="a sweep's output directory (or a kept runs/ copy)")
     parser.add_argument("--out", default=None, help="output folder (default <sweep>/report)")
     parser.add_argument("--smooth", type=int, default=20, help="moving-average window (episodes)")

@@ -13,7 +13,9 @@ from envs.rendering import render_layout
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split(":")[0])
-    parser.add_argument("out_dir", nargs="?", default="docs", help="folder for <maze>.png")
+    parser.add_argument(
+        "out_dir", nargs="?", default="docs", help="where <maze>.png go (default: docs)"
+    )
     out = Path(parser.parse_args(argv).out_dir)
     out.mkdir(parents=True, exist_ok=True)
     for maze in available_mazes():

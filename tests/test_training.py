@@ -67,6 +67,7 @@ def test_each_method_trains_through_train_py(method_run, method, modules):
         assert updates["speed"] < updates["steer"]
     greedy = rows(tmp_path / "greedy_episode.csv")
     assert len(greedy) == summary["final_greedy"]["steps"] + 1  # start pose + one per step
+    assert float(greedy[0]["speed"]) == 40.0  # the start: maze1's v0, the speed it starts at
     assert (tmp_path / "config.yaml").exists() and (tmp_path / "logs").is_dir()
 
 
@@ -252,6 +253,8 @@ def test_tensorboard_logger_without_the_package_says_how_to_get_it(tmp_path, mon
         pytest.skip("tensorboard is installed here")
     with pytest.raises(ImportError, match=r"pip install -e '\.\[tensorboard\]'"):
         make_logger("tensorboard", tmp_path, "x")
+    with pytest.raises(ValueError, match=r"pip install -e '\.\[tensorboard\]'"):  # at once
+        config("logger.backend=tensorboard").check()
 
 
 def test_unknown_logger_backend_lists_the_choices(tmp_path):

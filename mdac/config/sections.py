@@ -72,8 +72,8 @@ class LearnerConfig:
     batch_size: int = 16  # transitions per gradient step
     gamma: float = 0.9  # discount
     tau: float = 0.1  # soft target update: target <- (1 - tau) target + tau online
-    lr_actor: float = 1e-4
-    lr_critic: float = 1e-4
+    lr_actor: float = 1e-4  # Adam's learning rate of every actor
+    lr_critic: float = 1e-4  # ... and of every critic
     adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
     adam_eps: float = 1e-8  # Adam's denominator term
 
@@ -162,7 +162,7 @@ class AlgorithmConfig:
 
 @dataclasses.dataclass
 class MazeConfig:
-    name: str = "maze1"  # the maze's name, in run directories and titles
+    name: str = "maze1"  # the maze's name, in run directories and titles (a layout file's stem)
     layout: str | None = identity_field("maze1")  # a shipped layout name or a layout .yaml's path
     episodes: int = 1000  # the paper's episode budget for this maze (train.episodes' default)
     noise_anneal_episodes: int = 800  # noise reaches sigma_end here (noise.anneal_episodes')
@@ -218,9 +218,9 @@ class TrainConfig:
 
 @dataclasses.dataclass
 class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma_init, ...)
-    sigma_init: float | None = None
-    sigma_end: float | None = None
-    anneal_episodes: int | None = None
+    sigma_init: float | None = None  # this module's noise.sigma_init
+    sigma_end: float | None = None  # this module's noise.sigma_end
+    anneal_episodes: int | None = None  # this module's noise.anneal_episodes
 
 
 @dataclasses.dataclass
@@ -259,14 +259,31 @@ class ObsConfig:
 
 @dataclasses.dataclass
 class ModuleWeights:
-    manager: float = 0.0
-    steer: float = 0.0
-    speed: float = 0.0
+    manager: float = 0.0  # the manager's weight of the progress reward
+    steer: float = 0.0  # the steering worker's
+    speed: float = 0.0  # the speed worker's
 
 
 REWARDS = ("shared", "per_module")
 LOGGER_BACKENDS = ("csv", "wandb", "tensorboard", "none")
 WANDB_MODES = ("offline", "online", "disabled")
+# A logger backend whose package comes with an extra of pyproject.toml: (module, extra).
+BACKEND_EXTRAS = {"tensorboard": ("tensorboard", "tensorboard")}
+
+
+def missing_backend(backend: str) -> str | None:
+    """Why ``logger=<backend>`` cannot log here (its package is not installed), else None."""
+    if backend not in BACKEND_EXTRAS:
+        return None
+    import importlib.util
+
+    module, extra = BACKEND_EXTRAS[backend]
+    if importlib.util.find_spec(module) is not None:
+        return None
+    return (
+        f"logger={backend} needs the {module} package: pip install -e '.[{extra}]' "
+        f"(or pip install {module})"
+    )
 
 
 @dataclasses.dataclass
@@ -339,3 +356,6 @@ class LoggerConfig:
             raise ValueError(f"logger.backend={self.backend!r}: expected one of {LOGGER_BACKENDS}")
         if self.mode not in WANDB_MODES:
             raise ValueError(f"logger.mode={self.mode!r}: expected one of {WANDB_MODES}")
+        missing = missing_backend(self.backend)  # refused before the run writes anything
+        if missing:
+            raise ValueError(missing)
