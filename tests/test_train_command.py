@@ -105,10 +105,16 @@ def test_ctrl_c_before_the_loop_listens_exits_130_saying_what_to_run(tmp_path, c
             time.sleep(0.001)
         _thread.interrupt_main(signal.SIGINT)
 
+    # Python's own Ctrl-C (KeyboardInterrupt), as in a terminal: a pytest-xdist worker
+    # ignores SIGINT, and interrupt_main does nothing for an ignored signal.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     threading.Thread(target=interrupt_once_the_job_runs, daemon=True).start()
     capfd.readouterr()
-    with pytest.raises(SystemExit) as exit_:
-        train_py(*TINY, "train.episodes=50", f"hydra.run.dir={run}")
+    try:
+        with pytest.raises(SystemExit) as exit_:
+            train_py(*TINY, "train.episodes=50", f"hydra.run.dir={run}")
+    finally:
+        signal.signal(signal.SIGINT, previous)
     out, err = capfd.readouterr()
     assert exit_.value.code == 128 + signal.SIGINT
     assert "Traceback" not in out + err and "KeyboardInterrupt" not in out + err
