@@ -4,13 +4,10 @@ key of the schema with its help. Each through train.py's ``__main__`` in this pr
 
 from __future__ import annotations
 
-import _thread
 import importlib
 import runpy
 import signal
 import sys
-import threading
-import time
 import tomllib
 
 import pytest
@@ -18,7 +15,6 @@ from jobs import EAGER, ROOT, train_py
 
 from mdac.composition import PLUGIN_EXTRAS, compose
 from mdac.config.help import key_help
-from mdac.record.directory import LOCK
 
 TINY = (*EAGER, "method=ddpg", "train.episodes=2")
 
@@ -93,33 +89,27 @@ def test_each_plugin_extra_is_an_extra_of_pyproject_that_holds_the_plugin():
         assert any(dep.startswith(package) for dep in extras[extra]), (config, extra)
 
 
-def test_ctrl_c_before_the_loop_listens_exits_130_saying_what_to_run(tmp_path, capfd):
-    """A Ctrl-C as the job starts (in a real terminal: while torch loads or compiles): the
-    shell's status for SIGINT and one line, whether the loop had begun listening (then it
-    checkpoints) or not."""
+def test_ctrl_c_before_the_loop_listens_exits_130_saying_what_to_run(tmp_path, capfd, monkeypatch):
+    """A Ctrl-C as the job starts (in a real terminal: while torch loads or compiles, before
+    the loop's own handler checkpoints): the shell's status for SIGINT and one line saying
+    what to run. The KeyboardInterrupt is raised where the job builds its env, the run
+    directory locked: a signal from a thread would land wherever the main thread is (it
+    was once swallowed under load, and the run trained on)."""
+    import mdac.training.loop as loop
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(loop, "make_env", interrupted)
     run = tmp_path / "run"
-
-    def interrupt_once_the_job_runs():  # it holds the run directory's lock
-        deadline = time.monotonic() + 120
-        while not (run / LOCK).exists() and time.monotonic() < deadline:
-            time.sleep(0.001)
-        _thread.interrupt_main(signal.SIGINT)
-
-    # Python's own Ctrl-C (KeyboardInterrupt), as in a terminal: a pytest-xdist worker
-    # ignores SIGINT, and interrupt_main does nothing for an ignored signal.
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
-    threading.Thread(target=interrupt_once_the_job_runs, daemon=True).start()
     capfd.readouterr()
-    try:
-        with pytest.raises(SystemExit) as exit_:
-            train_py(*TINY, "train.episodes=50", f"hydra.run.dir={run}")
-    finally:
-        signal.signal(signal.SIGINT, previous)
+    with pytest.raises(SystemExit) as exit_:
+        train_py(*TINY, "train.episodes=50", f"hydra.run.dir={run}")
     out, err = capfd.readouterr()
     assert exit_.value.code == 128 + signal.SIGINT
     assert "Traceback" not in out + err and "KeyboardInterrupt" not in out + err
-    assert "interrupted (Ctrl-C)" in err or "stopped by SIGINT" in out + err
-    assert "resume=true" in out + err or "starts the run again" in err
+    assert "interrupted (Ctrl-C)" in err
+    assert "resume=true" in err or "starts the run again" in err
 
 
 def test_help_lists_every_key_of_the_schema_with_its_help_and_examples(capsys):
