@@ -13,12 +13,14 @@ across lines make one command), and each inline `python ...` or `pip ...` span o
 a language whose lines are commands is refused: mark it ```bash. The rendered docs are read,
 not docs/templates/ (scripts/render_docs.py --check keeps the two the same).
 
-Quick (.ci/run runs it; one process, nothing trained, well under a minute):
+Quick (.ci/run runs it: one process, nothing trained; 36 s for the 120 commands on the
+2-core development machine with a search busy on the other core, OMP_NUM_THREADS=1):
 
 - ``python train.py ARGS``: Hydra's own command line, sweeper and launcher settings from ARGS,
-  in this process; every job of the sweep's first batch composed and typed (the schema's
-  checks, ``RunConfig.check``) and its world built, in place of training. A sweep override
-  Hydra refuses, a key the schema lacks or a value out of range fails here.
+  in this process; each job of the sweep's first batch that takes a swept value no job
+  before it took (``covering``: every value once, 7 of a 5 x 3 sweep's 15) composed, typed
+  (the schema's checks, ``RunConfig.check``) and its world built, in place of training. A
+  sweep override Hydra refuses, a key the schema lacks or a value out of range fails here.
 - ``python -m mdac.<x> ARGS``, ``python scripts/<x>.py ARGS``: the module run in this
   process up to its argument parser, which parses ARGS and stops it before it works.
 - ``python -c CODE``: run (the docs' one is a short rollout).
@@ -26,12 +28,13 @@ Quick (.ci/run runs it; one process, nothing trained, well under a minute):
 - ``python -m pytest ARGS``: the paths it names exist, its -m markers are declared.
 - anything else (``mkdir``, ``cp``): its shell syntax (``bash -n``); ``--all`` runs it.
 
-``--all`` (tests/test_doc_commands.py under ``-m slow``) also runs each distinct command as a
-user would, in a fresh folder of its own, with a tiny budget appended (``TINY``); what it
-reads (a run, a sweep) is made first by the command that makes it (``FIXTURES``, with the
-same budget) and copied in, and the committed docs/ it names are copied from the checkout.
-pip commands are not run (they install; CI's set-up runs README's own), pytest commands
-collect only. A command that needs an extra that is not installed is skipped, naming it.
+``--all`` (tests/test_doc_commands.py under ``-m slow``, one test a doc; under an hour for
+all of them on that machine) also runs each distinct command as a user would, every job of
+a sweep, in a fresh folder of its own, with a tiny budget appended (``TINY``); what it reads
+(a run, a sweep) is made first by the command that makes it (``FIXTURES``, with the same
+budget) and copied in, and the committed docs/ it names are copied from the checkout. pip
+commands are not run (they install; CI's set-up runs README's own), pytest commands collect
+only. A command that needs an extra that is not installed is skipped, naming it.
 
 Placeholders (``RUN``, ``...``, ``DIR``, ``<...>``) are replaced as ``PLACEHOLDERS`` says, each
 with its reason; ``SKIPPED`` lists the commands not checked at all, ``NOT_RUN`` those only the
@@ -698,6 +701,8 @@ class Runner:
     def run(self, p: Plan) -> Outcome:
         if p.kind == "pip":
             return Outcome("skip", "not run: it installs (CI's set-up runs README's own)")
+        if p.kind == "reference":
+            return Outcome("ok", "a name, not a command: it exists")
         self.count += 1
         cwd = self.root / f"cmd{self.count}"
         cwd.mkdir()
