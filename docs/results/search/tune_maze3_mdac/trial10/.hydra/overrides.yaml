@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9859434209306198
+- learner.tau=0.006451347484385254
+- learner.lr_actor=0.00013787015406612664
+- learner.lr_critic=0.0004182142197842925
+- noise.sigma_init=0.6918105543658793
+- noise.sigma_end=0.0861014311753072
+- noise.anneal_episodes=338
+- reward.progress.manager=0.1693232220408205
+- reward.progress.steer=1.1945332146383498
+- reward.progress.speed=0.49090741716620423

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.969596377616047
+- learner.tau=0.061560563231150466
+- learner.lr_actor=0.0003210622142542277
+- learner.lr_critic=0.0004833350337884355
+- noise.sigma_init=0.14554746866796514
+- noise.sigma_end=0.054007472964280635
+- noise.anneal_episodes=151
+- reward.progress.manager=1.229125692700664
+- reward.progress.steer=0.7273006940896758
+- reward.progress.speed=1.5355160686614915

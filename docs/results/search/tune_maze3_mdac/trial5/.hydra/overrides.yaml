@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9740413775704064
+- learner.tau=0.0024852503818681352
+- learner.lr_actor=0.0015962750511156927
+- learner.lr_critic=0.0027792179692079345
+- noise.sigma_init=0.21468956898328911
+- noise.sigma_end=0.05973339439328593
+- noise.anneal_episodes=103
+- reward.progress.manager=0.7731425652872588
+- reward.progress.steer=0.08832011586299915
+- reward.progress.speed=1.9133059354284718

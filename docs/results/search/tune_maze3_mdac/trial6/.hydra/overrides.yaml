@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9414339314535808
+- learner.tau=0.0790596001551551
+- learner.lr_actor=0.0011213294453741318
+- learner.lr_critic=0.0016206896247446254
+- noise.sigma_init=0.2212157950471637
+- noise.sigma_end=0.007494858701310703
+- noise.anneal_episodes=340
+- reward.progress.manager=0.33594436743680767
+- reward.progress.steer=1.4667603350211398
+- reward.progress.speed=0.8168877203040295

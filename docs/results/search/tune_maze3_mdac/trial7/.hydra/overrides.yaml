@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9501513382247024
+- learner.tau=0.07501414574166058
+- learner.lr_actor=0.0003315228747086466
+- learner.lr_critic=4.9375103669554224e-05
+- noise.sigma_init=0.21075638502935962
+- noise.sigma_end=0.05452026517032128
+- noise.anneal_episodes=310
+- reward.progress.manager=1.2752204882519873
+- reward.progress.steer=0.8029908871805458
+- reward.progress.speed=1.2996102180386846

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9850726107753338
+- learner.tau=0.0053174960610036315
+- learner.lr_actor=0.0005652432707590382
+- learner.lr_critic=7.244594118564795e-05
+- noise.sigma_init=0.448455880232114
+- noise.sigma_end=0.018244540457120685
+- noise.anneal_episodes=468
+- reward.progress.manager=0.8636441426824553
+- reward.progress.steer=1.6603762041966925
+- reward.progress.speed=0.8335526093567251
