@@ -79,6 +79,9 @@ class OneCallPolicy(TensorDictModuleBase):
         self.steps = list(policy.module)
         self.in_keys = list(policy.in_keys)
         self.out_keys = list(policy.out_keys)
+        self._noise = {
+            i: s.module for i, s in enumerate(self.steps) if isinstance(s.module, SeedNoise)
+        }
         self._act = CompiledOrEager(self.act) if compile else self.act
 
     def act(self, observation: torch.Tensor, draws: dict[int, tuple] | None):
@@ -97,11 +100,7 @@ class OneCallPolicy(TensorDictModuleBase):
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         draws = None
         if explores():
-            draws = {
-                i: (step.module.stream.next(), step.module.sigma)
-                for i, step in enumerate(self.steps)
-                if isinstance(step.module, SeedNoise)
-            }
+            draws = {i: (noise.stream.next(), noise.sigma) for i, noise in self._noise.items()}
         outputs = self._act(tensordict.get(self.in_keys[0]), draws)
         for key, value in zip(self.out_keys, outputs, strict=True):
             tensordict.set(key, value)

@@ -244,12 +244,18 @@ class StackedAgent(SeedBookkeeping):
     def update(self) -> Losses:
         """One gradient step of every module (of every live seed) whose memory holds a batch."""
         uniform, smoothing = self._draws()  # drawn every step, ready or not
-        ready = (self.memory.size >= self.config.batch_size) & self.live.unsqueeze(1)
+        memory = self.memory
+        ready, batch = ready_batches(
+            memory.rows,
+            memory.size,
+            memory.slices,
+            self.config.batch_size,
+            self.live,
+            uniform,
+            smoothing,
+        )
         if not bool(ready.any()):
             return {}
-        batch = self.memory.sample(uniform)
-        if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
-            batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
         return self.update_on(batch, ready)
 
     def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
@@ -283,8 +289,9 @@ class StackedAgent(SeedBookkeeping):
 
     def _draws(self) -> tuple[torch.Tensor, torch.Tensor | None]:
         """This step's batch-index uniforms (S, K, B) and TD3's smoothing noise (or None)."""
+        uniform = self.streams["sample"].next()
         smoothing = self.streams["smoothing"].next() if "smoothing" in self.streams else None
-        return self.streams["sample"].next(), smoothing
+        return uniform, smoothing
 
     def update_on(self, batch: dict[str, torch.Tensor], active: torch.Tensor) -> Losses:
         """``update``'s gradient step on given batches (S*K, B, ...) for the ``active`` (S, K)
@@ -397,11 +404,26 @@ def store_and_step(
     module that does not is masked out of the step, which leaves it bitwise as it was).
     Returns the losses, which modules learned (S, K), and the memories' cursor and size."""
     cursor, size = write(rows, cursor, size, fields, mask)
-    ready = (size >= batch_size) & seeds_live.unsqueeze(1)
-    batch = sample_rows(rows, size, uniform, slices)
-    if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
-        batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
+    ready, batch = ready_batches(rows, size, slices, batch_size, seeds_live, uniform, smoothing)
     loss_actor, loss_value = update.step(
         live, target, adam, steps, ready.reshape(-1), batch, values
     )
     return loss_actor, loss_value, ready, cursor, size
+
+
+def ready_batches(
+    rows: torch.Tensor,
+    size: torch.Tensor,
+    slices: dict[str, slice],
+    batch_size: int,
+    seeds_live: torch.Tensor,
+    uniform: torch.Tensor,
+    smoothing: torch.Tensor | None,
+) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
+    """Which modules learn this step, (S, K): those of a live seed whose memory holds a batch;
+    and every module's batch (S*K, B, ...) at ``uniform``'s slots, with TD3's smoothing noise."""
+    ready = (size >= batch_size) & seeds_live.unsqueeze(1)
+    batch = sample_rows(rows, size, uniform, slices)
+    if smoothing is not None:  # TD3: (S, K, B, 1) -> (S*K, B, 1)
+        batch["smoothing"] = smoothing.reshape(-1, *smoothing.shape[2:])
+    return ready, batch
