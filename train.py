@@ -108,7 +108,9 @@ def refusal(err: BaseException) -> str | None:
 
     if isinstance(err, MissingConfigException) and err.missing_cfg_file:
         return missing_plugin(err.missing_cfg_file, err.options)
-    if isinstance(err, InstantiationException):
+    if isinstance(err, InstantiationException):  # a plugin's package missing, or its setting
+        if isinstance(err.__cause__, ConfigError):
+            return str(err.__cause__)
         return str(err) if isinstance(err.__cause__, ImportError) else None
     if isinstance(err, CompactHydraException):
         cause = err.__cause__

@@ -40,7 +40,10 @@ def _files(run: Path) -> dict[str, str]:
 def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path, capfd):
     sweep = tmp_path / "sweep"
     train_py("-m", "hydra/launcher=batched", *EAGER, *COMMON, *SWEEP, f"hydra.sweep.dir={sweep}")
-    assert "4 jobs in 1 group(s)" in "".join(capfd.readouterr())  # Hydra's log, on the console
+    log = "".join(capfd.readouterr())  # Hydra's log, on the console
+    assert "4 jobs in 1 group(s)" in log
+    # two jobs end first; the others go on in a smaller stack (hydra.launcher.compact_at)
+    assert "2 of 4 seeds of the stack finished" in log and "go on in a stack of 2" in log, log
     for overrides, where in JOBS:
         alone = train_job(tmp_path / "alone" / where, *COMMON, *overrides)
         run = sweep / where

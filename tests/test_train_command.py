@@ -47,6 +47,25 @@ def test_a_refused_value_is_one_line_naming_it_and_exit_status_2(
     assert not (tmp_path / "run").exists()
 
 
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        (
+            "hydra.launcher.compact_at=2",
+            "hydra.launcher.compact_at=2.0: expected a share in (0, 1]",
+        ),
+        ("hydra.launcher.max_group=0", "hydra.launcher.max_group=0: expected >= 1 or null"),
+    ],
+)
+def test_a_refused_launcher_setting_is_one_line_before_any_job(tmp_path, capfd, override, message):
+    sweep = tmp_path / "sweep"
+    err = refused(
+        capfd, "-m", "hydra/launcher=batched", *TINY, override, f"hydra.sweep.dir={sweep}"
+    )
+    assert err.startswith("train.py: ") and message in err and err.count("\n") == 1, err
+    assert not sweep.exists()
+
+
 def test_a_layout_file_that_is_missing_or_open_is_one_line(tmp_path, capfd, write_layout):
     missing = tmp_path / "nope.yaml"
     err = refused(capfd, *TINY, f"maze.layout={missing}", f"hydra.run.dir={tmp_path / 'a'}")

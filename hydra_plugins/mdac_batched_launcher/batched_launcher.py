@@ -43,6 +43,11 @@ class BatchedLauncherConf:
     # jobs one group; inner_params: that launcher's settings (n_jobs, partition, ...).
     inner: str = "basic"
     inner_params: Dict[str, Any] = dataclasses.field(default_factory=dict)  # noqa: UP006
+    # Once the finished jobs of a group hold this share of its stack's seeds, the others go
+    # on in a smaller stack (None: the stack stays whole, stepping the finished seeds
+    # frozen). A smaller stack costs a compile, tens of seconds, and saves every later step
+    # the finished seeds' share; at a half, a group of n jobs compacts at most log2(n) times.
+    compact_at: Optional[float] = 0.5  # noqa: UP045 (a structured config's type)
 
 
 ConfigStore.instance().store(
@@ -53,11 +58,11 @@ ConfigStore.instance().store(
 GROUP_ENV = "MDAC_BATCHED_GROUP"  # which group an inner launcher's job trains
 
 
-def train_group(groups: list, cfg: DictConfig) -> list:
+def train_group(groups: list, compact_at: float | None, cfg: DictConfig) -> list:
     """An inner launcher's job: the group its ``hydra.job.env_set`` names, as one stack."""
     from mdac.training.job import run_jobs
 
-    return run_jobs(groups[int(os.environ[GROUP_ENV])])
+    return run_jobs(groups[int(os.environ[GROUP_ENV])], compact_at)
 
 
 class BatchedLauncher(Launcher):
@@ -66,10 +71,17 @@ class BatchedLauncher(Launcher):
         max_group: int | None = None,
         inner: str = "basic",
         inner_params: dict | None = None,
+        compact_at: float | None = 0.5,
     ) -> None:
+        from mdac.config import ConfigError  # train.py says it in one line
+
         if max_group is not None and max_group < 1:
-            raise ValueError(f"hydra.launcher.max_group={max_group}: expected >= 1 or null")
-        self.max_group, self.inner = max_group, inner
+            raise ConfigError(f"hydra.launcher.max_group={max_group}: expected >= 1 or null")
+        if compact_at is not None and not 0 < compact_at <= 1:
+            raise ConfigError(
+                f"hydra.launcher.compact_at={compact_at}: expected a share in (0, 1], or null"
+            )
+        self.max_group, self.inner, self.compact_at = max_group, inner, compact_at
         self.inner_params = dict(inner_params or {})
         self.config: DictConfig | None = None
         self.hydra_context: HydraContext | None = None
@@ -137,14 +149,13 @@ class BatchedLauncher(Launcher):
                 )
         return returns
 
-    @staticmethod
-    def _train_here(specs: list) -> tuple[list, JobStatus]:
+    def _train_here(self, specs: list) -> tuple[list, JobStatus]:
         """A group in this process: its jobs' summaries, or its error for each."""
         from mdac.training.job import run_jobs
         from mdac.training.stop import Stopped
 
         try:
-            return run_jobs(specs), JobStatus.COMPLETED
+            return run_jobs(specs, self.compact_at), JobStatus.COMPLETED
         except Stopped as stop:  # checkpointed: the sweep stops, as train.py would
             log.error("%s", stop)
             raise SystemExit(128 + stop.signum) from None
@@ -166,7 +177,8 @@ class BatchedLauncher(Launcher):
         config = self.config.copy()
         with open_dict(config):
             config.hydra.launcher = OmegaConf.merge(node, self.inner_params)
-        task = functools.partial(train_group, [[specs[i] for i in g] for g in groups])
+        groups_specs = [[specs[i] for i in g] for g in groups]
+        task = functools.partial(train_group, groups_specs, self.compact_at)
         inner = Plugins.instance().instantiate_launcher(
             hydra_context=self.hydra_context, task_function=task, config=config
         )

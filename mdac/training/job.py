@@ -41,9 +41,12 @@ def run_job(
     return summary
 
 
-def run_jobs(specs: list[JobSpec]) -> list[dict]:
+def run_jobs(specs: list[JobSpec], compact_at: float | None = None) -> list[dict]:
     """Train the jobs ``specs`` in this process, in one stack where they can share one (the
-    caller grouped them: ``mdac.config.members``); returns each job's summary.
+    caller grouped them: ``mdac.config.members``); returns each job's summary. Once finished
+    jobs hold ``compact_at`` of a stack's seeds, the others go on in a smaller stack
+    (``mdac.training.loop.train``; None: never; the batched launcher's
+    ``hydra.launcher.compact_at``).
 
     Everything of every job is checked before anything is written (``start_run``: the
     ranges, the world, and that a resume continues the same run in the same world). Only
@@ -68,7 +71,7 @@ def run_jobs(specs: list[JobSpec]) -> list[dict]:
         for members in stacks.values():
             jobs = [_job(starts[i], specs[i].hydra_files) for i in members]
             try:
-                for i, summary in zip(members, train(jobs), strict=True):
+                for i, summary in zip(members, train(jobs, compact_at), strict=True):
                     summaries[i] = summary
             finally:
                 for job in jobs:

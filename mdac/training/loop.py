@@ -21,76 +21,108 @@ from torchrl.collectors import Collector
 
 from mdac.agents import make_agent
 from mdac.agents.seed_slices import concat_seeds
+from mdac.config import RunConfig
 from mdac.training.builders import greedy_levels, make_env
 from mdac.training.rng import seed_everything, set_rng_state
-from mdac.training.run import Job, TrainingRun
+from mdac.training.run import Carried, Job, Stack, TrainingRun
 from mdac.training.stop import Stopped, stop_requests
 from mdac.training.validation import validation_envs
 
 log = logging.getLogger(__name__)
 
 
-def train(jobs: list[Job]) -> list[dict]:
+def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
     """Train the ``jobs`` (each started by ``start_run``: checked, locked, not finished) in
     one stack: one job, or a group whose configs differ only in values
     (``mdac.config.members``). Each job's seed directories get episodes.csv, eval.csv,
     greedy_episode.csv and summary.json, its run directory checkpoint.pt, exactly as if it
-    trained alone. Returns each job's summary."""
+    trained alone. Once finished jobs hold ``compact_at`` of the stack's slots (None: never),
+    the others go on in a stack of their own, as if resumed from checkpoints taken then.
+    Returns each job's summary."""
     starts = [job.start for job in jobs]
-    configs = [s.config for s in starts]
-    first, layout = configs[0], starts[0].layout
-    restored = [s.restored for s in starts]
+    seed_everything(starts[0].config.seed)
+    stack = make_stack([s.config for s in starts], starts[0].layout)
+    obs_dim = stack.env.observation_spec["observation"].shape[-1]
+    records = [
+        {"config": j.resolved, "world": s.world, "code": s.code, "obs_dim": obs_dim}
+        for j, s in zip(jobs, starts, strict=True)
+    ]
+    run = TrainingRun(jobs, records)
+    run.use(stack)
+    run.open()
+    carried = run.restored_parts()  # jobs resume together from one step (run_jobs)
+    try:
+        with stop_requests() as stop:
+            while True:
+                collector = start_stack(run, stack, carried)
+                carried = None
+                try:  # the loop: one env step of every robot, then store, learn, record
+                    for data in collector if not run.finished() else ():
+                        steps = data.reshape(-1)  # seed after seed, robot after robot
+                        losses = run.store_and_update(steps)
+                        run.record_episodes(steps, losses)  # a job whose seeds are all done ends
+                        if run.finished():
+                            break
+                        if stop:  # SIGTERM or Ctrl-C: keep everything up to this step, then leave
+                            live = run.unfinished()
+                            run.checkpoint(live)
+                            raise Stopped(stop[0], [j.directory.path for j in live])
+                        if run.compaction_due(compact_at):
+                            carried = run.carry()
+                            break
+                        run.checkpoint_if_due()
+                finally:
+                    collector.shutdown()
+                if carried is None:
+                    break
+                live = run.unfinished()
+                log.info(
+                    "%d of %d seeds of the stack finished: %s go on in a stack of %d",
+                    len(run.slots) - sum(j.n for j in live),
+                    len(run.slots),
+                    ", ".join(run.names(live)),
+                    sum(j.n for j in live),
+                )
+                del collector, stack
+                stack = make_stack([j.config for j in live], live[0].layout)
+    finally:
+        run.close()
+    return [j.summary for j in run.jobs]
 
-    # Env (every robot of every seed of every job in one batch), agent, records, collector.
-    seed_everything(first.seed)
+
+def make_stack(configs: list[RunConfig], layout) -> Stack:
+    """Every robot of every seed of every job in one env, the agent of their seeds, and the
+    evaluation worlds (an evaluation slot a seed)."""
     env = make_env(configs, layout=layout)
-    greedy_world, greedy_streams = greedy_levels(layout, configs)  # an evaluation slot a seed
+    greedy_world, greedy_streams = greedy_levels(layout, configs)
     seeds = sum(c.seeds for c in configs)
     eval_env = make_env(configs, batch=seeds, layout=greedy_world, streams=greedy_streams)
     obs_dim = env.observation_spec["observation"].shape[-1]
     agent = make_agent(configs, obs_dim)
     held_out = validation_envs(configs, layout, obs_dim)  # validation.levels / .mazes, or none
-    records = [
-        {"config": j.resolved, "world": s.world, "code": s.code, "obs_dim": obs_dim}
-        for j, s in zip(jobs, starts, strict=True)
-    ]
-    run = TrainingRun(jobs, agent, eval_env, records, env, held_out)
-    run.open()
-    resumed = [r for r in restored if r is not None]
-    if resumed:  # jobs resume together from one step (run_jobs): their robots as they were
-        run.resume_robots()
+    return Stack(env, agent, eval_env, held_out)
+
+
+def start_stack(run: TrainingRun, stack: Stack, carried: Carried | None) -> Collector:
+    """The collector over ``stack``, which ``run`` trains from now on; with ``carried`` (the
+    jobs' checkpoints, or their parts of the stack before) every seed and robot goes on from
+    where it was."""
+    run.use(stack)
+    if carried is not None:
+        run.resume_robots(carried.robots)  # before the collector, whose first reset puts them
     collector = Collector(
-        env,
-        agent.policy,
-        frames_per_batch=seeds * first.train.num_envs,  # one env step of every robot
+        stack.env,
+        stack.agent.policy,
+        frames_per_batch=len(run.slots) * run.robots,  # one env step of every robot
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
         track_traj_ids=False,
     )
-    if resumed:  # after the collector: its construction runs the policy once
-        # (which draws exploration noise); jobs resume together from one step (start_group)
-        states = [r["agent"] for r in restored]
-        agent.load_state_dict(concat_seeds(states, [c.seeds for c in configs]))
-        set_rng_state(resumed[0]["rng"])
+    if carried is not None:  # after the collector: its construction runs the policy once
+        # (which draws exploration noise); jobs go on together from one step
+        stack.agent.load_state_dict(concat_seeds(carried.agent, [j.n for j in run.stacked]))
+        set_rng_state(carried.rng)
     run.freeze_spent()
     run.finish_spent()  # a job killed after its last checkpoint, before its summaries
-
-    # The loop: one env step of every robot, then store, learn, record.
-    try:
-        with stop_requests() as stop:
-            for data in collector if not run.finished() else ():
-                steps = data.reshape(-1)  # seed after seed, robot after robot
-                losses = run.store_and_update(steps)
-                run.record_episodes(steps, losses)  # a job whose seeds are all done ends here
-                if run.finished():
-                    break
-                if stop:  # SIGTERM or Ctrl-C: keep everything up to this step, then leave
-                    live = run.unfinished()
-                    run.checkpoint(live)
-                    raise Stopped(stop[0], [j.directory.path for j in live])
-                run.checkpoint_if_due()
-    finally:
-        run.close()
-        collector.shutdown()
-    return [j.summary for j in run.jobs]
+    return collector

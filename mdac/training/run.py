@@ -9,14 +9,22 @@ theirs is finished then and there: its final checkpoint, greedy episode and summ
 written, and its directory holds what a run of it alone would hold. Greedy evaluations wait
 in slots (a snapshot of the seed's actors each) and run as one batched rollout when every
 slot is taken, before a checkpoint and at a job's end.
+
+A stack (``Stack``: the env, the agent, the evaluation worlds) holds the jobs that still
+train. Once finished jobs hold enough of its slots (``compaction_due``), the others go on in
+a smaller stack without them: each carries its part of the old one (``carry``: what its
+checkpoint would hold), exactly as a resume from that checkpoint would, so a frozen slot is
+not stepped until the slowest job ends.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import logging
+import os
 import time
 from collections import deque
+from typing import NamedTuple
 
 import numpy as np
 import torch
@@ -51,10 +59,12 @@ class Job:
 class JobState:
     """One job's counters, records and logger, and where its seeds lie in the stack."""
 
-    def __init__(self, job: Job, offset: int, record: dict):
+    def __init__(self, job: Job, record: dict):
         start = job.start
         self.config, self.directory, self.logger = start.config, start.directory, job.logger
-        self.offset, self.n = offset, start.config.seeds  # its seeds: slots offset .. + n
+        self.layout = start.layout  # its world (a stack's env is its first job's world)
+        # its seeds: slots offset .. + n of the stack it trains in (``TrainingRun.use``)
+        self.offset, self.n = 0, start.config.seeds
         self.record = record  # config, world, code, obs_dim: saved with every checkpoint
         self.restored = start.restored
         if self.restored is None:
@@ -83,41 +93,40 @@ class JobState:
         return range(self.offset, self.offset + self.n)
 
 
+class Stack(NamedTuple):
+    """What the jobs that train together step: one env of every robot of every seed, one
+    agent of every seed, and an evaluation slot a seed in each evaluation world."""
+
+    env: object  # envs.MazeEnv
+    agent: TrainingAgent
+    eval_env: object  # greedy evaluations: one robot a seed
+    validation_envs: dict  # validation worlds, every slot in each
+
+
+class Carried(NamedTuple):
+    """The jobs' parts of a stack as their checkpoints hold them (``agent``: each job's seeds'
+    state; ``robots``: each job's robots mid-episode, None where a checkpoint predates
+    them), and the random state they go on from: what a new stack of them starts from."""
+
+    agent: list[dict]
+    robots: list[dict | None]
+    rng: dict
+
+
 class TrainingRun:
     """What the steps of the training loop share. One method per step of the loop.
 
     Made without writing anything; ``open`` writes each job's config.yaml and cuts its CSVs
-    back to its checkpoint (``mdac.record.writer.RunWriter``).
+    back to its checkpoint (``mdac.record.writer.RunWriter``). ``use`` gives it the stack of
+    the jobs that train.
     """
 
-    def __init__(
-        self,
-        jobs: list[Job],
-        agent: TrainingAgent,
-        eval_env,
-        records: list[dict],
-        env,
-        validation_envs: dict | None = None,
-    ):
-        self.agent, self.eval_env, self.env = agent, eval_env, env
-        self.validation_envs = validation_envs or {}  # validation worlds, every slot in each
-        self.jobs: list[JobState] = []
-        for job, record in zip(jobs, records, strict=True):
-            offset = sum(j.n for j in self.jobs)
-            self.jobs.append(JobState(job, offset, record))
-        self.slots = [(j, k) for j in self.jobs for k in range(j.n)]  # stack slot -> seed
+    def __init__(self, jobs: list[Job], records: list[dict]):
+        self.jobs = [JobState(job, record) for job, record in zip(jobs, records, strict=True)]
+        self.stacked: list[JobState] = []  # the jobs of the stack, in its order
+        self.slots: list[tuple[JobState, int]] = []  # stack slot -> (its job, seed index)
         first = self.jobs[0].config
         self.robots = first.train.num_envs  # per seed, the same in a group
-        # A level set's training env: each checkpoint records the episodes each robot has
-        # finished, which (with its stream) decides the levels it plays next.
-        self.level_env = env if env.levels is not None else None
-        # With per-module schedules the logger gets each module's noise scale.
-        modules = agent.method.modules
-        self.noise_modules = {
-            id(j): list(modules) if any(j.config.noise.own(m) for m in modules) else []
-            for j in self.jobs
-        }
-        self.tracker = EpisodeTracker(len(self.slots) * self.robots, first.device)
         self.recent = deque(maxlen=50)  # training successes, for the progress bar
         # Greedy evaluations wait in slots, seed i's in slot i of the evaluation env (its
         # level and speed), a snapshot of its actors each, and run as one batched rollout
@@ -126,6 +135,27 @@ class TrainingRun:
         self.bar = None
         self.started = time.perf_counter()  # training time; a resumed run adds its own
         self.episodes_at_checkpoint = self.episodes()
+
+    def use(self, stack: Stack) -> None:
+        """Train the unfinished jobs in ``stack`` (made for them, job after job) from now on."""
+        assert not self.pending, "evaluations wait on the stack being replaced"
+        self.env, self.agent = stack.env, stack.agent
+        self.eval_env, self.validation_envs = stack.eval_env, stack.validation_envs
+        self.stacked = self.unfinished()
+        offset = 0
+        for j in self.stacked:
+            j.offset, offset = offset, offset + j.n
+        self.slots = [(j, k) for j in self.stacked for k in range(j.n)]
+        # A level set's training env: each checkpoint records the episodes each robot has
+        # finished, which (with its stream) decides the levels it plays next.
+        self.level_env = self.env if self.env.levels is not None else None
+        # With per-module schedules the logger gets each module's noise scale.
+        modules = self.agent.method.modules
+        self.noise_modules = {
+            id(j): list(modules) if any(j.config.noise.own(m) for m in modules) else []
+            for j in self.stacked
+        }
+        self.tracker = EpisodeTracker(len(self.slots) * self.robots, self.jobs[0].config.device)
 
     def open(self) -> None:
         """Write each job's config.yaml, cut its records (and its logger's) back to its
@@ -139,10 +169,7 @@ class TrainingRun:
         first = self.jobs[0].config
         desc = f"{self.agent.method.name} {first.maze.name}"
         if len(self.jobs) > 1:
-            desc += f" [{len(self.jobs)} jobs: " + ", ".join(
-                j.directory.path.name for j in self.jobs
-            )
-            desc += "]"
+            desc += f" [{len(self.jobs)} jobs: {', '.join(self.names(self.jobs))}]"
         self.bar = tqdm(
             total=sum(j.n * j.config.train.episodes for j in self.jobs),
             initial=self.episodes(),
@@ -151,11 +178,37 @@ class TrainingRun:
             desc=desc,
         )
 
-    def resume_robots(self) -> None:
-        """Every robot as the jobs' checkpoints left it, mid-episode (the env, at the next
-        reset, and the episodes' sums so far); a checkpoint written before they held the
-        robots: each robot begins a new episode (of a level set: its next level)."""
-        saved = [j.restored.get("robots") for j in self.jobs]
+    def names(self, jobs: list[JobState]) -> list[str]:
+        """``jobs``' run directories as the group's differ (below their common folder)."""
+        common = os.path.commonpath([j.directory.path for j in self.jobs])
+        return [str(j.directory.path.relative_to(common)) or "." for j in jobs]
+
+    def restored_parts(self) -> Carried | None:
+        """What the jobs' checkpoints carry (None: the jobs start fresh). They resume
+        together from one step (``mdac.training.job.run_jobs``), so one random state."""
+        restored = [j.restored for j in self.jobs]
+        if restored[0] is None:
+            return None
+        return Carried(
+            [r["agent"] for r in restored], [r.get("robots") for r in restored], restored[0]["rng"]
+        )
+
+    def carry(self) -> Carried:
+        """The unfinished jobs' parts of this stack, as their checkpoints would hold them."""
+        self.run_evaluations()  # their rows belong to episodes counted so far
+        parts = self._parts(self.unfinished())
+        return Carried([a for _, a, _ in parts], [r for _, _, r in parts], rng_state())
+
+    def compaction_due(self, share: float | None) -> bool:
+        """Do the finished jobs of this stack hold at least ``share`` of its slots, while
+        others still train (None: never)?"""
+        done = sum(j.n for j in self.stacked if j.summary is not None)
+        return share is not None and 0 < done < len(self.slots) and done >= share * len(self.slots)
+
+    def resume_robots(self, saved: list[dict | None]) -> None:
+        """Every robot as the jobs' parts (``Carried.robots``) left it, mid-episode (the env,
+        at the next reset, and the episodes' sums so far); a checkpoint written before they
+        held the robots: each robot begins a new episode (of a level set: its next level)."""
         if all(s is not None for s in saved):
             robots = {k: torch.cat([s[k] for s in saved]) for k in saved[0]}
             self.env.resume_at({k: v for k, v in robots.items() if not k.startswith("tracker/")})
@@ -167,7 +220,8 @@ class TrainingRun:
                 }
             )
         elif self.level_env is not None:  # each robot's next level, as if it had not stopped
-            self.env.set_level_episodes([e for j in self.jobs for e in j.counters.level_episodes])
+            levels = [e for j in self.stacked for e in j.counters.level_episodes]
+            self.env.set_level_episodes(levels)
 
     def episodes(self) -> int:
         return sum(j.counters.episodes for j in self.jobs)
@@ -281,26 +335,37 @@ class TrainingRun:
             self.checkpoint(live)
         self.episodes_at_checkpoint = finished
 
-    def checkpoint(self, jobs: list[JobState]) -> None:
-        self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
-        agent, rng = self.agent.state_dict(), rng_state()
+    def _parts(self, jobs: list[JobState]) -> list[tuple[JobState, dict, dict]]:
+        """Each of ``jobs``' part of the stack: (the job, its seeds' agent state, its robots),
+        copies that own their memory."""
+        agent = self.agent.state_dict()
         robots = {
             **self.env.state_dict(),
             **{f"tracker/{k}": v for k, v in self.tracker.state_dict().items()},
         }
+        parts = []
         for j in jobs:
+            mine = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
+            own = slice_seeds(agent, j.offset, j.n, len(self.slots))
+            parts.append((j, own, {k: v[mine].clone() for k, v in robots.items()}))
+        return parts
+
+    def checkpoint(self, jobs: list[JobState]) -> None:
+        self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
+        rng = rng_state()
+        for j, agent, robots in self._parts(jobs):
             mine = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
             j.counters.seconds = j.seconds_before + time.perf_counter() - self.started
             j.counters.advance()
             if self.level_env is not None:  # every robot is inside an episode it began
                 j.counters.level_episodes = (self.level_env.level_episodes[mine] - 1).tolist()
             payload = checkpoint_payload(
-                agent=slice_seeds(agent, j.offset, j.n, len(self.slots)),
+                agent=agent,
                 counters=j.counters,
                 rng=rng,
                 settings=dataclasses.asdict(j.config),
                 record=j.record,
-                robots={k: v[mine].clone() for k, v in robots.items()},
+                robots=robots,
             )
             j.writer.checkpoint(payload)
 
