@@ -190,7 +190,7 @@ threads: 1
 experiment: tune_maze3_mdac
 resume: false
 maze:
-  name: maze3
+  name: ${layout_name:${maze.layout},${maze.family}}
   layout: maze3
   episodes: 3000
   noise_anneal_episodes: 2400

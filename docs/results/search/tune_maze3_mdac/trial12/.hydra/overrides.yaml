@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9873140622648694
+- learner.tau=0.025734101607615155
+- learner.lr_actor=0.0007458830129550294
+- learner.lr_critic=0.0010267526707305726
+- noise.sigma_init=0.6123543289798975
+- noise.sigma_end=0.027960963659974483
+- noise.anneal_episodes=425
+- reward.progress.manager=0.1306749590035884
+- reward.progress.steer=0.8993977822140957
+- reward.progress.speed=0.5488281093002931
+- resume=true

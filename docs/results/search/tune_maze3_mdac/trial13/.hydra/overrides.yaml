@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9780946479992918
+- learner.tau=0.016108681379276985
+- learner.lr_actor=0.0006819386766978654
+- learner.lr_critic=0.0005341146832187452
+- noise.sigma_init=0.4939466461639882
+- noise.sigma_end=0.02729875341029879
+- noise.anneal_episodes=481
+- reward.progress.manager=0.3925072883097149
+- reward.progress.steer=0.10592360991452998
+- reward.progress.speed=0.9102327290760488
+- resume=true

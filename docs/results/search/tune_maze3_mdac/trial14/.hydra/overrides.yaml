@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.9946906777199132
+- learner.tau=0.001381318824273717
+- learner.lr_actor=0.0003117295973628049
+- learner.lr_critic=0.0006744870968533888
+- noise.sigma_init=0.6114645512525813
+- noise.sigma_end=0.014492848697695012
+- noise.anneal_episodes=389
+- reward.progress.manager=0.04720111103014681
+- reward.progress.steer=1.0761391022912954
+- reward.progress.speed=0.5115231608056969
+- resume=true

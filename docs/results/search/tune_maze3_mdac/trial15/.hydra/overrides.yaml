@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_mdac
+- learner.gamma=0.973180713102243
+- learner.tau=0.012697578031803785
+- learner.lr_actor=0.00010163490471740067
+- learner.lr_critic=0.0007209398586388433
+- noise.sigma_init=0.6187844860026702
+- noise.sigma_end=0.05536170880997526
+- noise.anneal_episodes=486
+- reward.progress.manager=0.3579488874148249
+- reward.progress.steer=1.354576958211855
+- reward.progress.speed=0.262881186127206
+- resume=true
