@@ -67,6 +67,11 @@ def job(cfg) -> dict:
         _leave(reason, USAGE_ERROR)
 
 
+# hydra/launcher=batched trains the jobs of this task as groups (mdac.training.job.run_jobs);
+# another task function it runs job by job, as Hydra's basic launcher would.
+job.trains_mdac_runs = True  # the batched launcher's TASK_MARK
+
+
 def _remove_if_empty(run_dir: Path) -> None:
     """Hydra makes the run directory (and its train.log) before the job runs: a job refused
     before it wrote anything (its lock aside) leaves no empty run directory behind."""

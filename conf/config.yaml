@@ -5,7 +5,9 @@
 # command line (train.episodes=50, learner.gamma=0.99, network.activation=tanh, ...); a value
 # of the wrong type fails naming its key. `python train.py --cfg job` prints the whole
 # composed config. The groups below fill the maze, the method, every module's learning algorithm
-# (worker=ddpg|td3), the reward (reward=shared|per_module) and the logger.
+# (worker=ddpg|td3), the reward (reward=shared|per_module), the logger and the training
+# recipe (recipe=paper: the paper's settings; recipe=<name>: one a search found, with each
+# method's own values from recipe_values/<name>_<method>.yaml).
 defaults:
   - run_schema
   - maze: maze1
@@ -13,6 +15,8 @@ defaults:
   - worker: ddpg
   - reward: shared
   - logger: csv
+  - recipe: paper
+  - recipe_values@_global_: ${recipe}_${method}
   - _self_
 
 # A run's directory names its maze, method, variant, speed and seed; a run that sets any other

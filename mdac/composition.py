@@ -93,6 +93,14 @@ def missing_plugin(config: str, options) -> str:
     """The one line for a config Hydra did not find (``hydra/launcher/joblib``, or a
     ``maze/maze9``), with the options it has and, for a plugin of an extra, how to install it."""
     group, _, option = config.rpartition("/")
+    if group == "recipe_values":  # conf/config.yaml picks <recipe>_<method> itself
+        methods = sorted(config_groups()["method"], key=len, reverse=True)  # double_ddpg first
+        method = next((m for m in methods if option.endswith(f"_{m}")), "?")
+        recipe = option.removesuffix(f"_{method}")
+        return (
+            f"recipe={recipe}: it has no values for method={method} (conf/{config}.yaml; "
+            "scripts/make_recipe.py writes them from the method's search: docs/recipe.md)"
+        )
     line = f"{group}={option}: not an option of {group}" + (
         f" ({', '.join(options)})" if options else ""
     )
@@ -118,7 +126,9 @@ def default_options() -> dict[str, str]:
     import yaml
 
     defaults = yaml.safe_load((CONF_DIR / f"{CONF_NAME}.yaml").read_text())["defaults"]
-    return {k: v for d in defaults if isinstance(d, dict) for k, v in d.items()}
+    # an entry such as ``optional recipe_values@_global_: ${recipe}_${method}`` names its group
+    group = lambda key: key.removeprefix("optional ").partition("@")[0]
+    return {group(k): v for d in defaults if isinstance(d, dict) for k, v in d.items()}
 
 
 def layout_name(layout: str | None, family: str | None = None) -> str:

@@ -75,6 +75,7 @@ def rows(study, sweep_dir: Path) -> tuple[list[dict], list[str], list[str]]:
             "state": trial.state.name,
             "objective": trial.value,
             "minutes": trial.duration.total_seconds() / 60 if trial.duration else None,
+            "train minutes": summary["seconds"] / 60 if "seconds" in summary else None,
         }
         for world, figures in validation.items():
             if not isinstance(figures, dict):
@@ -91,7 +92,29 @@ def rows(study, sweep_dir: Path) -> tuple[list[dict], list[str], list[str]]:
 
 def columns(worlds: list[str], params: list[str]) -> list[str]:
     figures = [f"{w} {short}" for w in worlds for _, short in FIGURES]
-    return ["trial", "state", "objective", *figures, "minutes", *params]
+    return ["trial", "state", "objective", *figures, "minutes", "train minutes", *params]
+
+
+def core_hours(table: list[dict], n_jobs: int) -> float:
+    """The search's training cost: each batch of ``n_jobs`` trials (numbers k*n_jobs ..) is
+    one process of one thread until its last trial ends, so the sum over batches of its
+    longest trial's training time (its summary's seconds, over every process that trained
+    it; start-up and compiles not counted)."""
+    batches: dict[int, float] = {}
+    for row in table:
+        minutes = row.get("train minutes") or 0.0
+        batch = row["trial"] // n_jobs
+        batches[batch] = max(batches.get(batch, 0.0), minutes)
+    return sum(batches.values()) / 60
+
+
+def batch_size(sweep_dir: Path) -> int:
+    """The search's trials per batch, from its multirun.yaml (1 where it holds none)."""
+    import yaml
+
+    path = sweep_dir / "multirun.yaml"
+    config = yaml.safe_load(path.read_text()) if path.exists() else {}
+    return int(((config.get("hydra") or {}).get("sweeper") or {}).get("n_jobs") or 1)
 
 
 def text(value) -> str:
@@ -111,7 +134,9 @@ def write_csv(path: Path, table: list[dict], names: list[str]) -> None:
     path.write_text(buffer.getvalue())
 
 
-def write_markdown(path: Path, study, table: list[dict], names: list[str], notes: list[str]):
+def write_markdown(
+    path: Path, study, table: list[dict], names: list[str], notes: list[str], cost: tuple
+):
     states = {}
     for row in table:
         states[row["state"]] = states.get(row["state"], 0) + 1
@@ -120,6 +145,9 @@ def write_markdown(path: Path, study, table: list[dict], names: list[str], notes
         f"# Study {study.study_name}",
         "",
         f"{len(table)} trials ({counts or 'none'}); direction {study.direction.name.lower()}.",
+        "",
+        f"Training cost: {cost[0]:.2f} core-hours ({cost[1]} trials a batch, each batch one "
+        "process of one thread: the sum over batches of its longest trial's training time).",
         "",
     ]
     done = [r for r in table if r["state"] == "COMPLETE"]
@@ -200,13 +228,16 @@ def main(argv: list[str] | None = None) -> dict:
     names = columns(worlds, params)
     notes = write_figures(study, out)
     write_csv(out / "trials.csv", table, names)
-    write_markdown(out / "trials.md", study, table, names, notes)
+    n_jobs = batch_size(args.sweep_dir)
+    hours = core_hours(table, n_jobs)
+    write_markdown(out / "trials.md", study, table, names, notes, (hours, n_jobs))
     if any(r["state"] == "COMPLETE" for r in table):
         write_best(out / "best.yaml", study)
     log.info("%d trials of study %r: %s", len(table), study.study_name, out)
     for note in notes:
         log.info(note)
-    return {"trials": table, "notes": notes, "out": str(out)}
+    log.info("training cost: %.2f core-hours", hours)
+    return {"trials": table, "notes": notes, "out": str(out), "core_hours": hours}
 
 
 if __name__ == "__main__":

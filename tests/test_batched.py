@@ -11,7 +11,7 @@ import time
 from pathlib import Path
 
 import pytest
-from jobs import EAGER, ROOT, rows, train_job, train_py
+from jobs import EAGER, ROOT, rows, sweep_dirs, train_job, train_py
 
 from mdac.record.directory import EPISODES, EVALS, checkpoint_of
 from mdac.record.files import read_summary
@@ -72,6 +72,15 @@ def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd)
     assert "2 jobs in 2 group(s)" in log
     assert "a group of its own (differs from job 0 in learner.batch_size)" in log
     assert len(list(sweep.rglob("summary.json"))) == 2
+
+
+def test_another_task_than_train_py_s_runs_job_by_job_and_trains_nothing(tmp_path, capfd):
+    # tests/jobs.py's sweep_dirs: Hydra's sweeper and this launcher around a task that only
+    # records each job's directory
+    dirs = sweep_dirs(tmp_path, "hydra/launcher=batched", *COMMON, *SWEEP)
+    assert sorted(dirs) == sorted(where for _, where in JOBS)
+    assert "its jobs run one by one" in "".join(capfd.readouterr())
+    assert not list(tmp_path.rglob("config.yaml")) and not list(tmp_path.rglob("*.csv"))
 
 
 @pytest.mark.slow  # two groups of four jobs and a process (about a minute on a quiet machine)

@@ -122,6 +122,9 @@ def test_a_search_keeps_its_study_in_the_sweep_dir_and_a_second_run_continues_it
     assert {r["maze1 success"] for r in table} == {"0.0"}
     for name in ("optimization_history.png", "param_importances.png"):
         assert (out / name).stat().st_size > 0, report["notes"]
+    seconds = [summary_of(sweep / f"trial{t.number}")["seconds"] for t in again]
+    # the batches of n_jobs=2: trials 0 and 1 in one process, then 2
+    assert report["core_hours"] == pytest.approx((max(seconds[:2]) + seconds[2]) / 3600)
     best = yaml.safe_load((out / "best.yaml").read_text())
     assert best["trial"] == study_of(sweep).best_trial.number
     assert f"learner.gamma={again[best['trial']].params['learner.gamma']!r}" in best["overrides"]

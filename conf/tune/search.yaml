@@ -4,29 +4,18 @@
 # has. A search preset (conf/experiment/tune_<world>_<method>.yaml) adds its world
 # (conf/tune/<world>.yaml: budget per trial, validation, seeds) and its method's own knobs.
 #
-# The keys that change a tensor's shape (replay and batch size, widths, worker, the target in
-# the observation, updates per step) are fixed, so that every batch of n_jobs trials differs
-# only in values and trains as one stacked process through the batched launcher
-# (mdac.config.members): on 2 cores that is what makes a search affordable. Their values are
-# the field's off-policy defaults where they fit the world (batch 128, replay 1e5, TD3
-# modules) and the first setting that learned maze 3 here (../shared/notes: the paper's
-# widths); a study over them is a second search (hydra.sweeper.params on the command line).
+# The keys that change a tensor's shape are fixed (conf/tune/shapes.yaml), so that every
+# batch of n_jobs trials differs only in values and trains as one stacked process through
+# the batched launcher: on 2 cores that is what makes a search affordable. A study over them
+# is a second search (hydra.sweeper.params on the command line).
 defaults:
+  - /tune/shapes
   - override /hydra/sweeper: optuna
   - override /hydra/launcher: batched
-  - override /worker: td3
 
 threads: 1          # one torch thread per process: the search leaves the other core free
 train:
   progress: false
-  updates_per_step: 1
-learner:
-  buffer_size: 100000
-  batch_size: 128
-network:
-  hidden: [100, 20]
-obs:
-  target: false
 
 hydra:
   sweep:

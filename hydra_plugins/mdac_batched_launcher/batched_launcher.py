@@ -56,6 +56,9 @@ ConfigStore.instance().store(
 
 
 GROUP_ENV = "MDAC_BATCHED_GROUP"  # which group an inner launcher's job trains
+# What marks train.py's task function, whose jobs this launcher trains as groups; any other
+# task function (a tool that only composes each job) runs job by job.
+TASK_MARK = "trains_mdac_runs"
 
 
 def train_group(groups: list, compact_at: float | None, cfg: DictConfig) -> list:
@@ -100,8 +103,10 @@ class BatchedLauncher(Launcher):
         from mdac.config.members import group_indices
         from mdac.training.job import JobSpec
 
-        setup_globals()
         assert self.config is not None and self.hydra_context is not None
+        if not getattr(self.task_function, TASK_MARK, False):
+            return self._launch_one_by_one(job_overrides, initial_job_idx)
+        setup_globals()
         configure_log(self.config.hydra.hydra_logging, self.config.hydra.verbose)
         Path(str(self.config.hydra.sweep.dir)).mkdir(parents=True, exist_ok=True)
 
@@ -148,6 +153,17 @@ class BatchedLauncher(Launcher):
                     _return_value=result,
                 )
         return returns
+
+    def _launch_one_by_one(self, job_overrides, initial_job_idx) -> Sequence[JobReturn]:
+        """Each job by Hydra's basic launcher: a task that is not train.py's cannot batch."""
+        from hydra._internal.core_plugins.basic_launcher import BasicLauncher
+
+        log.info("batched launcher: not train.py's task, so its jobs run one by one")
+        basic = BasicLauncher()
+        basic.setup(
+            hydra_context=self.hydra_context, task_function=self.task_function, config=self.config
+        )
+        return basic.launch(job_overrides, initial_job_idx)
 
     def _train_here(self, specs: list) -> tuple[list, JobStatus]:
         """A group in this process: its jobs' summaries, or its error for each."""

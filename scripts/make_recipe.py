@@ -1,0 +1,104 @@
+"""Write a recipe's values from its searches: each method's best trial as
+conf/recipe_values/<recipe>_<method>.yaml (docs/recipe.md).
+
+    python scripts/make_recipe.py maze3 docs/results/search/tune_maze3_{ddpg,double_ddpg,mdac}
+    python scripts/make_recipe.py maze3 docs/results/search/tune_maze3_* --check
+
+Each search's sweep directory holds ``report/best.yaml`` (``scripts/tune_report.py``: the
+study's best trial, its objective and its parameters as overrides) and the trial's own
+record (``trial<k>/config.yaml``, which names its method). The values file is those
+overrides as a config, with a header naming the study, the trial and its objective; the
+recipe's own file (conf/recipe/<recipe>.yaml) holds what every method shares. ``--check``
+writes nothing and fails where a committed file differs from what the searches say.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # this checkout's mdac
+
+VALUES_DIR = ROOT / "conf" / "recipe_values"
+
+
+def best_trial(sweep_dir: Path) -> dict:
+    """The search's best trial: study, trial, objective, overrides and the method it trained."""
+    from mdac.record.directory import CONFIG
+
+    path = sweep_dir / "report" / "best.yaml"
+    if not path.exists():
+        raise SystemExit(f"{path}: missing (python scripts/tune_report.py {sweep_dir} writes it)")
+    best = yaml.safe_load(path.read_text())
+    if not isinstance(best, dict) or not {"study", "trial", "objective", "overrides"} <= set(best):
+        raise SystemExit(f"{path}: not a search's best trial (study, trial, objective, overrides)")
+    config = sweep_dir / f"trial{best['trial']}" / CONFIG
+    try:
+        best["method"] = yaml.safe_load(config.read_text())["method"]["name"]
+    except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
+        raise SystemExit(f"{config}: cannot read the trial's method ({err})") from None
+    return best
+
+
+def values_text(recipe: str, sweep_dir: Path, best: dict) -> str:
+    """The values file: the best trial's overrides as nested keys, each parsed as Hydra would
+    parse the override (a float in full, an int as an int)."""
+    values: dict = {}
+    for override in best["overrides"]:
+        key, _, text = override.partition("=")
+        *parents, leaf = key.split(".")
+        node = values
+        for name in parents:
+            node = node.setdefault(name, {})
+        node[leaf] = yaml.safe_load(text)
+    where = (
+        sweep_dir.resolve().relative_to(ROOT)
+        if sweep_dir.resolve().is_relative_to(ROOT)
+        else sweep_dir
+    )
+    head = (
+        "# @package _global_\n"
+        f"# The {recipe} recipe's values for {best['method']} (conf/recipe/{recipe}.yaml): trial"
+        f" {best['trial']} of study {best['study']},\n"
+        f"# objective {best['objective']:.4f}, the best of its search ({where}).\n"
+        f"# Written by scripts/make_recipe.py {recipe} ...: run it again, do not edit by hand.\n"
+    )
+    return head + yaml.safe_dump(values, sort_keys=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("recipe", help="the recipe's name: conf/recipe/<recipe>.yaml")
+    parser.add_argument("sweep_dirs", nargs="+", type=Path, help="each method's search")
+    parser.add_argument("--check", action="store_true", help="compare, write nothing")
+    args = parser.parse_args(argv)
+    if not (ROOT / "conf" / "recipe" / f"{args.recipe}.yaml").exists():
+        parser.error(f"recipe {args.recipe!r}: no conf/recipe/{args.recipe}.yaml")
+    written, stale, methods = [], [], set()
+    for sweep_dir in args.sweep_dirs:
+        best = best_trial(sweep_dir)
+        if best["method"] in methods:
+            parser.error(f"two searches of {best['method']} ({sweep_dir}): one a method")
+        methods.add(best["method"])
+        path = VALUES_DIR / f"{args.recipe}_{best['method']}.yaml"
+        text = values_text(args.recipe, sweep_dir, best)
+        if args.check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(path)
+        else:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text)
+            written.append(path)
+    for path in written:
+        print(f"wrote {path.relative_to(ROOT)}")
+    for path in stale:
+        print(f"{path.relative_to(ROOT)}: differs from its search", file=sys.stderr)
+    return 1 if stale else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,72 @@
+"""A training recipe (docs/recipe.md): ``recipe=<name>`` trains each method with the values
+of the best trial of that method's own search, in the shapes the searches fixed;
+``recipe=paper``, the default, is the paper's settings."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from mdac.composition import CONF_DIR, compose, missing_plugin, typed
+
+ROOT = Path(__file__).resolve().parents[1]
+SEARCHES = ROOT / "docs" / "results" / "search"
+sys.path.insert(0, str(ROOT / "scripts"))
+make_recipe = importlib.import_module("make_recipe")
+
+METHODS = sorted(p.stem for p in (CONF_DIR / "method").glob("*.yaml"))
+RECIPES = sorted(p.stem for p in (CONF_DIR / "recipe").glob("*.yaml") if p.stem != "paper")
+# What a recipe sets: every key that shapes how a method learns, not its world or budget.
+TRAINING_KEYS = ("learner", "worker", "reward", "network", "obs", "noise")
+
+
+def values_files() -> list[tuple[str, str]]:
+    """(recipe, method) of every recipe's values file."""
+    return [
+        (recipe, method)
+        for recipe in RECIPES
+        for method in METHODS
+        if (CONF_DIR / "recipe_values" / f"{recipe}_{method}.yaml").exists()
+    ]
+
+
+def search_of(recipe: str, method: str) -> Path:
+    return SEARCHES / f"tune_{recipe}_{method}"
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_the_paper_recipe_is_the_default_and_the_schema_s_settings(method):
+    default, paper = (typed(compose(f"method={method}", *r)) for r in ((), ("recipe=paper",)))
+    assert default == paper
+
+
+@pytest.mark.parametrize(("recipe", "method"), values_files())
+def test_a_recipe_trains_a_method_as_the_best_trial_of_its_search_did(recipe, method):
+    best = make_recipe.best_trial(search_of(recipe, method))
+    trial = yaml.safe_load(
+        (search_of(recipe, method) / f"trial{best['trial']}" / "config.yaml").read_text()
+    )
+    config = dataclasses.asdict(typed(compose(f"recipe={recipe}", f"method={method}")))
+    config = json.loads(json.dumps(config))  # as config.yaml holds it: lists, not tuples
+    for key in TRAINING_KEYS:
+        assert config[key] == trial[key], key
+    assert config["train"]["updates_per_step"] == trial["train"]["updates_per_step"]
+
+
+@pytest.mark.parametrize("recipe", RECIPES)
+def test_a_recipe_s_values_files_are_what_its_searches_say(recipe):
+    searches = [search_of(recipe, m) for r, m in values_files() if r == recipe]
+    assert searches, f"recipe {recipe} has no values file (scripts/make_recipe.py)"
+    assert make_recipe.main([recipe, *map(str, searches), "--check"]) == 0
+
+
+def test_a_recipe_without_a_method_s_values_names_the_file_that_would_hold_them():
+    line = missing_plugin("recipe_values/maze3_double_ddpg", ["maze3_mdac"])
+    assert line.startswith("recipe=maze3: it has no values for method=double_ddpg")
+    assert "conf/recipe_values/maze3_double_ddpg.yaml" in line
