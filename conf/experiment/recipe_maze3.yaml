@@ -3,8 +3,9 @@
 # values of the recipe (conf/recipe/maze3.yaml), on maze 3 at the paper's v0 = 40, 10 seeds
 # that no search trained (0-9; the searches used 100-102). The budget: at most the paper's
 # 3000 episodes, and at most 100,000 env steps a seed (a seed that drives plays episodes of up
-# to 800 steps; 3000 of them are days of this machine). One group a method (the methods
-# differ in their modules), two at a time:
+# to 800 steps; 3000 of them are days of this machine). Each seed is a job of its own, so
+# that a seed that has spent its budget leaves its method's stack (hydra.launcher.compact_at);
+# one stacked group a method (the methods differ in their modules), two groups at a time:
 #   python train.py -m +experiment=recipe_maze3
 #   python -m mdac.report multirun/recipe_maze3
 defaults:
@@ -13,7 +14,6 @@ defaults:
   - override /hydra/launcher: batched
 
 experiment: recipe_maze3
-seeds: 10
 speed: 40
 threads: 1
 train:
@@ -30,3 +30,4 @@ hydra:
   sweeper:
     params:
       method: ddpg,double_ddpg,mdac
+      seed: range(0,10)
