@@ -176,6 +176,8 @@ def usage() -> str:
     ]
     for group, options in config_groups().items():
         default = defaults.get(group)
+        if default and "${" in default:  # picked by the others (recipe_values: the recipe's)
+            continue
         name = group if default else f"+{group}"
         listed = ", ".join(options) + (f" (default {default})" if default else "")
         lines += _row(f"  {name}=", listed)

@@ -5,11 +5,13 @@ conf/recipe_values/<recipe>_<method>.yaml (docs/recipe.md).
     python scripts/make_recipe.py maze3 docs/results/search/tune_maze3_* --check
 
 Each search's sweep directory holds ``report/best.yaml`` (``scripts/tune_report.py``: the
-study's best trial, its objective and its parameters as overrides) and the trial's own
-record (``trial<k>/config.yaml``, which names its method). The values file is those
-overrides as a config, with a header naming the study, the trial and its objective; the
-recipe's own file (conf/recipe/<recipe>.yaml) holds what every method shares. ``--check``
-writes nothing and fails where a committed file differs from what the searches say.
+study's best trial and its objective) and the trial's own record (its ``config.yaml``: every
+value it trained with, its method). The values file holds, as that record has them, every
+value of how a method learns that may differ between the members of one stack (the
+learner's, the noise schedule, the progress weights: ``RECIPE_VALUES``), the ones the search
+drew and the ones its preset fixed alike; the recipe's own file (conf/recipe/<recipe>.yaml)
+holds what every method shares (the shapes). ``--check`` writes nothing and fails where a
+committed file differs from what the searches say.
 """
 
 from __future__ import annotations
@@ -26,8 +28,20 @@ sys.path.insert(0, str(ROOT))  # this checkout's mdac
 VALUES_DIR = ROOT / "conf" / "recipe_values"
 
 
+def recipe_values() -> list[str]:
+    """The keys of a method's values: the member values (``mdac.config.members``) of its
+    learner, noise and reward, but the reward's name (the recipe's own file picks it)."""
+    from mdac.config.members import MEMBER_VALUES
+
+    return [
+        k
+        for k in MEMBER_VALUES
+        if k.split(".")[0] in ("learner", "noise", "reward") and k != "reward.name"
+    ]
+
+
 def best_trial(sweep_dir: Path) -> dict:
-    """The search's best trial: study, trial, objective, overrides and the method it trained."""
+    """The search's best trial: study, trial, objective, and its record (``config``)."""
     from mdac.record.directory import CONFIG
 
     path = sweep_dir / "report" / "best.yaml"
@@ -36,25 +50,31 @@ def best_trial(sweep_dir: Path) -> dict:
     best = yaml.safe_load(path.read_text())
     if not isinstance(best, dict) or not {"study", "trial", "objective", "overrides"} <= set(best):
         raise SystemExit(f"{path}: not a search's best trial (study, trial, objective, overrides)")
-    config = sweep_dir / f"trial{best['trial']}" / CONFIG
+    config = sweep_dir / f"trial{best['trial']}" / CONFIG  # the sweeper's trial_subdir
     try:
-        best["method"] = yaml.safe_load(config.read_text())["method"]["name"]
+        best["config"] = yaml.safe_load(config.read_text())
+        best["method"] = best["config"]["method"]["name"]
     except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
-        raise SystemExit(f"{config}: cannot read the trial's method ({err})") from None
+        raise SystemExit(f"{config}: cannot read the trial's record ({err})") from None
     return best
 
 
 def values_text(recipe: str, sweep_dir: Path, best: dict) -> str:
-    """The values file: the best trial's overrides as nested keys, each parsed as Hydra would
-    parse the override (a float in full, an int as an int)."""
+    """The values file: each of ``recipe_values``' keys as the best trial's record has it."""
+    from mdac.config import select
+
     values: dict = {}
-    for override in best["overrides"]:
-        key, _, text = override.partition("=")
+    for key in recipe_values():
         *parents, leaf = key.split(".")
         node = values
         for name in parents:
             node = node.setdefault(name, {})
-        node[leaf] = yaml.safe_load(text)
+        try:
+            node[leaf] = select(best["config"], key)
+        except KeyError:
+            raise SystemExit(
+                f"trial {best['trial']} of {sweep_dir}: its record has no {key}"
+            ) from None
     where = (
         sweep_dir.resolve().relative_to(ROOT)
         if sweep_dir.resolve().is_relative_to(ROOT)

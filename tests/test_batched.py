@@ -57,6 +57,33 @@ def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path,
         assert 0.9 < size / alone_size < 1.1, (where, size, alone_size)
 
 
+def test_a_group_on_a_level_set_goes_on_without_its_finished_job_as_if_each_ran_alone(
+    tmp_path, capfd
+):
+    """Two 2-seed jobs on corridor levels (each robot its own level stream), validated on
+    held-out levels: the faster job ends first, the other goes on in a stack of its own."""
+    common = (
+        *COMMON,
+        "maze=corridor",
+        "maze.levels=4",
+        "seeds=2",
+        "train.episodes=6",
+        "validation.levels=2",
+    )
+    sweep = tmp_path / "sweep"
+    train_py(
+        "-m", "hydra/launcher=batched", *EAGER, *common, "speed=20,40", f"hydra.sweep.dir={sweep}"
+    )
+    assert "2 of 4 seeds of the stack finished" in "".join(capfd.readouterr())
+    for speed in (20, 40):
+        where = f"corridor_levels4/mdac/v0_{speed}/seeds0-1"
+        alone = train_job(tmp_path / "alone" / where, *common, f"speed={speed}")
+        for seed in ("seed0", "seed1"):
+            assert _files(sweep / where / seed) == _files(tmp_path / "alone" / where / seed)
+        summary = read_summary(sweep / where / "summary.json")
+        assert summary["validation"] == alone["validation"], where
+
+
 def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd):
     sweep = tmp_path / "sweep"
     train_py(

@@ -52,7 +52,7 @@ def test_a_refused_value_is_one_line_naming_it_and_exit_status_2(
     [
         (
             "hydra.launcher.compact_at=2",
-            "hydra.launcher.compact_at=2.0: expected a share in (0, 1]",
+            "hydra.launcher.compact_at=2.0: expected a share in (0, 1)",
         ),
         ("hydra.launcher.max_group=0", "hydra.launcher.max_group=0: expected >= 1 or null"),
     ],

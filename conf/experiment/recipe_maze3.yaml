@@ -5,8 +5,10 @@
 # 3000 episodes, and at most 100,000 env steps a seed (a seed that drives plays episodes of up
 # to 800 steps; 3000 of them are days of this machine). Each seed is a job of its own, so
 # that a seed that has spent its budget leaves its method's stack (hydra.launcher.compact_at);
-# one stacked group a method (the methods differ in their modules), two groups at a time:
+# one stacked group a method (the methods differ in their modules), one group after the
+# other, or two at a time (the sweeps extra: joblib):
 #   python train.py -m +experiment=recipe_maze3
+#   python train.py -m +experiment=recipe_maze3 hydra.launcher.inner=joblib +hydra.launcher.inner_params.n_jobs=2
 #   python -m mdac.report multirun/recipe_maze3
 defaults:
   - override /maze: maze3
@@ -23,10 +25,6 @@ train:
 hydra:
   sweep:
     dir: multirun/${experiment}
-  launcher:
-    inner: joblib
-    inner_params:
-      n_jobs: 2
   sweeper:
     params:
       method: ddpg,double_ddpg,mdac

@@ -80,9 +80,9 @@ class BatchedLauncher(Launcher):
 
         if max_group is not None and max_group < 1:
             raise ConfigError(f"hydra.launcher.max_group={max_group}: expected >= 1 or null")
-        if compact_at is not None and not 0 < compact_at <= 1:
+        if compact_at is not None and not 0 < compact_at < 1:
             raise ConfigError(
-                f"hydra.launcher.compact_at={compact_at}: expected a share in (0, 1], or null"
+                f"hydra.launcher.compact_at={compact_at}: expected a share in (0, 1), or null"
             )
         self.max_group, self.inner, self.compact_at = max_group, inner, compact_at
         self.inner_params = dict(inner_params or {})

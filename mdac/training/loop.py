@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 
+import torch
 from torchrl.collectors import Collector
 
 from mdac.agents import make_agent
@@ -67,10 +68,10 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
                             live = run.unfinished()
                             run.checkpoint(live)
                             raise Stopped(stop[0], [j.directory.path for j in live])
+                        run.checkpoint_if_due()
                         if run.compaction_due(compact_at):
                             carried = run.carry()
                             break
-                        run.checkpoint_if_due()
                 finally:
                     collector.shutdown()
                 if carried is None:
@@ -84,6 +85,7 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
                     sum(j.n for j in live),
                 )
                 del collector, stack
+                run.release()  # the old stack's memories go before the new one's are made
                 stack = make_stack([j.config for j in live], live[0].layout)
     finally:
         run.close()
@@ -92,7 +94,11 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
 
 def make_stack(configs: list[RunConfig], layout) -> Stack:
     """Every robot of every seed of every job in one env, the agent of their seeds, and the
-    evaluation worlds (an evaluation slot a seed)."""
+    evaluation worlds (an evaluation slot a seed). Compiled afresh: Dynamo's caches of the
+    stacks before (other shapes, other constants) are dropped, so that a process that
+    trains many stacks (a search's batches, a group's compactions) never reaches Dynamo's
+    recompile limit, past which it would run eagerly, and a call checks one entry's guards."""
+    torch._dynamo.reset()
     env = make_env(configs, layout=layout)
     greedy_world, greedy_streams = greedy_levels(layout, configs)
     seeds = sum(c.seeds for c in configs)

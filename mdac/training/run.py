@@ -178,6 +178,12 @@ class TrainingRun:
             desc=desc,
         )
 
+    def release(self) -> None:
+        """Let go of the stack (``use`` gives the next one)."""
+        assert not self.pending, "evaluations wait on the stack being released"
+        self.env = self.agent = self.eval_env = self.level_env = self.tracker = None
+        self.validation_envs = {}
+
     def names(self, jobs: list[JobState]) -> list[str]:
         """``jobs``' run directories as the group's differ (below their common folder)."""
         common = os.path.commonpath([j.directory.path for j in self.jobs])
