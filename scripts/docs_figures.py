@@ -31,6 +31,12 @@ difference's Stat also has ``.robustly`` (the docs' bold) and ``.resampled_highs
 difference ``.welch_p(metric)``. A row of generalization.json has ``.arm``, ``.levels``,
 ``.label``, ``.on_levels``, ``.welch_p``, ``.holm_p``, ``.tested``.
 
+Recipe searches: ``search(name)``, a search kept under docs/results/search/<name>/ as
+its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
+``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
+``.trials_at_best``; ``search_cost(prefix)``: the core-hours of every kept search whose name
+starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's).
+
 Beside them: ``corridor_family`` (docs/results/corridor_family.json as it is, from
 scripts/family_stats.py), ``metrics`` (``mdac.analysis.metrics``: its settings, e.g.
 ``SUSTAINED_WINDOW``), ``fisher_p(a, b)`` (Fisher's exact test on how many seeds of two
@@ -302,6 +308,22 @@ def fisher_p(a: Stat, b: Stat) -> float:
     return float(fisher_exact([[a.n, a.missing], [b.n, b.missing]]).pvalue)
 
 
+def search(docs: Path, name: str) -> SimpleNamespace:
+    """A recipe search's figures (its report's study.json)."""
+    path = docs / "results" / "search" / name / "report" / "study.json"
+    if not path.exists():
+        raise FigureError(f"no search {name!r}: {path} (python scripts/tune_report.py writes it)")
+    return SimpleNamespace(**json.loads(path.read_text()))
+
+
+def search_cost(docs: Path, prefix: str) -> float:
+    """The training core-hours of the kept searches named ``prefix...``."""
+    names = [p.name for p in sorted((docs / "results" / "search").glob(f"{prefix}*"))]
+    if not names:
+        raise FigureError(f"no search named {prefix}* under docs/results/search")
+    return sum(search(docs, name).core_hours for name in names)
+
+
 def context(docs: Path) -> dict:
     """Every name a placeholder may start from, reading the results under ``docs`` (the
     folder of results/ and results-turn6deg/)."""
@@ -319,4 +341,6 @@ def context(docs: Path) -> dict:
         "metrics": metrics,
         "fisher_p": fisher_p,
         "greedy_after_stable": greedy_after_stable,
+        "search": functools.partial(search, docs),
+        "search_cost": functools.partial(search_cost, docs),
     }

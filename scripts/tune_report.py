@@ -14,7 +14,9 @@ is the sweep directory's name unless ``--study`` says otherwise) and each trial'
 - ``optimization_history.png`` and ``param_importances.png``: Optuna's figures
   (``optuna.visualization.matplotlib``; the importances by Optuna's default evaluator,
   PED-ANOVA in Optuna 5, from at least two completed trials);
-- ``best.yaml``: the best trial, its objective and its parameters as overrides.
+- ``best.yaml``: the best trial, its objective and its parameters as overrides;
+- ``study.json``: the study in figures (its trials, how many completed, the best trial and
+  its objective, the training cost in core-hours), what docs quote (scripts/docs_figures.py).
 
 Needs the ``tune`` extra (pip install -e '.[tune]').
 """
@@ -208,6 +210,25 @@ def write_best(path: Path, study) -> None:
     path.write_text(yaml.safe_dump(record, sort_keys=False))
 
 
+def write_study(path: Path, study, table: list[dict], hours: float, n_jobs: int) -> None:
+    from mdac.analysis.formatting import strict_json
+
+    complete = [r for r in table if r["state"] == "COMPLETE"]
+    best = study.best_trial if complete else None
+    record = {
+        "study": study.study_name,
+        "trials": len(table),
+        "complete": len(complete),
+        "trials_a_batch": n_jobs,
+        "core_hours": hours,
+        "best_trial": None if best is None else best.number,
+        "best_objective": None if best is None else best.value,
+        # ties: Optuna's best_trial is the first trial to reach the best value
+        "trials_at_best": sum(r["objective"] == best.value for r in complete) if best else 0,
+    }
+    path.write_text(strict_json(record) + "\n")
+
+
 def main(argv: list[str] | None = None) -> dict:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("sweep_dir", type=Path, help="the search's sweep directory")
@@ -231,8 +252,10 @@ def main(argv: list[str] | None = None) -> dict:
     n_jobs = batch_size(args.sweep_dir)
     hours = core_hours(table, n_jobs)
     write_markdown(out / "trials.md", study, table, names, notes, (hours, n_jobs))
-    if any(r["state"] == "COMPLETE" for r in table):
+    complete = [r for r in table if r["state"] == "COMPLETE"]
+    if complete:
         write_best(out / "best.yaml", study)
+    write_study(out / "study.json", study, table, hours, n_jobs)
     log.info("%d trials of study %r: %s", len(table), study.study_name, out)
     for note in notes:
         log.info(note)

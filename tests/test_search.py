@@ -125,6 +125,9 @@ def test_a_search_keeps_its_study_in_the_sweep_dir_and_a_second_run_continues_it
     seconds = [summary_of(sweep / f"trial{t.number}")["seconds"] for t in again]
     # the batches of n_jobs=2: trials 0 and 1 in one process, then 2
     assert report["core_hours"] == pytest.approx((max(seconds[:2]) + seconds[2]) / 3600)
+    figures = json.loads((out / "study.json").read_text())  # what the docs quote
+    assert figures["core_hours"] == report["core_hours"] and figures["complete"] == 3
+    assert figures["best_trial"] == study_of(sweep).best_trial.number
     best = yaml.safe_load((out / "best.yaml").read_text())
     assert best["trial"] == study_of(sweep).best_trial.number
     assert f"learner.gamma={again[best['trial']].params['learner.gamma']!r}" in best["overrides"]
