@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9527003819795431
+- learner.tau=0.017777131629356006
+- learner.lr_actor=0.0018540591564766755
+- learner.lr_critic=0.00015952488183010864
+- noise.sigma_init=0.5462899511131157
+- noise.sigma_end=0.019144640211896338
+- noise.anneal_episodes=299
+- reward.progress.steer=0.3648908091424137

@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9872463887182774
+- learner.tau=0.007305402395243441
+- learner.lr_actor=0.0013724529306778103
+- learner.lr_critic=0.0002044908424313187
+- noise.sigma_init=0.7332673121203569
+- noise.sigma_end=0.040482521731090605
+- noise.anneal_episodes=232
+- reward.progress.steer=1.1442775405454972

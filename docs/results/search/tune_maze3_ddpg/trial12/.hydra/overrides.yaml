@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.975026208337886
+- learner.tau=0.0018777311379525629
+- learner.lr_actor=0.0020139649515696387
+- learner.lr_critic=0.0015026132749345483
+- noise.sigma_init=0.4680246871027888
+- noise.sigma_end=0.09315277424076411
+- noise.anneal_episodes=121
+- reward.progress.steer=0.9744797555341418

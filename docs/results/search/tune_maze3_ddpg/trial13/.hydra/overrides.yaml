@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9820481742958501
+- learner.tau=0.009896900024552109
+- learner.lr_actor=0.00035037866114566305
+- learner.lr_critic=0.0006812406012680443
+- noise.sigma_init=0.5452063477585154
+- noise.sigma_end=0.07363655179137328
+- noise.anneal_episodes=170
+- reward.progress.steer=1.7347541156969069

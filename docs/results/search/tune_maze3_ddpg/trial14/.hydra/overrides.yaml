@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9894407697079461
+- learner.tau=0.0020748314155294096
+- learner.lr_actor=0.0005574708515927195
+- learner.lr_critic=0.0005516629580103118
+- noise.sigma_init=0.5679731382247027
+- noise.sigma_end=0.08607601458354731
+- noise.anneal_episodes=206
+- reward.progress.steer=0.027753996932766922

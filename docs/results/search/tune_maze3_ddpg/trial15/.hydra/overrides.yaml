@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.956404299339134
+- learner.tau=0.011050957038454726
+- learner.lr_actor=0.00026930423006250615
+- learner.lr_critic=0.00035418257953820397
+- noise.sigma_init=0.4518589749424843
+- noise.sigma_end=0.08818758896517824
+- noise.anneal_episodes=142
+- reward.progress.steer=1.9813724634060117

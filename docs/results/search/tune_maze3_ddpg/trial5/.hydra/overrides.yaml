@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9240333244264272
+- learner.tau=0.007405989036592359
+- learner.lr_actor=0.0010861432268680221
+- learner.lr_critic=7.455751145604399e-05
+- noise.sigma_init=0.7040952649194556
+- noise.sigma_end=0.09834006771753129
+- noise.anneal_episodes=165
+- reward.progress.steer=1.1946678878657184

@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9008536792784178
+- learner.tau=0.005931199953590064
+- learner.lr_actor=3.676557567865717e-05
+- learner.lr_critic=0.0024571246575721835
+- noise.sigma_init=0.4053026528158584
+- noise.sigma_end=0.09489773067815628
+- noise.anneal_episodes=415
+- reward.progress.steer=1.732578597163397

@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9164507150421151
+- learner.tau=0.0014122031439767141
+- learner.lr_actor=0.0004770970129236303
+- learner.lr_critic=6.502279327509527e-05
+- noise.sigma_init=0.613366117257399
+- noise.sigma_end=0.040844386015201475
+- noise.anneal_episodes=311
+- reward.progress.steer=1.875143167901884

@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.949561131632271
+- learner.tau=0.0016458367889851438
+- learner.lr_actor=6.216816793141903e-05
+- learner.lr_critic=0.0003694252348870441
+- noise.sigma_init=0.4670828560479314
+- noise.sigma_end=0.06376102441259937
+- noise.anneal_episodes=260
+- reward.progress.steer=1.2996102180386846

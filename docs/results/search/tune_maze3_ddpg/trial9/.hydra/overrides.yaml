@@ -1,0 +1,9 @@
+- +experiment=tune_maze3_ddpg
+- learner.gamma=0.9377055002756646
+- learner.tau=0.017694252771364834
+- learner.lr_actor=0.0010278534286184114
+- learner.lr_critic=6.840204324965245e-05
+- noise.sigma_init=0.36290303801127965
+- noise.sigma_end=0.05025330593269344
+- noise.anneal_episodes=375
+- reward.progress.steer=0.5073592973227663
