@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9317085343235137
+- learner.tau=0.002739063632280799
+- learner.lr_actor=4.061982334138517e-05
+- learner.lr_critic=0.0027724412239316766
+- noise.sigma_init=0.18949899904752232
+- noise.sigma_end=0.03221307932041794
+- noise.anneal_episodes=128
+- reward.progress.steer=0.44953987793609085
+- reward.progress.speed=0.7872698298872098

@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9851337754636603
+- learner.tau=0.004908210995171997
+- learner.lr_actor=0.0027965341640849343
+- learner.lr_critic=3.4244068147341183e-05
+- noise.sigma_init=0.3461793153890841
+- noise.sigma_end=0.038095888920385304
+- noise.anneal_episodes=406
+- reward.progress.steer=1.8776078266215435
+- reward.progress.speed=0.6393795929340553

@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9939189908198888
+- learner.tau=0.09925430366922677
+- learner.lr_actor=0.00018245274601815634
+- learner.lr_critic=0.000897359737439099
+- noise.sigma_init=0.3574036170611233
+- noise.sigma_end=0.0574990979587687
+- noise.anneal_episodes=203
+- reward.progress.steer=1.7954155997087278
+- reward.progress.speed=0.45463638815518254

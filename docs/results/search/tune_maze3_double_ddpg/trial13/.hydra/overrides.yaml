@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9525478309169007
+- learner.tau=0.011308860996253042
+- learner.lr_actor=0.0003547410414263925
+- learner.lr_critic=0.0010788754586794225
+- noise.sigma_init=0.49372707507541963
+- noise.sigma_end=0.07109358054106261
+- noise.anneal_episodes=327
+- reward.progress.steer=0.28877779547278615
+- reward.progress.speed=0.5442815403072883

@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9758845275249209
+- learner.tau=0.03108805976783453
+- learner.lr_actor=0.00017921835811195267
+- learner.lr_critic=0.000875311442779573
+- noise.sigma_init=0.4110841558980939
+- noise.sigma_end=0.09071175407080716
+- noise.anneal_episodes=233
+- reward.progress.steer=1.0583984291279918
+- reward.progress.speed=1.145983001419693

@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9566319659958866
+- learner.tau=0.033031073446205976
+- learner.lr_actor=0.0008021537139424714
+- learner.lr_critic=0.00030999997915656506
+- noise.sigma_init=0.5907085957241568
+- noise.sigma_end=0.09271940950329728
+- noise.anneal_episodes=144
+- reward.progress.steer=0.8799862595695972
+- reward.progress.speed=0.2078230349139027

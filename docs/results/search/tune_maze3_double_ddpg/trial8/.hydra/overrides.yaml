@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9829757932652226
+- learner.tau=0.08651299071518219
+- learner.lr_actor=0.0016425187471423516
+- learner.lr_critic=0.0003458060903616939
+- noise.sigma_init=0.2629098295841035
+- noise.sigma_end=0.0011398804277429897
+- noise.anneal_episodes=272
+- reward.progress.steer=0.8047027200747296
+- reward.progress.speed=1.0453493427051392

@@ -1,0 +1,10 @@
+- +experiment=tune_maze3_double_ddpg
+- learner.gamma=0.9454472206012282
+- learner.tau=0.012903661081138168
+- learner.lr_actor=0.0003663475485866619
+- learner.lr_critic=0.0009974988551848618
+- noise.sigma_init=0.5986622018574639
+- noise.sigma_end=0.061968209610343966
+- noise.anneal_episodes=270
+- reward.progress.steer=0.5781500560361754
+- reward.progress.speed=1.9477104824008924
