@@ -28,7 +28,8 @@ missing), ``.n``, ``.of``, ``.missing`` (of - n), ``.values`` (the seeds' values
 ``.seeds`` (how many), ``.episodes`` (each seed's), ``.variant_name`` and ``.cells`` (its
 row of results.md after the label; ``.cells_up_to(metric)`` for a doc's shorter copy). A
 difference's Stat also has ``.robustly`` (the docs' bold) and ``.resampled_highs``; the
-difference ``.welch_p(metric)``. A row of generalization.json has ``.arm``, ``.levels``,
+difference ``.welch_p(metric)`` and ``.holm_p(metric)`` (Holm over the difference's
+metrics). A row of generalization.json has ``.arm``, ``.levels``,
 ``.label``, ``.on_levels``, ``.welch_p``, ``.holm_p``, ``.tested``.
 
 Recipe searches: ``search(name)``, a search kept under docs/results/search/<name>/ as
@@ -57,7 +58,7 @@ from mdac.analysis import formatting, metrics
 from mdac.analysis.generalization import COLUMNS, CONTRASTED
 from mdac.analysis.metrics import METRICS
 from mdac.analysis.rollouts import ZERO_SHOT
-from mdac.analysis.statistics import mean_difference, welch_p
+from mdac.analysis.statistics import holm, mean_difference, welch_p
 
 DIGITS = {m.name: m.digits for m in METRICS} | {k: d for k, _, d in (*COLUMNS, *CONTRASTED)}
 RESAMPLING_SEEDS = range(20)  # the bootstrap seeds a "robust" interval excludes 0 for
@@ -170,6 +171,12 @@ class Difference:
         """Welch's t-test on the two conditions' per-seed values."""
         first, second = self.pair(metric)
         return welch_p([first], [second])
+
+    def holm_p(self, metric: str) -> float:
+        """``welch_p(metric)``, Holm-adjusted over every metric of the difference (a
+        family of tests of one comparison)."""
+        names = list(self.raw["stats"])
+        return holm([self.welch_p(m) for m in names])[names.index(metric)]
 
 
 class DifferenceStat(Stat):
