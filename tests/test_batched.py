@@ -57,6 +57,7 @@ def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path,
         assert 0.9 < size / alone_size < 1.1, (where, size, alone_size)
 
 
+@pytest.mark.slow  # the maze-1 group above pins compaction in the default suite
 def test_a_group_on_a_level_set_goes_on_without_its_finished_job_as_if_each_ran_alone(
     tmp_path, capfd
 ):
