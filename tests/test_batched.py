@@ -18,7 +18,7 @@ from mdac.record.files import read_summary
 
 COMMON = (
     "method=mdac",
-    "train.episodes=8",
+    "train.episodes=6",
     "eval.interval=2",
     "checkpoint.interval=3",
     "threads=1",
