@@ -7,7 +7,8 @@ Reports: every folder of docs/results/ with a results.json by its name (``maze1_
 
 - ``report(method, v0, variant="", maze=None)``: a condition of its results.json
   (``variant``: the exact text, or a name of ``VARIANTS``); ``report.conditions``: all;
-- ``report.difference(maze, variant="")``: mdac - double_ddpg of its ``differences``;
+- ``report.difference(maze, variant="", methods=("mdac", "double_ddpg"))``: first -
+  second of its ``differences``;
   ``report.differences``: all;
 - ``report.definition(metric)``: the metric's definition as results.json gives it;
 - ``report.run(*parts, seed=k)``, ``report.runs(*parts, seeds=None)``: the kept runs (under
@@ -266,10 +267,16 @@ class Report:
             out.append(self._named(Difference(d, first, second)))
         return out
 
-    def difference(self, maze: str, variant: str = "") -> Difference:
+    def difference(
+        self, maze: str, variant: str = "", methods: tuple = ("mdac", "double_ddpg")
+    ) -> Difference:
         variant = self.variants.get(variant, variant)
-        found = [d for d in self.differences if (d.maze, d.variant) == (maze, variant)]
-        return _one(found, f"differences {maze} {variant!r} in {self.name}")
+        found = [
+            d
+            for d in self.differences
+            if (d.maze, d.variant, tuple(d.raw["methods"])) == (maze, variant, tuple(methods))
+        ]
+        return _one(found, f"differences {maze} {variant!r} {'-'.join(methods)} in {self.name}")
 
     def definition(self, metric: str) -> str:
         return self.results["metrics"][metric]
