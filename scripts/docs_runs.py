@@ -9,7 +9,9 @@ that reached the target, the greedy evaluations that did); ``.noise_end`` (the l
 with exploration noise) and ``.successes_after_noise``; ``.seconds`` (the job's training
 time, summary.json); ``.final_greedy_success`` (its final greedy episode arrived);
 ``.final_successes`` and ``.final_collisions`` (in its last 100 episodes, the report's
-"final"); ``.greedy_rate_from(episode)``. Runs, a list of them: ``.successes`` pooled,
+"final"), ``.earlier_successes`` (in the 100 before); ``.greedy_rate_from(episode)``. Runs,
+a list of them: ``.successes`` pooled, ``.success_rate("final" | "earlier")`` (the mean
+over seeds of those training success rates),
 ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
 evaluations: success.png's curve). Episodes: ``.count``, ``.first``, ``.final``,
 ``.after(e)``, ``.before(e)``, ``.between(a, b)`` (bounds excluded).
@@ -83,6 +85,8 @@ class Run:
     final_greedy_success = property(lambda self: bool(self.summary["final_greedy"]["success"]))
     final_collisions = property(lambda self: int(sum(self.episodes["collision"][-LAST:])))
     final_successes = property(lambda self: int(sum(self.episodes["success"][-LAST:])))
+    # the LAST episodes before those: is the success rate still rising at the run's end?
+    earlier_successes = property(lambda self: int(sum(self.episodes["success"][-2 * LAST : -LAST])))
 
     def _reached(self, table: dict, key: str) -> Episodes:
         return Episodes(e for e, s in zip(table["episode"], table[key], strict=True) if s > 0)
@@ -108,6 +112,12 @@ class Runs(list):
 
     def __add__(self, other) -> Runs:
         return Runs([*self, *other])
+
+    def success_rate(self, which: str = "final") -> float:
+        """The mean over seeds of the training success rate in the last ``LAST`` episodes
+        (``which="final"``) or the ``LAST`` before them (``"earlier"``)."""
+        counts = [getattr(run, f"{which}_successes") for run in self]
+        return sum(counts) / LAST / len(counts)
 
     def greedy_peak(self, window: int) -> float:
         rates = np.array([run.evals["success_rate"] for run in self])
