@@ -67,11 +67,6 @@ def job(cfg) -> dict:
         _leave(reason, USAGE_ERROR)
 
 
-# hydra/launcher=batched trains the jobs of this task as groups (mdac.training.job.run_jobs);
-# another task function it runs job by job, as Hydra's basic launcher would.
-job.trains_mdac_runs = True  # the batched launcher's TASK_MARK
-
-
 def _remove_if_empty(run_dir: Path) -> None:
     """Hydra makes the run directory (and its train.log) before the job runs: a job refused
     before it wrote anything (its lock aside) leaves no empty run directory behind."""
@@ -216,8 +211,12 @@ def main() -> None:
     try:
         import hydra
 
+        from hydra_plugins.mdac_batched_launcher.batched_launcher import TASK_MARK
         from mdac.composition import CONF_DIR, CONF_NAME, register
 
+        # hydra/launcher=batched trains this task's jobs as groups (run_jobs); any other task
+        # it runs job by job, as Hydra's basic launcher would
+        setattr(job, TASK_MARK, True)
         register()  # the schema (mdac/config/) conf/config.yaml is composed onto, its resolvers
         with _errors_raised():
             hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name=CONF_NAME)(job)()

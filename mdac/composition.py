@@ -126,7 +126,8 @@ def default_options() -> dict[str, str]:
     import yaml
 
     defaults = yaml.safe_load((CONF_DIR / f"{CONF_NAME}.yaml").read_text())["defaults"]
-    # an entry such as ``optional recipe_values@_global_: ${recipe}_${method}`` names its group
+    # an entry such as ``recipe_values@_global_: ${recipe}_${method}`` names its group before
+    # the package (and after Hydra's ``optional``)
     group = lambda key: key.removeprefix("optional ").partition("@")[0]
     return {group(k): v for d in defaults if isinstance(d, dict) for k, v in d.items()}
 

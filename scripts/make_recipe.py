@@ -8,7 +8,7 @@ Each search's sweep directory holds ``report/best.yaml`` (``scripts/tune_report.
 study's best trial and its objective) and the trial's own record (its ``config.yaml``: every
 value it trained with, its method). The values file holds, as that record has them, every
 value of how a method learns that may differ between the members of one stack (the
-learner's, the noise schedule, the progress weights: ``RECIPE_VALUES``), the ones the search
+learner's, the noise schedule, the progress weights: ``recipe_values``), the ones the search
 drew and the ones its preset fixed alike; the recipe's own file (conf/recipe/<recipe>.yaml)
 holds what every method shares (the shapes). ``--check`` writes nothing and fails where a
 committed file differs from what the searches say.
@@ -61,16 +61,12 @@ def best_trial(sweep_dir: Path) -> dict:
 
 def values_text(recipe: str, sweep_dir: Path, best: dict) -> str:
     """The values file: each of ``recipe_values``' keys as the best trial's record has it."""
-    from mdac.config import select
+    from mdac.config import put, select
 
     values: dict = {}
     for key in recipe_values():
-        *parents, leaf = key.split(".")
-        node = values
-        for name in parents:
-            node = node.setdefault(name, {})
         try:
-            node[leaf] = select(best["config"], key)
+            put(values, key, select(best["config"], key))
         except KeyError:
             raise SystemExit(
                 f"trial {best['trial']} of {sweep_dir}: its record has no {key}"

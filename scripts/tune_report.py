@@ -210,10 +210,12 @@ def write_best(path: Path, study) -> None:
     path.write_text(yaml.safe_dump(record, sort_keys=False))
 
 
-def write_study(path: Path, study, table: list[dict], hours: float, n_jobs: int) -> None:
+def write_study(
+    path: Path, study, table: list[dict], complete: list[dict], hours: float, n_jobs: int
+) -> None:
+    """``complete``: the rows of ``table`` whose trial completed."""
     from mdac.analysis.formatting import strict_json
 
-    complete = [r for r in table if r["state"] == "COMPLETE"]
     best = study.best_trial if complete else None
     record = {
         "study": study.study_name,
@@ -255,7 +257,7 @@ def main(argv: list[str] | None = None) -> dict:
     complete = [r for r in table if r["state"] == "COMPLETE"]
     if complete:
         write_best(out / "best.yaml", study)
-    write_study(out / "study.json", study, table, hours, n_jobs)
+    write_study(out / "study.json", study, table, complete, hours, n_jobs)
     log.info("%d trials of study %r: %s", len(table), study.study_name, out)
     for note in notes:
         log.info(note)

@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from mdac.composition import CONF_DIR, compose, missing_plugin, typed
+from mdac.record.directory import CONFIG
 
 ROOT = Path(__file__).resolve().parents[1]
 SEARCHES = ROOT / "docs" / "results" / "search"
@@ -50,7 +51,7 @@ def test_the_paper_recipe_is_the_default_and_the_schema_s_settings(method):
 def test_a_recipe_trains_a_method_as_the_best_trial_of_its_search_did(recipe, method):
     best = make_recipe.best_trial(search_of(recipe, method))
     trial = yaml.safe_load(
-        (search_of(recipe, method) / f"trial{best['trial']}" / "config.yaml").read_text()
+        (search_of(recipe, method) / f"trial{best['trial']}" / CONFIG).read_text()
     )
     config = dataclasses.asdict(typed(compose(f"recipe={recipe}", f"method={method}")))
     config = json.loads(json.dumps(config))  # as config.yaml holds it: lists, not tuples

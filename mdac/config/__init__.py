@@ -27,6 +27,7 @@ from mdac.config.run_config import (
     make_config,
     mapping_keys,
     omegaconf_message,
+    put,
     select,
 )
 from mdac.config.sections import (
@@ -86,6 +87,7 @@ __all__ = [
     "make_config",
     "mapping_keys",
     "omegaconf_message",
+    "put",
     "select",
     "algorithm_names",
     "missing_backend",

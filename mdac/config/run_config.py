@@ -285,6 +285,15 @@ def select(node: dict, key: str):
     return node
 
 
+def put(node: dict, key: str, value) -> None:
+    """``value`` at a dotted key of a nested mapping, the sections on the way made as needed
+    (``select``'s inverse)."""
+    *parents, leaf = key.split(".")
+    for part in parents:
+        node = node.setdefault(part, {})
+    node[leaf] = value
+
+
 def config_from_dict(raw: dict) -> RunConfig:
     """A nested mapping (a resolved ``conf/`` composition, or a checkpoint's record) -> the
     typed config. ``method`` may be a built-in method's name. A type error names its key."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-from mdac.config import RENAMED_KEYS, ConfigError, RunConfig, config_from_dict
+from mdac.config import RENAMED_KEYS, ConfigError, RunConfig, config_from_dict, put
 
 # Where the settings of checkpoints written before this schema (one flat record) live now.
 _FLAT_KEYS = {
@@ -51,11 +51,7 @@ def stored_config(raw: dict) -> RunConfig:
         for name, value in raw.items():
             if name not in _FLAT_KEYS:
                 raise ConfigError(f"unknown training setting {name!r} in a checkpoint")
-            *parents, leaf = _FLAT_KEYS[name].split(".")
-            node = nested
-            for part in parents:
-                node = node.setdefault(part, {})
-            node[leaf] = value
+            put(nested, _FLAT_KEYS[name], value)
         maze = nested.setdefault("maze", {})
         maze["name"] = Path(str(maze.get("layout", "maze1"))).stem
         raw = nested

@@ -92,6 +92,10 @@ class JobState:
         """Its slots in the stack."""
         return range(self.offset, self.offset + self.n)
 
+    def robots(self, per_seed: int) -> slice:
+        """Its robots in the stack's env (``per_seed`` robots a seed, seed after seed)."""
+        return slice(self.offset * per_seed, (self.offset + self.n) * per_seed)
+
 
 class Stack(NamedTuple):
     """What the jobs that train together step: one env of every robot of every seed, one
@@ -351,7 +355,7 @@ class TrainingRun:
         }
         parts = []
         for j in jobs:
-            mine = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
+            mine = j.robots(self.robots)
             own = slice_seeds(agent, j.offset, j.n, len(self.slots))
             parts.append((j, own, {k: v[mine].clone() for k, v in robots.items()}))
         return parts
@@ -360,11 +364,11 @@ class TrainingRun:
         self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
         rng = rng_state()
         for j, agent, robots in self._parts(jobs):
-            mine = slice(j.offset * self.robots, (j.offset + j.n) * self.robots)
             j.counters.seconds = j.seconds_before + time.perf_counter() - self.started
             j.counters.advance()
             if self.level_env is not None:  # every robot is inside an episode it began
-                j.counters.level_episodes = (self.level_env.level_episodes[mine] - 1).tolist()
+                episodes = self.level_env.level_episodes[j.robots(self.robots)]
+                j.counters.level_episodes = (episodes - 1).tolist()
             payload = checkpoint_payload(
                 agent=agent,
                 counters=j.counters,
