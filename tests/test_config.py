@@ -108,6 +108,8 @@ def test_method_configs_match_the_built_in_methods():
         (["learner.adam_eps=0"], r"learner.adam_eps must be a finite number > 0"),
         (["network.activation=sigmoid"], r"network.activation='sigmoid': expected one of"),
         (["network.activation=1"], r"network.activation='1': expected one of"),
+        (["reward.arrival=nan"], r"^reward.arrival must be finite, got nan"),
+        (["reward.arrival=1e39"], r"reward.arrival=1e\+39: not a finite float32 number"),
     ],
 )
 def test_invalid_configs_fail_naming_the_key(overrides, message):

@@ -1,5 +1,5 @@
 """The paper's future work as switches of the one code path: TD3 workers, per-module
-rewards, the target in the observation, per-module exploration noise. Each composes with
+rewards, the target in the observation, per-module exploration noise, an arrival bonus. Each composes with
 every method and maze, trains and resumes exactly on both paths, and is refused where it
 makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_stacked_path.py)."""
 
@@ -30,6 +30,7 @@ SWITCHES = {
         "noise.per_module.speed.sigma_init=0.2",
         "noise.per_module.speed.anneal_episodes=2",
     ],
+    "reward.arrival": ["reward.arrival=2.0"],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -42,6 +43,7 @@ AS_KEYS = {
     "reward=per_module": ["reward.name=per_module", "reward.progress.speed=1.0"],
     "obs.target=true": ["obs.target=true"],
     "noise.per_module": SWITCHES["noise.per_module"],
+    "reward.arrival": SWITCHES["reward.arrival"],
 }
 
 
@@ -284,3 +286,38 @@ def test_make_config_refuses_the_groups_it_cannot_read():
     for override in ("maze=maze3", "worker=td3", "reward=per_module"):
         with pytest.raises(ConfigError, match=rf"{override}: make_config does not read"):
             make_config(override)
+
+
+def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
+    """reward.arrival is added to the shared reward where a step reaches the target, before a
+    module's own progress term; 0 keeps the paper's reward bit for bit, on both paths."""
+    from tensordict import TensorDict
+
+    from mdac.agents.storage import stored_steps
+    from mdac.methods import get_method
+
+    n = 4
+    reward = torch.tensor([[0.001], [-1.0], [-0.3], [0.001]])
+    success = torch.tensor([[False], [False], [True], [False]])
+    progress = torch.full((n, 1), 0.01)
+    steps = TensorDict(
+        {
+            "manager": torch.zeros(n, 1),
+            "steer": torch.zeros(n, 1),
+            "speed_cmd": torch.zeros(n, 1),
+            "speed_on": torch.ones(n, 1, dtype=torch.bool),
+            "next": {"reward": reward, "success": success, "progress": progress},
+        },
+        batch_size=[n],
+    )
+    mdac = get_method("mdac")
+    paper = stored_steps(mdac, steps, {})
+    assert all(torch.equal(paper[m].reward, reward) for m in mdac.modules)
+    bonus = stored_steps(mdac, steps, {"speed": 0.5}, arrival=2.0)
+    want = reward + 2.0 * success.float()
+    assert torch.equal(bonus["steer"].reward, want) and torch.equal(bonus["manager"].reward, want)
+    assert torch.equal(bonus["speed"].reward, want + 0.5 * progress)
+    for stacked in (True, False):
+        s = config("method=mdac", "reward.arrival=2.0")
+        s.train.stacked = stacked
+        assert make_agent(s, 25).arrival == 2.0

@@ -28,6 +28,7 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
         robots_per_seed=robots,
         device=first.device,
         algorithm=first.worker,
+        arrival=first.reward.arrival,  # not a member value: one for the whole group
     )
     if not first.train.stacked:
         return ReferenceAgent(

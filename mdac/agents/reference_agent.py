@@ -125,11 +125,12 @@ class ReferenceAgent(SeedBookkeeping):
         device: str | torch.device = "cpu",
         algorithm: AlgorithmConfig | None = None,
         progress_weights: dict[str, float] | None = None,
+        arrival: float = 0.0,
     ):
         algorithm = algorithm or AlgorithmConfig()
         nets = make_networks(method, obs_dim, network, algorithm.twin_critics, device)
         super().__init__(method, [seed], robots_per_seed, noise, device)
-        self.progress_weights = progress_weights or {}
+        self.progress_weights, self.arrival = progress_weights or {}, arrival
         self.policy = make_policy(method, nets["actor"], self.exploration.modules)
         self.eval_policy = self.policy  # evaluation turns the noise modules off
         critic_groups = [g for g in ("critic", "critic2") if g in nets]
@@ -143,7 +144,9 @@ class ReferenceAgent(SeedBookkeeping):
     def store(self, steps: TensorDictBase) -> None:
         if not bool(self.live[0]):
             return
-        for m, mine in stored_steps(self.method, steps, self.progress_weights).items():
+        for m, mine in stored_steps(
+            self.method, steps, self.progress_weights, self.arrival
+        ).items():
             self.learners[m].store(steps, mine)
 
     def update(self) -> Losses:

@@ -118,8 +118,10 @@ class StackedAgent(SeedBookkeeping):
         compile_update: bool = False,
         algorithm: AlgorithmConfig | None = None,
         progress_weights: dict[str, float] | list[dict[str, float]] | None = None,
+        arrival: float = 0.0,
     ):
         super().__init__(method, seeds, robots_per_seed, noise, device)
+        self.arrival = arrival  # one for the whole stack: reward.arrival is a group key
         learners = _per_seed(learner, len(self.seeds), "learner")
         for key in ("buffer_size", "batch_size"):
             if len({getattr(c, key) for c in learners}) > 1:
@@ -227,7 +229,7 @@ class StackedAgent(SeedBookkeeping):
         """``steps`` as the memory's fields (S, E, ...) and which module stores which (S, K, E)."""
         S, E, K = len(self.seeds), self.robots, len(self.modules)
         nxt = steps.get("next")
-        mine = stored_steps(self.method, steps, self.progress_weights)
+        mine = stored_steps(self.method, steps, self.progress_weights, self.arrival)
         fields = {
             "observation": steps.get("observation").view(S, E, -1),
             "action": torch.cat([mine[m].action for m in self.modules], -1).view(S, E, K),

@@ -6,7 +6,10 @@ worker) stores only the steps on which its gate opened, i.e. on which it acted (
 "The three methods"; the gate: ``mdac.methods.GATES``). With ``reward=per_module`` a
 module's stored reward is the shared one plus its weight x the env's ``progress`` of that
 step (``module_reward``). A module's weight is a float, or (the seeds of a stacked group
-weighting it differently) a tensor of one weight per step's robot.
+weighting it differently) a tensor of one weight per step's robot. ``reward.arrival``
+(``arrived``) adds its bonus to the shared reward of every step that reaches the target,
+before any module's own term: the paper's success reward is negative, so without a bonus a
+timeout pays more than an arrival.
 
 Both update paths call ``stored_steps`` and only lay its answer out their own way: the
 reference path into one TorchRL ``ReplayBuffer`` per module, the stacked path into one
@@ -43,6 +46,12 @@ def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: W
     return reward if not weight else reward + weight * progress
 
 
+def arrived(reward: torch.Tensor, success: torch.Tensor, arrival: float) -> torch.Tensor:
+    """The shared reward plus ``arrival`` on the steps that reach the target (``success``,
+    (N, 1) bool); ``arrival`` 0 leaves the paper's reward, the same bits."""
+    return reward + arrival * success.to(reward.dtype) if arrival else reward
+
+
 def weighted(progress_weights: dict[str, Weight]) -> bool:
     """Does any module learn from progress? (A weight per robot is one that differs between
     robots, so some robot's is not 0: no look at its values, no device sync per step.)"""
@@ -50,11 +59,14 @@ def weighted(progress_weights: dict[str, Weight]) -> bool:
 
 
 def stored_steps(
-    method: Method, steps: TensorDictBase, progress_weights: dict[str, Weight]
+    method: Method,
+    steps: TensorDictBase,
+    progress_weights: dict[str, Weight],
+    arrival: float = 0.0,
 ) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""
     nxt = steps.get("next")
-    reward = nxt.get("reward")
+    reward = arrived(nxt.get("reward"), nxt.get("success"), arrival)
     progress = nxt.get("progress") if weighted(progress_weights) else None
     out = {}
     for m in method.modules:

@@ -194,6 +194,8 @@ class RunConfig:
         for m, w in r.weights().items():
             if not math.isfinite(w):
                 raise ConfigError(f"reward.progress.{m} must be finite, got {w}")
+        if not math.isfinite(r.arrival):
+            raise ConfigError(f"reward.arrival must be finite, got {r.arrival}")
         if r.name == "shared" and weighted:
             keys = ", ".join(f"reward.progress.{m}={w}" for m, w in weighted.items())
             raise ConfigError(f"{keys} needs reward=per_module (reward=shared is the paper's)")

@@ -293,6 +293,10 @@ class RewardConfig:
     # target (envs.physics.MazePhysics: sums to ~1 over an episode that reaches the target)
     name: str = "shared"
     progress: ModuleWeights = section_field(ModuleWeights)
+    # added to every module's stored reward on the step that reaches the target (0: the
+    # paper). The paper's success reward, -steps / divisor, is negative, so without it a
+    # robot that survives to max_steps earns more than one that arrives (docs/recipe.md)
+    arrival: float = 0.0
 
     def weights(self) -> dict[str, float]:
         return dataclasses.asdict(self.progress)
