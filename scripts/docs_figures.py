@@ -338,6 +338,27 @@ def search_cost(docs: Path, prefix: str) -> float:
     return sum(search(docs, name).core_hours for name in names)
 
 
+@functools.cache
+def route(maze: str) -> SimpleNamespace:
+    """A paper maze's shortest route for the robot (the progress reward's geodesic from the
+    start) and how many steps it takes at the lowest speed, against the maze's max_steps."""
+    from envs.layout import geodesic_field, grid_node, resolve_layout
+    from envs.robot import DT, SPEED_RATE_MIN
+
+    layout = resolve_layout(maze)
+    xs, ys, dist = geodesic_field(layout)
+    length = float(dist[grid_node(xs, ys, *layout.start[:2])])
+    lowest = SPEED_RATE_MIN * layout.settings.v0
+    return SimpleNamespace(
+        length=length,
+        lowest_speed=lowest,
+        lowest_step=lowest * DT,  # the distance a step covers at the lowest speed
+        steps_at_lowest=math.ceil(length / (lowest * DT)),
+        max_steps=layout.settings.max_steps,
+        settings=layout.settings,  # its rewards (envs.layout.MazeSettings)
+    )
+
+
 def context(docs: Path) -> dict:
     """Every name a placeholder may start from, reading the results under ``docs`` (the
     folder of results/ and results-turn6deg/)."""
@@ -357,4 +378,5 @@ def context(docs: Path) -> dict:
         "greedy_after_stable": greedy_after_stable,
         "search": functools.partial(search, docs),
         "search_cost": functools.partial(search_cost, docs),
+        "route": route,
     }

@@ -9,7 +9,12 @@ that reached the target, the greedy evaluations that did); ``.noise_end`` (the l
 with exploration noise) and ``.successes_after_noise``; ``.seconds`` (the job's training
 time, summary.json); ``.final_greedy_success`` (its final greedy episode arrived);
 ``.final_successes`` and ``.final_collisions`` (in its last 100 episodes, the report's
-"final"), ``.earlier_successes`` (in the 100 before); ``.greedy_rate_from(episode)``. Runs,
+"final"), ``.earlier_successes`` (in the 100 before); ``.greedy_rate_from(episode)``;
+how its final greedy episode ended: ``.final_greedy_timed_out`` (at the world's max_steps,
+no wall touched), ``.final_greedy_speed``, ``.final_greedy_route_left`` (the share of the
+route to the target still ahead of where it stopped, by the progress reward's own geodesic:
+``envs.physics.MazePhysics.geodesic_fraction``); ``.final_speed`` (the mean speed of its last
+100 training episodes). Runs,
 a list of them: ``.successes`` pooled, ``.success_rate("final" | "earlier")`` (the mean
 over seeds of those training success rates),
 ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
@@ -26,8 +31,10 @@ import math
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from mdac.analysis.metrics import LAST
+from mdac.record.directory import GREEDY
 
 
 class NoEpisode(LookupError):
@@ -66,6 +73,14 @@ class Episodes:
 
 
 @functools.cache
+def _physics(maze: str):
+    """A paper maze's physics with its geodesic to the target (the progress reward's)."""
+    from envs import MazeEnv
+
+    return MazeEnv(maze, batch_size=[1], progress=True).physics
+
+
+@functools.cache
 def _csv(path: Path) -> dict[str, list[float]]:
     with path.open() as f:
         rows = list(csv.DictReader(f))
@@ -87,6 +102,20 @@ class Run:
     final_successes = property(lambda self: int(sum(self.episodes["success"][-LAST:])))
     # the LAST episodes before those: is the success rate still rising at the run's end?
     earlier_successes = property(lambda self: int(sum(self.episodes["success"][-2 * LAST : -LAST])))
+
+    final_speed = property(lambda self: float(np.mean(self.episodes["mean_speed"][-LAST:])))
+    final_greedy_speed = property(lambda self: self.summary["final_greedy"]["mean_speed"])
+
+    @property
+    def final_greedy_timed_out(self) -> bool:
+        greedy, world = self.summary["final_greedy"], self.summary["world"]
+        return not greedy["success"] and greedy["steps"] >= world["settings"]["max_steps"]
+
+    @property
+    def final_greedy_route_left(self) -> float:
+        end = _csv(self.folder / GREEDY)
+        xy = torch.tensor([[end["x"][-1], end["y"][-1]]])
+        return float(_physics(self.summary["world"]["name"]).geodesic_fraction(xy)[0])
 
     def _reached(self, table: dict, key: str) -> Episodes:
         return Episodes(e for e, s in zip(table["episode"], table[key], strict=True) if s > 0)
@@ -118,6 +147,14 @@ class Runs(list):
         (``which="final"``) or the ``LAST`` before them (``"earlier"``)."""
         counts = [getattr(run, f"{which}_successes") for run in self]
         return sum(counts) / LAST / len(counts)
+
+    def final_greedy_timeouts(self) -> Runs:
+        """The seeds whose final greedy episode ran out of time (``final_greedy_timed_out``)."""
+        return Runs(run for run in self if run.final_greedy_timed_out)
+
+    def mean(self, figure: str) -> float:
+        """The mean over seeds of a Run's figure (``"final_greedy_speed"``, ...)."""
+        return float(np.mean([getattr(run, figure) for run in self]))
 
     def greedy_peak(self, window: int) -> float:
         rates = np.array([run.evals["success_rate"] for run in self])
