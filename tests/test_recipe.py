@@ -11,10 +11,11 @@ import sys
 from pathlib import Path
 
 import pytest
-import yaml
 
 from mdac.composition import CONF_DIR, compose, missing_plugin, typed
 from mdac.record.directory import CONFIG
+from mdac.record.files import recorded_config
+from mdac.record.upgrade import stored_config
 
 ROOT = Path(__file__).resolve().parents[1]
 SEARCHES = ROOT / "docs" / "results" / "search"
@@ -25,6 +26,11 @@ METHODS = sorted(p.stem for p in (CONF_DIR / "method").glob("*.yaml"))
 RECIPES = sorted(p.stem for p in (CONF_DIR / "recipe").glob("*.yaml") if p.stem != "paper")
 # What a recipe sets: every key that shapes how a method learns, not its world or budget.
 TRAINING_KEYS = ("learner", "worker", "reward", "network", "obs", "noise")
+
+
+def as_recorded(config) -> dict:
+    """A typed config as config.yaml holds it: lists, not tuples."""
+    return json.loads(json.dumps(dataclasses.asdict(config)))
 
 
 def values_files() -> list[tuple[str, str]]:
@@ -50,11 +56,11 @@ def test_the_paper_recipe_is_the_default_and_the_schema_s_settings(method):
 @pytest.mark.parametrize(("recipe", "method"), values_files())
 def test_a_recipe_trains_a_method_as_the_best_trial_of_its_search_did(recipe, method):
     best = make_recipe.best_trial(search_of(recipe, method))
-    trial = yaml.safe_load(
-        (search_of(recipe, method) / f"trial{best['trial']}" / CONFIG).read_text()
-    )
-    config = dataclasses.asdict(typed(compose(f"recipe={recipe}", f"method={method}")))
-    config = json.loads(json.dumps(config))  # as config.yaml holds it: lists, not tuples
+    # The trial's record read as a resume reads it: today's schema, a key added since at its
+    # default (reward.arrival: 0, what the trial trained with).
+    record = search_of(recipe, method) / f"trial{best['trial']}" / CONFIG
+    trial = as_recorded(stored_config(recorded_config(record)))
+    config = as_recorded(typed(compose(f"recipe={recipe}", f"method={method}")))
     for key in TRAINING_KEYS:
         assert config[key] == trial[key], key
     assert config["train"]["updates_per_step"] == trial["train"]["updates_per_step"]

@@ -5,3 +5,4 @@
 # modules keep the shared reward. docs/training.md has the formula.
 name: per_module
 progress: {manager: 0.0, steer: 0.0, speed: 1.0}
+arrival: 0.0  # no bonus on arriving (reward.arrival: docs/training.md)

@@ -94,6 +94,13 @@ def write_config(path: Path, resolved: dict, history: list[dict]) -> None:
     write_atomic(path, OmegaConf.to_yaml(OmegaConf.create({**resolved, "history": history})))
 
 
+def recorded_config(path: Path) -> dict:
+    """The config part of a config.yaml (``write_config``): without its world, code and
+    history. ``mdac.record.upgrade.stored_config`` reads it into today's schema."""
+    recorded = OmegaConf.to_container(OmegaConf.load(path))
+    return {k: v for k, v in recorded.items() if k not in ("world", "code", "history")}
+
+
 def read_config(path: Path) -> str:
     """config.yaml's text, as the run wrote it (the report identifies a run by it)."""
     return Path(path).read_text()
