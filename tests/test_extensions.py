@@ -118,13 +118,17 @@ def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides,
         composed(*overrides).check()
 
 
-# By default every switch at once, on both paths: a switch whose state a checkpoint lost
-# (TD3's second critic and delay, a module's own reward or noise schedule, the observation's
-# target) breaks that run's equality too. Each switch alone, on both paths, under -m slow.
+# By default every switch at once, on the default (stacked) path: a switch whose state a
+# checkpoint lost (TD3's second critic and delay, a module's own reward or noise schedule, the
+# observation's target) breaks that run's equality too. The same on the reference path, and
+# each switch alone on both paths, under -m slow (the reference path's own resume stays in
+# the default suite: test_training.py).
 ALL_SWITCHES = "all-switches"
 AS_KEYS[ALL_SWITCHES] = [key for switch in SWITCHES for key in AS_KEYS[switch]]
 PATH_CASES = [
-    (sw, stacked) if sw == ALL_SWITCHES else pytest.param(sw, stacked, marks=pytest.mark.slow)
+    (sw, stacked)
+    if (sw, stacked) == (ALL_SWITCHES, "true")
+    else pytest.param(sw, stacked, marks=pytest.mark.slow)
     for sw in (ALL_SWITCHES, *SWITCHES)
     for stacked in ("true", "false")
 ]
