@@ -37,7 +37,14 @@ Recipe searches: ``search(name)``, a search kept under docs/results/search/<name
 its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
 ``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
 ``.trials_at_best``; ``search_cost(prefix)``: the core-hours of every kept search whose name
-starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's).
+starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's); ``trial_runs(name, k)``: the
+kept seeds of its trial k, as Runs (scripts/docs_runs.py).
+
+Conditions of two reports (the same condition trained two ways): ``compare(first, second,
+metric)``, first - second over their seeds (``.signed``, bootstrap CI) and ``.welch_p``.
+A paper maze's route: ``route(maze)``, ``.length`` (the progress reward's geodesic from the
+start), ``.lowest_rate``, ``.lowest_speed``, ``.lowest_step``, ``.steps_at_lowest`` (the
+steps it takes at the lowest speed), ``.max_steps``, ``.settings`` (its rewards).
 
 Beside them: ``corridor_family`` (docs/results/corridor_family.json as it is, from
 scripts/family_stats.py), ``metrics`` (``mdac.analysis.metrics``: its settings, e.g.
@@ -330,12 +337,31 @@ def search(docs: Path, name: str) -> SimpleNamespace:
     return SimpleNamespace(**json.loads(path.read_text()))
 
 
+def trial_runs(docs: Path, name: str, trial: int) -> Runs:
+    """The kept seeds of one trial of a recipe search (docs/results/search/<name>/trial<k>)."""
+    folder = docs / "results" / "search" / name / f"trial{trial}"
+    runs = Runs(Run(p.parent) for p in sorted(folder.glob("seed*/episodes.csv")))
+    if not runs:
+        raise FigureError(f"no kept seeds of trial {trial} in {folder}")
+    return runs
+
+
 def search_cost(docs: Path, prefix: str) -> float:
     """The training core-hours of the kept searches named ``prefix...``."""
     names = [p.name for p in sorted((docs / "results" / "search").glob(f"{prefix}*"))]
     if not names:
         raise FigureError(f"no search named {prefix}* under docs/results/search")
     return sum(search(docs, name).core_hours for name in names)
+
+
+def compare(first: Condition, second: Condition, metric: str) -> SimpleNamespace:
+    """``metric`` of two conditions of different reports (the same condition trained two
+    ways): first - second over their seeds, bootstrap CI (``.signed``) and Welch's p."""
+    a, b = (getattr(c, metric).values for c in (first, second))
+    stat = mean_difference(a, b)
+    return SimpleNamespace(
+        signed=formatting.interval(stat, DIGITS[metric], signed=True), welch_p=welch_p([a], [b])
+    )
 
 
 @functools.cache
@@ -351,6 +377,7 @@ def route(maze: str) -> SimpleNamespace:
     lowest = SPEED_RATE_MIN * layout.settings.v0
     return SimpleNamespace(
         length=length,
+        lowest_rate=SPEED_RATE_MIN,  # the lowest speed as a share of v0
         lowest_speed=lowest,
         lowest_step=lowest * DT,  # the distance a step covers at the lowest speed
         steps_at_lowest=math.ceil(length / (lowest * DT)),
@@ -378,5 +405,7 @@ def context(docs: Path) -> dict:
         "greedy_after_stable": greedy_after_stable,
         "search": functools.partial(search, docs),
         "search_cost": functools.partial(search_cost, docs),
+        "trial_runs": functools.partial(trial_runs, docs),
         "route": route,
+        "compare": compare,
     }

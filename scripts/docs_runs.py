@@ -14,7 +14,8 @@ how its final greedy episode ended: ``.final_greedy_timed_out`` (at the world's 
 no wall touched), ``.final_greedy_speed``, ``.final_greedy_route_left`` (the share of the
 route to the target still ahead of where it stopped, by the progress reward's own geodesic:
 ``envs.physics.MazePhysics.geodesic_fraction``); ``.final_speed`` (the mean speed of its last
-100 training episodes). Runs,
+100 training episodes), ``.final_noise`` (its last episode's noise scale), ``.played``
+(the episodes it trained), ``.config`` (its config.yaml). Runs,
 a list of them: ``.successes`` pooled, ``.success_rate("final" | "earlier")`` (the mean
 over seeds of those training success rates),
 ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
@@ -32,9 +33,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
+import yaml
 
 from mdac.analysis.metrics import LAST
-from mdac.record.directory import GREEDY
+from mdac.record.directory import CONFIG, GREEDY
 
 
 class NoEpisode(LookupError):
@@ -103,13 +105,21 @@ class Run:
     # the LAST episodes before those: is the success rate still rising at the run's end?
     earlier_successes = property(lambda self: int(sum(self.episodes["success"][-2 * LAST : -LAST])))
 
+    config = property(lambda self: yaml.safe_load((self.folder / CONFIG).read_text()))
+    played = property(lambda self: len(self.episodes["episode"]))  # episodes it trained
+    final_noise = property(lambda self: self.episodes["noise_scale"][-1])  # its last episode's
     final_speed = property(lambda self: float(np.mean(self.episodes["mean_speed"][-LAST:])))
     final_greedy_speed = property(lambda self: self.summary["final_greedy"]["mean_speed"])
 
     @property
     def final_greedy_timed_out(self) -> bool:
-        greedy, world = self.summary["final_greedy"], self.summary["world"]
-        return not greedy["success"] and greedy["steps"] >= world["settings"]["max_steps"]
+        """Its final greedy episode ran to max_steps without arriving, and its last step
+        moved: a collision leaves the robot where it was (MAZES.md, step 4)."""
+        greedy, settings = self.summary["final_greedy"], self.summary["world"]["settings"]
+        if greedy["success"] or greedy["steps"] < settings["max_steps"]:
+            return False
+        path = _csv(self.folder / GREEDY)
+        return (path["x"][-1], path["y"][-1]) != (path["x"][-2], path["y"][-2])
 
     @property
     def final_greedy_route_left(self) -> float:
@@ -154,6 +164,8 @@ class Runs(list):
 
     def mean(self, figure: str) -> float:
         """The mean over seeds of a Run's figure (``"final_greedy_speed"``, ...)."""
+        if not self:
+            raise NoEpisode(f"no runs to take the mean {figure} of")
         return float(np.mean([getattr(run, figure) for run in self]))
 
     def greedy_peak(self, window: int) -> float:

@@ -321,7 +321,31 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
     want = reward + 2.0 * success.float()
     assert torch.equal(bonus["steer"].reward, want) and torch.equal(bonus["manager"].reward, want)
     assert torch.equal(bonus["speed"].reward, want + 0.5 * progress)
+    # What each path's memory holds of one arriving step: the bonus, in every module's row.
+    arriving = TensorDict(
+        {
+            "observation": torch.rand(1, 25),
+            "manager": torch.ones(1, 1),
+            "steer": torch.zeros(1, 1),
+            "speed_cmd": torch.zeros(1, 1),
+            "speed_on": torch.ones(1, 1, dtype=torch.bool),
+            "next": {
+                "observation": torch.rand(1, 25),
+                "reward": torch.full((1, 1), -0.25),
+                "success": torch.ones(1, 1, dtype=torch.bool),
+                "terminated": torch.ones(1, 1, dtype=torch.bool),
+                "done": torch.ones(1, 1, dtype=torch.bool),
+            },
+        },
+        batch_size=[1],
+    )
     for stacked in (True, False):
         s = config("method=mdac", "reward.arrival=2.0")
         s.train.stacked = stacked
-        assert make_agent(s, 25).arrival == 2.0
+        agent = make_agent(s, 25)
+        agent.store(arriving)
+        if stacked:
+            held = [float(agent.memory.data["reward"][0, k, 0, 0]) for k in range(3)]
+        else:
+            held = [float(agent.learners[m].buffer[0]["next", "reward"]) for m in mdac.modules]
+        assert held == [1.75, 1.75, 1.75], stacked

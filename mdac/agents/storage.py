@@ -8,8 +8,8 @@ module's stored reward is the shared one plus its weight x the env's ``progress`
 step (``module_reward``). A module's weight is a float, or (the seeds of a stacked group
 weighting it differently) a tensor of one weight per step's robot. ``reward.arrival``
 (``arrived``) adds its bonus to the shared reward of every step that reaches the target,
-before any module's own term: the paper's success reward is negative, so without a bonus a
-timeout pays more than an arrival.
+before any module's own term (why: docs/world-notes.md, "The rewards pay a timeout more than
+an arrival").
 
 Both update paths call ``stored_steps`` and only lay its answer out their own way: the
 reference path into one TorchRL ``ReplayBuffer`` per module, the stacked path into one
@@ -46,10 +46,14 @@ def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: W
     return reward if not weight else reward + weight * progress
 
 
-def arrived(reward: torch.Tensor, success: torch.Tensor, arrival: float) -> torch.Tensor:
-    """The shared reward plus ``arrival`` on the steps that reach the target (``success``,
-    (N, 1) bool); ``arrival`` 0 leaves the paper's reward, the same bits."""
-    return reward + arrival * success.to(reward.dtype) if arrival else reward
+def arrived(next_step: TensorDictBase, arrival: float) -> torch.Tensor:
+    """The shared reward plus ``arrival`` on the steps that reach the target (the env's
+    ``success`` flag, read only with a bonus to add); 0 leaves the paper's reward, the same
+    bits."""
+    reward = next_step.get("reward")
+    if not arrival:
+        return reward
+    return reward + arrival * next_step.get("success").to(reward.dtype)
 
 
 def weighted(progress_weights: dict[str, Weight]) -> bool:
@@ -66,7 +70,7 @@ def stored_steps(
 ) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""
     nxt = steps.get("next")
-    reward = arrived(nxt.get("reward"), nxt.get("success"), arrival)
+    reward = arrived(nxt, arrival)
     progress = nxt.get("progress") if weighted(progress_weights) else None
     out = {}
     for m in method.modules:

@@ -16,7 +16,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from envs.layout import LayoutError
 from envs.levels import is_level_set
-from mdac.config import mapping_keys
+from mdac.config import RunConfig, mapping_keys
 from mdac.record import upgrade
 from mdac.record.directory import CONFIG, SEED_FILES, SeedDirectory, job_of, seed_record_dirs
 from mdac.record.files import UnreadableRun, commits_of, read_columns, read_config, read_summary
@@ -118,8 +118,16 @@ def _variants(configs: dict[Path, dict]) -> dict[Path, str]:
         for k in keys:
             if k not in f and any(_within_recorded(configs[job], m, k) for m in mapping_keys()):
                 f[k] = "null"
-    # A key some jobs lack (written by code older than the setting) counts only where the
-    # jobs that have it disagree: those jobs ran with the default of their time.
+    # A key some jobs lack (written by code older than the setting) takes the schema's
+    # default, which by rule is what the code did before the key existed (a switch's default
+    # is the behaviour it switches from: reward.arrival=0 is the reward without a bonus);
+    # outside maze.*, whose defaults are each maze's own. A key the schema no longer has
+    # counts only where the jobs that have it disagree.
+    defaults = _flat(dataclasses.asdict(RunConfig()))
+    for f in flat.values():
+        for k in keys:
+            if k not in f and k in defaults and not k.startswith("maze."):
+                f[k] = defaults[k]
     differing = [
         k
         for k in keys

@@ -294,8 +294,7 @@ class RewardConfig:
     name: str = "shared"
     progress: ModuleWeights = section_field(ModuleWeights)
     # added to every module's stored reward on the step that reaches the target (0: the
-    # paper). The paper's success reward, -steps / divisor, is negative, so without it a
-    # robot that survives to max_steps earns more than one that arrives (docs/recipe.md)
+    # paper's reward; why one may want it: docs/world-notes.md)
     arrival: float = 0.0
 
     def weights(self) -> dict[str, float]:
