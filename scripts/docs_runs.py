@@ -15,7 +15,7 @@ no wall touched), ``.final_greedy_speed``, ``.final_greedy_route_left`` (the sha
 route to the target still ahead of where it stopped, by the progress reward's own geodesic:
 ``envs.physics.MazePhysics.geodesic_fraction``); ``.final_speed`` (the mean speed of its last
 100 training episodes), ``.final_noise`` (its last episode's noise scale), ``.played``
-(the episodes it trained), ``.config`` (its config.yaml). Runs,
+(the episodes it trained), ``.config`` (the config its config.yaml records). Runs,
 a list of them: ``.successes`` pooled, ``.success_rate("final" | "earlier")`` (the mean
 over seeds of those training success rates),
 ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
@@ -33,10 +33,10 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
 
 from mdac.analysis.metrics import LAST
 from mdac.record.directory import CONFIG, GREEDY
+from mdac.record.files import recorded_config
 
 
 class NoEpisode(LookupError):
@@ -105,7 +105,7 @@ class Run:
     # the LAST episodes before those: is the success rate still rising at the run's end?
     earlier_successes = property(lambda self: int(sum(self.episodes["success"][-2 * LAST : -LAST])))
 
-    config = property(lambda self: yaml.safe_load((self.folder / CONFIG).read_text()))
+    config = property(lambda self: recorded_config(self.folder / CONFIG))
     played = property(lambda self: len(self.episodes["episode"]))  # episodes it trained
     final_noise = property(lambda self: self.episodes["noise_scale"][-1])  # its last episode's
     final_speed = property(lambda self: float(np.mean(self.episodes["mean_speed"][-LAST:])))

@@ -1,7 +1,8 @@
 """The paper's future work as switches of the one code path: TD3 workers, per-module
-rewards, the target in the observation, per-module exploration noise, an arrival bonus. Each composes with
-every method and maze, trains and resumes exactly on both paths, and is refused where it
-makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in test_stacked_path.py)."""
+rewards, the target in the observation, per-module exploration noise, an arrival bonus. Each
+composes with every method and maze, trains and resumes exactly on both paths, and is refused
+where it makes no sense (the TD3 update itself is pinned to TorchRL's TD3Loss in
+test_stacked_path.py)."""
 
 from __future__ import annotations
 
