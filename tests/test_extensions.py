@@ -32,6 +32,7 @@ SWITCHES = {
         "noise.per_module.speed.anneal_episodes=2",
     ],
     "reward.arrival": ["reward.arrival=2.0"],
+    "noise.anneal_frames": ["noise.per_module.steer.anneal_frames=60"],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -45,6 +46,7 @@ AS_KEYS = {
     "obs.target=true": ["obs.target=true"],
     "noise.per_module": SWITCHES["noise.per_module"],
     "reward.arrival": SWITCHES["reward.arrival"],
+    "noise.anneal_frames": SWITCHES["noise.anneal_frames"],
 }
 
 
@@ -110,6 +112,16 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
         (
             ["noise.per_module.speed.anneal_episodes=-1"],
             r"noise.per_module.speed.anneal_episodes must be >= 0",
+        ),
+        (["noise.anneal_frames=0"], r"^noise.anneal_frames must be >= 1 or null"),
+        (
+            ["noise.per_module.steer.anneal_frames=-5"],
+            r"noise.per_module.steer.anneal_frames must be >= 1 or null",
+        ),
+        (
+            ["noise.anneal_frames=500", "noise.per_module.speed.anneal_episodes=2"],
+            r"noise.per_module.speed.anneal_episodes=2 would be set aside: speed's noise "
+            r"anneals over anneal_frames=500",
         ),
         (["maze.episodes=0"], r"maze.episodes must be >= 1"),
     ],
@@ -278,11 +290,28 @@ def test_noise_per_module_sets_each_modules_schedule_apart():
         assert (scale(0, "manager"), scale(0, "steer"), scale(0, "speed")) == pytest.approx(
             (0.2, 0.5, 0.5)
         )
-        agent.anneal(0)
+        agent.anneal(0, 100)
         assert scale(0, "manager") == pytest.approx(0.18)
         assert scale(0, "steer") == pytest.approx(0.45)
         assert scale(0, "speed") == pytest.approx(0.25)  # its own, shorter horizon
         assert agent.noise_scale(0) == pytest.approx(0.45)  # the CSVs': the steering's
+
+
+def test_a_run_anneals_its_noise_over_the_steps_its_episodes_took(tmp_path):
+    """Each episode's noise_scale in episodes.csv is sigma at the frames the seed had
+    driven when its previous episode ended (the run loop passes its own counter)."""
+    s = config(
+        "noise.sigma_init=0.5",
+        "noise.sigma_end=0.1",
+        "noise.anneal_frames=150",
+        "train.episodes=12",
+    )
+    run_job(s, tmp_path)
+    episodes = rows(tmp_path / "episodes.csv")
+    frames_before = [0] + [int(r["frames"]) for r in episodes[:-1]]
+    expected = [0.5 - 0.4 * min(f / 150, 1.0) for f in frames_before]
+    assert [float(r["noise_scale"]) for r in episodes] == pytest.approx(expected, abs=1e-6)
+    assert frames_before[-1] > 150 and float(episodes[-1]["noise_scale"]) == pytest.approx(0.1)
 
 
 def test_make_config_refuses_the_groups_it_cannot_read():

@@ -42,6 +42,7 @@ MEMBERS = {
         "noise.anneal_episodes=5",
         "noise.per_module.manager.sigma_init=0.8",
     ),
+    "noise in steps": ("seed=6", "noise.anneal_frames=40", "noise.sigma_end=0.1"),
     "progress": ("seed=4", "reward.name=per_module", "reward.progress.steer=1.0"),
     "speed": ("seed=5", "speed=30"),
     "speed as a maze setting": ("seed=1", "maze.settings.v0=50"),
@@ -77,7 +78,7 @@ def drive(members, steps: int) -> tuple[dict[str, torch.Tensor], object]:
             for _ in range(members[0].train.updates_per_step):
                 agent.update()
             for robot in flat["next", "done"].reshape(-1).nonzero().flatten().tolist():
-                agent.anneal(robot // robots)
+                agent.anneal(robot // robots, (t + 1) * robots)
             seen.append(
                 {
                     "observation": flat["next", "observation"],

@@ -152,12 +152,37 @@ def test_greedy_policy_is_deterministic_and_noise_anneals_per_episode(stacked):
     noisy = agent.policy(td.clone())["steer"]
     assert not torch.equal(noisy, a["steer"])  # exploration on outside evaluation
     assert agent.noise_scale(0) == pytest.approx(0.5)
-    for _ in range(2):
-        agent.anneal(0)
+    for frames in (300, 600):  # the steps are not its unit: anneal_frames is null
+        agent.anneal(0, frames)
     assert agent.noise_scale(0) == pytest.approx(0.25)
     for _ in range(10):
-        agent.anneal(0)
+        agent.anneal(0, 10**6)
     assert agent.noise_scale(0) == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize("stacked", [True, False])
+def test_noise_anneals_over_a_seeds_env_steps_where_anneal_frames_is_set(stacked):
+    s = config(
+        "method=mdac",
+        f"seeds={2 if stacked else 1}",  # the reference path trains one seed
+        "noise.sigma_init=0.4",
+        "noise.sigma_end=0.1",
+        "noise.anneal_episodes=1",  # set aside: the schedule is in steps
+        "noise.anneal_frames=1000",
+        "noise.per_module.speed.anneal_frames=500",
+        f"train.stacked={stacked}",
+    )
+    agent = make_agent(s, obs_dim=25)
+    agent.anneal(0, 250)  # seed 0, one episode of 250 steps; seed 1 still at the start
+    assert agent.noise_scale(0) == pytest.approx(0.4 - 0.3 * 0.25)
+    assert agent.noise_scale(0, "speed") == pytest.approx(0.4 - 0.3 * 0.5)
+    if stacked:
+        assert agent.noise_scale(1) == pytest.approx(0.4)
+    resumed = make_agent(s, obs_dim=25)
+    resumed.load_state_dict(agent.state_dict())
+    assert resumed.noise_scale(0) == agent.noise_scale(0)  # mid-anneal: the steps were kept
+    agent.anneal(0, 5000)
+    assert agent.noise_scale(0) == pytest.approx(0.1)  # flat after the anneal
 
 
 def test_gated_method_rejects_a_missing_module():

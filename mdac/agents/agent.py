@@ -46,8 +46,8 @@ class TrainingAgent(Protocol):
 
     def noise_scale(self, i: int, module: str = "steer") -> float: ...
 
-    def anneal(self, i: int) -> None:
-        """Seed i finished an episode (its exploration noise decays)."""
+    def anneal(self, i: int, frames: int) -> None:
+        """Seed i finished an episode at ``frames`` env steps (its exploration noise decays)."""
 
     def freeze(self, i: int) -> None:
         """Seed i spent its budget: it stores and learns nothing more."""
@@ -94,9 +94,10 @@ class SeedBookkeeping:
     def noise_scale(self, i: int, module: str = "steer") -> float:
         return self.exploration.scale(i, module)
 
-    def anneal(self, i: int) -> None:
-        """Seed i finished an episode: its noise decays linearly towards sigma_end."""
-        self.exploration.anneal(i)
+    def anneal(self, i: int, frames: int) -> None:
+        """Seed i finished an episode at ``frames`` env steps: its noise decays linearly
+        towards sigma_end."""
+        self.exploration.anneal(i, frames)
 
     def freeze(self, i: int) -> None:
         """Seed i spent its budget: it stores and learns nothing more. Which seeds learn is

@@ -8,7 +8,11 @@ numbers per seed that do not depend on the other seeds (``SeedStream``), so that
 batched run is a separate run of seed k. A single run is the case S = 1.
 
 Sigma decays linearly from ``sigma_init`` to ``sigma_end`` over ``anneal_episodes`` of the
-seed's finished episodes (``sigma_at``, the one annealing formula); each module has its own
+seed's finished episodes, or, where ``anneal_frames`` is set, over that many of the seed's
+env steps (``sigma_at``, the one annealing formula). Either way sigma changes only when an
+episode ends, so every episode is played at one noise scale (the CSVs' ``noise_scale``). A
+budget in steps (``train.frames``) ends a seed after however many episodes its driving
+takes; a schedule in steps is the one that is sure to have annealed by then. Each module has its own
 schedule (the same for all by default; ``noise.per_module`` sets them apart), and the seeds
 of a stacked group each their member's.
 """
@@ -66,9 +70,20 @@ class SeedStream:
             self._refill()  # the generators are then where the next chunk starts
 
 
-def sigma_at(episodes: int, sigma_init: float, sigma_end: float, anneal_episodes: int) -> float:
-    """The noise scale after ``episodes`` finished episodes: linear, then flat."""
-    frac = min(episodes / max(1, anneal_episodes), 1.0)
+def sigma_at(
+    episodes: int,
+    frames: int,
+    sigma_init: float,
+    sigma_end: float,
+    anneal_episodes: int,
+    anneal_frames: int | None,
+) -> float:
+    """The noise scale after ``episodes`` finished episodes and ``frames`` env steps: linear
+    in the schedule's unit (steps where ``anneal_frames`` is set, else episodes), then flat."""
+    if anneal_frames is None:
+        frac = min(episodes / max(1, anneal_episodes), 1.0)
+    else:
+        frac = min(frames / anneal_frames, 1.0)
     return sigma_init + (sigma_end - sigma_init) * frac
 
 
@@ -100,7 +115,7 @@ def explores() -> bool:
 class Exploration:
     """The noise of every module of S seeds: per module and seed a schedule, a sigma per
     seed and a stream per module. ``schedules``: module -> {sigma_init, sigma_end,
-    anneal_episodes}, for every seed, or a list of such, one per seed."""
+    anneal_episodes, anneal_frames}, for every seed, or a list of such, one per seed."""
 
     def __init__(
         self,
@@ -113,20 +128,22 @@ class Exploration:
         per_seed = [schedules] * len(seeds) if isinstance(schedules, dict) else list(schedules)
         if len(per_seed) != len(seeds):
             raise ValueError(f"{len(per_seed)} noise schedules for {len(seeds)} seeds")
-        self.schedules = {  # module -> per seed (sigma_init, sigma_end, anneal_episodes)
+        self.schedules = {  # module -> per seed (sigma_init, sigma_end, anneal_episodes, _frames)
             m: [
                 (
                     float(seed[m]["sigma_init"]),
                     float(seed[m]["sigma_end"]),
                     int(seed[m]["anneal_episodes"]),
+                    None if seed[m].get("anneal_frames") is None else int(seed[m]["anneal_frames"]),
                 )
                 for seed in per_seed
             ]
             for m in action_keys
         }
         self.episodes = [0] * len(seeds)  # each seed's finished episodes
+        self.frames = [0] * len(seeds)  # each seed's env steps when its last episode ended
         self.sigma = {
-            m: torch.tensor([init for init, _, _ in self.schedules[m]], device=device)
+            m: torch.tensor([sched[0] for sched in self.schedules[m]], device=device)
             for m in action_keys
         }
         self.streams = {
@@ -144,22 +161,29 @@ class Exploration:
         """Seed i's noise scale of ``module`` (the CSVs' ``noise_scale``: the steering's)."""
         return float(self.sigma[module][i])
 
-    def anneal(self, i: int) -> None:
-        """Seed i finished an episode."""
+    def anneal(self, i: int, frames: int) -> None:
+        """Seed i finished an episode, at ``frames`` env steps of its own."""
         self.episodes[i] += 1
+        self.frames[i] = int(frames)
+        self._set_sigma(i)
+
+    def _set_sigma(self, i: int) -> None:
         for m, sigma in self.sigma.items():
-            sigma[i] = sigma_at(self.episodes[i], *self.schedules[m][i])
+            sigma[i] = sigma_at(self.episodes[i], self.frames[i], *self.schedules[m][i])
 
     def state_dict(self) -> dict:
         return {
             "episodes": self.episodes,
+            "frames": self.frames,
             "streams": {m: s.state_dict() for m, s in self.streams.items()},
         }
 
     def load_state_dict(self, state: dict) -> None:
         self.episodes = list(state["episodes"])
-        for i, n in enumerate(self.episodes):
-            for m, sigma in self.sigma.items():
-                sigma[i] = sigma_at(n, *self.schedules[m][i])
+        # A checkpoint from before noise.anneal_frames holds no frames: its run annealed in
+        # episodes, and a resume cannot change the schedule (noise.* is its identity).
+        self.frames = list(state.get("frames", [0] * len(self.episodes)))
+        for i in range(len(self.episodes)):
+            self._set_sigma(i)
         for m, stream in self.streams.items():
             stream.load_state_dict(state["streams"][m])

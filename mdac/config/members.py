@@ -42,6 +42,7 @@ MEMBER_VALUES = (
     "noise.sigma_init",  # the noise schedule: per seed and module (mdac.agents.exploration)
     "noise.sigma_end",
     "noise.anneal_episodes",
+    "noise.anneal_frames",
     "noise.per_module",
     "maze.noise_anneal_episodes",  # only the default of noise.anneal_episodes
     "reward.name",  # names what the weights say (shared: all zero)

@@ -229,6 +229,19 @@ class RunConfig:
             if n["anneal_episodes"] < 0:
                 key = f"noise.per_module.{module}" if "anneal_episodes" in own else "noise"
                 raise ConfigError(f"{key}.anneal_episodes must be >= 0, got {n['anneal_episodes']}")
+            if n["anneal_frames"] is not None and n["anneal_frames"] < 1:
+                key = f"noise.per_module.{module}" if "anneal_frames" in own else "noise"
+                raise ConfigError(
+                    f"{key}.anneal_frames must be >= 1 or null (anneal in episodes), got "
+                    f"{n['anneal_frames']}"
+                )
+            if n["anneal_frames"] is not None and "anneal_episodes" in own:
+                raise ConfigError(
+                    f"noise.per_module.{module}.anneal_episodes={own['anneal_episodes']} would "
+                    f"be set aside: {module}'s noise anneals over anneal_frames="
+                    f"{n['anneal_frames']} env steps (set noise.per_module.{module}.anneal_frames "
+                    "instead)"
+                )
 
 
 def identity_keys(cls=RunConfig, prefix: str = "") -> list[str]:

@@ -221,6 +221,7 @@ class ModuleNoise:  # one module's schedule; null: the shared value (noise.sigma
     sigma_init: float | None = None  # this module's noise.sigma_init
     sigma_end: float | None = None  # this module's noise.sigma_end
     anneal_episodes: int | None = None  # this module's noise.anneal_episodes
+    anneal_frames: int | None = None  # this module's noise.anneal_frames
 
 
 @dataclasses.dataclass
@@ -235,6 +236,7 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
     sigma_init: float = 0.5  # standard deviation at the start
     sigma_end: float = 0.0  # ... decaying linearly to this
     anneal_episodes: int | None = None  # over this many episodes; null: the maze's
+    anneal_frames: int | None = None  # over this many of a seed's env steps instead; null: episodes
     # Each module's own schedule, where set (e.g. noise.per_module.manager.sigma_init=0.2)
     per_module: PerModuleNoise = section_field(PerModuleNoise)
 
@@ -247,8 +249,9 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
         }
 
     def schedule(self, module: str) -> dict:
-        """``module``'s sigma_init, sigma_end and anneal_episodes."""
-        shared = {k: getattr(self, k) for k in ("sigma_init", "sigma_end", "anneal_episodes")}
+        """``module``'s sigma_init, sigma_end, anneal_episodes and anneal_frames."""
+        keys = ("sigma_init", "sigma_end", "anneal_episodes", "anneal_frames")
+        shared = {k: getattr(self, k) for k in keys}
         return shared | self.own(module)
 
 

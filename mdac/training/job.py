@@ -86,10 +86,15 @@ def _announce(start: RunStart) -> str:
     its maze group's budget: the line shows which)."""
     c, settings = start.config, start.layout.settings
     how = "resuming" if start.restored is not None else "training"
+    anneal = (
+        f"noise.anneal_episodes={c.noise.anneal_episodes}"
+        if c.noise.anneal_frames is None
+        else f"noise.anneal_frames={c.noise.anneal_frames}"
+    )
     return (
         f"{how} {c.method.name} on {c.maze.name} ({start.world.get('source', c.maze.family)}) "
         f"at v0 {settings.v0:g}, train.episodes={c.train.episodes} (a seed), "
-        f"noise.anneal_episodes={c.noise.anneal_episodes}; run directory: {start.directory.path}"
+        f"{anneal}; run directory: {start.directory.path}"
     )
 
 

@@ -282,7 +282,7 @@ class TrainingRun:
             episode = c.episodes
             row.update(episode=episode, frames=c.frames, noise_scale=self.agent.noise_scale(i))
             job.writer.episode(k, row)
-            self.agent.anneal(i)
+            self.agent.anneal(i, c.frames)
             self.recent.append(row["success"])
             self._log_episode(job, k, i, row, losses)
             interval = job.config.eval.interval
