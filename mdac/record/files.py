@@ -89,8 +89,18 @@ def read_summary(path: Path) -> dict | None:
     return summary
 
 
+# config.yaml's keys beside the config's own: the world and code a run started with, and
+# its history (every start and resume).
+RECORD_KEYS = ("world", "code", "history")
+
+
+def config_record(config: dict, world: dict, code: dict) -> dict:
+    """What config.yaml fixes at a run's start: the resolved config, its world and code."""
+    return {**config, "world": world, "code": code}
+
+
 def write_config(path: Path, resolved: dict, history: list[dict]) -> None:
-    """config.yaml: the resolved config (with world and code) and the run's history so far."""
+    """config.yaml: ``config_record``'s dict and the run's history so far."""
     write_atomic(path, OmegaConf.to_yaml(OmegaConf.create({**resolved, "history": history})))
 
 
@@ -98,7 +108,7 @@ def recorded_config(path: Path) -> dict:
     """The config part of a config.yaml (``write_config``): without its world, code and
     history. ``mdac.record.upgrade.stored_config`` reads it into today's schema."""
     recorded = OmegaConf.to_container(OmegaConf.load(path))
-    return {k: v for k, v in recorded.items() if k not in ("world", "code", "history")}
+    return {k: v for k, v in recorded.items() if k not in RECORD_KEYS}
 
 
 def read_config(path: Path) -> str:

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 from mdac.config import RunConfig
 from mdac.record.checkpoint import counters_of
+from mdac.record.files import config_record
 from mdac.training.loggers import close_logger, make_logger
 from mdac.training.loop import train
 from mdac.training.run import Job
@@ -107,7 +108,7 @@ def _resume_step(start: RunStart) -> int:
 def _job(start: RunStart, hydra_files: dict[str, str] | None) -> Job:
     """A started job's Hydra files, logger and resolved config: written now, as it trains."""
     config, directory = start.config, start.directory
-    resolved = {**dataclasses.asdict(config), "world": start.world, "code": start.code}
+    resolved = config_record(dataclasses.asdict(config), start.world, start.code)
     if hydra_files:
         directory.hydra.mkdir(exist_ok=True)
         for name, text in hydra_files.items():
