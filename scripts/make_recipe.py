@@ -17,6 +17,8 @@ committed file differs from what the searches say.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
 import sys
 from pathlib import Path
 
@@ -41,8 +43,13 @@ def recipe_values() -> list[str]:
 
 
 def best_trial(sweep_dir: Path) -> dict:
-    """The search's best trial: study, trial, objective, and its record (``config``)."""
+    """The search's best trial: study, trial, objective, and its record (``config``), read
+    as a resume reads it: today's schema, a key added since the search at its default (the
+    behaviour the trial trained with)."""
+    from mdac.config import ConfigError
     from mdac.record.directory import CONFIG
+    from mdac.record.files import recorded_config
+    from mdac.record.upgrade import stored_config
 
     path = sweep_dir / "report" / "best.yaml"
     if not path.exists():
@@ -52,9 +59,10 @@ def best_trial(sweep_dir: Path) -> dict:
         raise SystemExit(f"{path}: not a search's best trial (study, trial, objective, overrides)")
     config = sweep_dir / f"trial{best['trial']}" / CONFIG  # the sweeper's trial_subdir
     try:
-        best["config"] = yaml.safe_load(config.read_text())
+        record = stored_config(recorded_config(config))
+        best["config"] = json.loads(json.dumps(dataclasses.asdict(record)))  # lists, not tuples
         best["method"] = best["config"]["method"]["name"]
-    except (OSError, yaml.YAMLError, KeyError, TypeError) as err:
+    except (OSError, yaml.YAMLError, ValueError, ConfigError, KeyError, TypeError) as err:
         raise SystemExit(f"{config}: cannot read the trial's record ({err})") from None
     return best
 

@@ -299,12 +299,14 @@ def test_noise_per_module_sets_each_modules_schedule_apart():
 
 def test_a_run_anneals_its_noise_over_the_steps_its_episodes_took(tmp_path):
     """Each episode's noise_scale in episodes.csv is sigma at the frames the seed had
-    driven when its previous episode ended (the run loop passes its own counter)."""
+    driven when its previous episode ended: its robots' env steps (two robots here, so
+    not the loop's steps), the unit of train.frames."""
     s = config(
         "noise.sigma_init=0.5",
         "noise.sigma_end=0.1",
         "noise.anneal_frames=150",
         "train.episodes=12",
+        "train.num_envs=2",
     )
     run_job(s, tmp_path)
     episodes = rows(tmp_path / "episodes.csv")

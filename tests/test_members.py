@@ -139,6 +139,9 @@ def test_each_member_of_a_group_equals_its_own_run_bitwise(steps, memory):
     first = group[0]["reward"]
     assert all(not torch.equal(first[0], first[k]) for k in range(1, slot))
     assert int(group[1].updates.min()) > 0
+    in_steps = names.index("noise in steps")  # its 40 steps' anneal has ended (in episodes
+    in_steps_slot = sum(m.seeds for m in members[:in_steps])  # it would be at about 0.5)
+    assert group[1].noise_scale(in_steps_slot) == pytest.approx(0.1)
 
 
 def test_the_driver_is_the_training_loop(tmp_path):

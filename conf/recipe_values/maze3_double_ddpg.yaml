@@ -13,17 +13,21 @@ learner:
   tau: 0.0549571618641162
 noise:
   anneal_episodes: 147
+  anneal_frames: null
   per_module:
     manager:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
     speed:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
     steer:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
   sigma_end: 0.07805291762864555

@@ -13,17 +13,21 @@ learner:
   tau: 0.012429810235032868
 noise:
   anneal_episodes: 491
+  anneal_frames: null
   per_module:
     manager:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
     speed:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
     steer:
       anneal_episodes: null
+      anneal_frames: null
       sigma_end: null
       sigma_init: null
   sigma_end: 0.02160894955803764

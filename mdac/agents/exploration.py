@@ -9,10 +9,11 @@ batched run is a separate run of seed k. A single run is the case S = 1.
 
 Sigma decays linearly from ``sigma_init`` to ``sigma_end`` over ``anneal_episodes`` of the
 seed's finished episodes, or, where ``anneal_frames`` is set, over that many of the seed's
-env steps (``sigma_at``, the one annealing formula). Either way sigma changes only when an
-episode ends, so every episode is played at one noise scale (the CSVs' ``noise_scale``). A
-budget in steps (``train.frames``) ends a seed after however many episodes its driving
-takes; a schedule in steps is the one that is sure to have annealed by then. Each module has its own
+env steps (``sigma_at``, the one annealing formula). Either way sigma changes only when one
+of the seed's episodes ends (with one robot a seed, each episode is played at one noise
+scale, the CSVs' ``noise_scale``). A budget in steps (``train.frames``) ends a seed after
+however many episodes its driving takes; a schedule of at most that many steps is sure to
+have annealed by then, one in episodes is not. Each module has its own
 schedule (the same for all by default; ``noise.per_module`` sets them apart), and the seeds
 of a stacked group each their member's.
 """
@@ -140,6 +141,9 @@ class Exploration:
             ]
             for m in action_keys
         }
+        for m, per in self.schedules.items():
+            if any(frames is not None and frames < 1 for *_, frames in per):
+                raise ValueError(f"{m}: anneal_frames must be >= 1 or None, got {per}")
         self.episodes = [0] * len(seeds)  # each seed's finished episodes
         self.frames = [0] * len(seeds)  # each seed's env steps when its last episode ended
         self.sigma = {
