@@ -230,7 +230,8 @@ def test_every_search_preset_searches_keys_of_the_config_on_seeds_no_result_uses
         if config.maze.family is not None:
             assert config.validation.levels > 0 and config.maze.levels == "infinite"
         world = name.split("_")[1]
-        budget = (sweeper.n_trials, sweeper.n_jobs, config.train.episodes, config.seeds)
+        budget = (sweeper.n_trials, sweeper.n_jobs, config.train.episodes, config.train.frames)
+        budget += (config.seeds,)
         assert budgets.setdefault(world, budget) == budget  # every method the same budget
 
 

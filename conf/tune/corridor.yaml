@@ -12,6 +12,7 @@ maze:
   levels: infinite
 train:
   episodes: 1500    # per seed and trial, as conf/experiment/generalization.yaml
+  frames: 60000     # ... or 60,000 env steps, whichever ends first: a batch about 20 minutes
 validation:
   levels: 100
   speed_weight: 0.25
@@ -19,4 +20,5 @@ validation:
 hydra:
   sweeper:
     params:
-      noise.anneal_episodes: interval(300, 1500)
+      # in steps, so that every trial's noise can finish annealing within its step cap
+      noise.anneal_frames: interval(10000, 60000)
