@@ -4,7 +4,8 @@ It steps the same ``MazePhysics`` as ``MazeEnv`` on a batch of one, so for equal
 gives exactly what the TorchRL env gives for one robot (a test pins this down).
 
 Spaces: observation ``Box(0, 1, (25,) or (29,), float32)`` (3 more with
-``target_in_obs=True``: the target's bearing and distance); action ``Box(-1, 1, (1,))``
+``target_in_obs=True``: the target's bearing and distance; 1 more with ``clock_in_obs=True``:
+the episode's elapsed steps / max_steps, last); action ``Box(-1, 1, (1,))``
 (steer) or, with ``speed_control=True``, ``Box(-1, 1, (2,))`` (steer, speed command u of
 MAZES.md, applied every step). ``info`` carries success, collision, x, y, theta, speed and
 steps.
@@ -44,6 +45,7 @@ class MazeGymEnv(gym.Env):
         render_size: int = 500,
         compile_physics: bool = False,
         target_in_obs: bool = False,
+        clock_in_obs: bool = False,
         **overrides,
     ):
         # gymnasium.make passes keyword arguments through untouched: a string where a flag
@@ -52,6 +54,7 @@ class MazeGymEnv(gym.Env):
             ("speed_control", speed_control, bool),
             ("compile_physics", compile_physics, bool),
             ("target_in_obs", target_in_obs, bool),
+            ("clock_in_obs", clock_in_obs, bool),
             ("render_size", render_size, int),
         ):
             if isinstance(value, bool) != (kinds is bool) or not isinstance(value, kinds):
@@ -77,7 +80,9 @@ class MazeGymEnv(gym.Env):
         per_robot = {}
         if self.levels is not None:  # a world of its own, changed at each reset
             per_robot = {"robots": 1, "max_segments": self.levels.max_segments()}
-        self.physics = MazePhysics(self.layout, target_in_obs=target_in_obs, **per_robot)
+        self.physics = MazePhysics(
+            self.layout, target_in_obs=target_in_obs, clock_in_obs=clock_in_obs, **per_robot
+        )
         self._step_fn = (
             CompiledOrEager(self.physics.forward) if compile_physics else self.physics.forward
         )

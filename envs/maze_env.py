@@ -13,7 +13,8 @@ Action keys (each of shape ``(*B, 1)``):
   how MDAC's hierarchical actor writes "the speed worker did not act this step".
 
 Observation keys: ``observation`` (the normalized readings, plus the pose where the maze
-observes it, plus the target's bearing and distance with ``target_in_obs=True``, in [0, 1]);
+observes it, plus the target's bearing and distance with ``target_in_obs=True``, plus the
+episode's elapsed steps / max_steps with ``clock_in_obs=True``, all in [0, 1]);
 ``pose`` (x, y, theta); ``speed``; ``success`` and ``collision`` flags; with
 ``progress=True`` also ``progress``, the step's progress along the geodesic to the target
 (``MazePhysics``; a measurement a learner may reward, not part of the maze's reward). The
@@ -62,6 +63,8 @@ class MazeEnv(EnvBase):
             per step on GPU; switch off for maximum throughput once a pipeline is trusted).
         target_in_obs: append the target's bearing (cos, sin) and distance to the
             observation (3 more values in [0, 1]; the spec follows).
+        clock_in_obs: append the episode's elapsed steps / max_steps to the observation
+            (one more value in [0, 1], last; ``MazePhysics``).
         progress: also report ``progress`` on every step (geodesic, see ``MazePhysics``).
             Over a level set each robot holds its level's geodesic grid (about 1 MB in a
             500 world): mind it at thousands of robots.
@@ -85,6 +88,7 @@ class MazeEnv(EnvBase):
         target_in_obs: bool = False,
         progress: bool = False,
         level_streams: list[int] | torch.Tensor | None = None,
+        clock_in_obs: bool = False,
         **overrides,
     ):
         super().__init__(device=device or "cpu", batch_size=torch.Size(batch_size))
@@ -120,7 +124,11 @@ class MazeEnv(EnvBase):
         if self.speeds is not None:
             per_robot["speeds"] = self.speeds
         self.physics = MazePhysics(
-            self.layout, target_in_obs=target_in_obs, progress=progress, **per_robot
+            self.layout,
+            target_in_obs=target_in_obs,
+            progress=progress,
+            clock_in_obs=clock_in_obs,
+            **per_robot,
         ).to(self.device)
         # A plain callable, not a submodule attribute (nn.Module would register it). The bound
         # forward is what gets compiled: compiling the module ran ~15x slower at B=4096 here.

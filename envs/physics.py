@@ -35,6 +35,7 @@ log = logging.getLogger(__name__)
 
 POSE_DIM = 4  # x, y, theta, v appended to the readings when pose is observed
 TARGET_DIM = 3  # the target's bearing (cos, sin) and distance, when it is observed
+CLOCK_DIM = 1  # the episode's elapsed steps / max_steps, when the clock is observed
 X, Y, THETA, V, STEPS = range(5)
 STATE_DIM = 5
 PAD_AT = -1.0e4  # where per-robot worlds park their padding segments: far outside any world
@@ -69,10 +70,13 @@ class StepOutput(NamedTuple):
 class MazePhysics(nn.Module):
     """The world of one layout: walls as buffers, the step as ``forward``.
 
-    Two measurements beyond MAZES.md, both off by default (the paper's robot has neither):
+    Three measurements beyond MAZES.md, all off by default (the paper's robot has none):
     ``target_in_obs`` appends the target's bearing in the robot's frame, as (cos + 1) / 2
     and (sin + 1) / 2, and its straight-line distance / world size, to the observation (the
-    target's centre; all in [0, 1]). ``progress`` reports each step's progress along the
+    target's centre; all in [0, 1]). ``clock_in_obs`` appends the episode's elapsed steps /
+    ``max_steps`` (0 at the start, 1 on the step that truncates), last: without it the time
+    limit is a part of the world the robot cannot see (Pardo et al. 2018, "Time Limits in
+    Reinforcement Learning"). ``progress`` reports each step's progress along the
     free-space geodesic to the target, (g(p_t) - g(p_t+1)) / g(start), with g the geodesic
     distance (``geodesic_field``, looked up at the nearest 1-unit grid node): an episode
     that reaches the target sums to about 1, a collision step (the robot stays) to 0.
@@ -87,6 +91,7 @@ class MazePhysics(nn.Module):
         robots: int | None = None,
         max_segments: int | None = None,
         speeds: list[float] | None = None,
+        clock_in_obs: bool = False,
     ):
         super().__init__()
         s = layout.settings
@@ -104,6 +109,8 @@ class MazePhysics(nn.Module):
         self.target_in_obs, self.progress = bool(target_in_obs), bool(progress)
         self.obs_dim = N_RAYS + (POSE_DIM if self.pose_in_obs else 0)
         self.obs_dim += TARGET_DIM if self.target_in_obs else 0
+        self.clock_in_obs = bool(clock_in_obs)
+        self.obs_dim += CLOCK_DIM if self.clock_in_obs else 0
         self.dtype = dtype
         self.register_buffer(
             "ray_offsets", torch.linspace(-RAY_FAN, RAY_FAN, N_RAYS, dtype=torch.float64).to(dtype)
@@ -316,6 +323,8 @@ class MazePhysics(nn.Module):
                 dim=-1,
             )
             obs = torch.cat([obs, target], dim=-1)
+        if self.clock_in_obs:
+            obs = torch.cat([obs, (state[:, STEPS, None] / self.max_steps).clamp(0, 1)], dim=-1)
         return obs
 
     def geodesic_fraction(self, xy: torch.Tensor) -> torch.Tensor:

@@ -44,7 +44,7 @@ MEANING = ("pose_in_obs", "max_turn_deg")
 ACTIONS = (["steer"], ["steer", "speed_cmd", "speed_on"])
 # Keyword arguments of a level set's Gymnasium env that the JSON may give, beside the
 # world's settings: nothing that compiles, renders or picks another env.
-LEVEL_KWARGS = ("speed", "speed_control", "target_in_obs", "levels", "family")
+LEVEL_KWARGS = ("speed", "speed_control", "target_in_obs", "clock_in_obs", "levels", "family")
 
 
 def _load_reading():
@@ -108,6 +108,7 @@ def make_env(contract: dict, maze: str = "recorded", render: bool = False):
     speed_io = {
         "speed_control": gym["kwargs"]["speed_control"],
         "target_in_obs": gym["kwargs"]["target_in_obs"],
+        "clock_in_obs": gym["kwargs"].get("clock_in_obs", False),  # absent before the clock
     }
     extra = {"render_mode": "rgb_array"} if render else {}
     if maze in ("recorded", world["name"]) and "levels" in world:

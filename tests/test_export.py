@@ -43,6 +43,8 @@ RUNS = {
         "reward=per_module",
         "obs.target=true",
     ),
+    # The time limit seen: the clock is the observation's last entry.
+    "mdac_clock": ("method=mdac", "seed=7", "obs.clock=true", "learner.time_limit=terminal"),
     # The reference update path keeps noise modules inside the policy: they must not export.
     "mdac_reference": ("method=mdac", "seed=7", "train.stacked=false"),
 }
@@ -253,6 +255,22 @@ def test_the_json_records_layout_actions_world_and_code(runs, exported):
     assert contract["world"]["settings"]["v0"] == env.layout.settings.v0
     assert [o["range"] for o in contract["outputs"]] == [[-1, 1], [-1, 1], [False, True]]
     assert contract["gymnasium"]["kwargs"]["target_in_obs"] is True
+
+
+def test_a_policy_that_sees_the_clock_exports_it_as_the_last_entry_and_drives_alike(runs, exported):
+    drive = drive_script()
+    path = exported("mdac_clock", "pt2")
+    contract = drive.load_contract(path)
+    parts = {p["name"]: (p["start"], p["stop"]) for p in contract["observation"]["parts"]}
+    assert parts == {"rays": (0, 25), "clock": (25, 26)}
+    assert contract["gymnasium"]["kwargs"]["clock_in_obs"] is True
+    assert contract["world"]["clock_in_obs"] is True
+    (got,) = drive.drive(
+        drive.load_policy(path, contract), drive.make_env(contract, "recorded"), contract, 1
+    )
+    _, greedy, torchrl_env, _ = load_run(runs("mdac_clock"), device="cpu")
+    (want,) = greedy_episodes(greedy, torchrl_env)
+    assert_same_episode(got, want, atol=1e-3)
 
 
 def test_ddpg_exports_steer_only_and_double_ddpg_keeps_its_gate_open(exported):

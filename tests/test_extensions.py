@@ -33,6 +33,7 @@ SWITCHES = {
     ],
     "reward.arrival": ["reward.arrival=2.0"],
     "noise.anneal_frames": ["noise.per_module.steer.anneal_frames=60"],
+    "obs.clock": ["obs.clock=true", "learner.time_limit=terminal"],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -47,6 +48,7 @@ AS_KEYS = {
     "noise.per_module": SWITCHES["noise.per_module"],
     "reward.arrival": SWITCHES["reward.arrival"],
     "noise.anneal_frames": SWITCHES["noise.anneal_frames"],
+    "obs.clock": SWITCHES["obs.clock"],
 }
 
 
@@ -124,6 +126,7 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
             r"anneals over anneal_frames=500",
         ),
         (["maze.episodes=0"], r"maze.episodes must be >= 1"),
+        (["learner.time_limit=end"], r"learner.time_limit='end': expected one of"),
     ],
 )
 def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
@@ -342,7 +345,12 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
             "steer": torch.zeros(n, 1),
             "speed_cmd": torch.zeros(n, 1),
             "speed_on": torch.ones(n, 1, dtype=torch.bool),
-            "next": {"reward": reward, "success": success, "progress": progress},
+            "next": {
+                "reward": reward,
+                "success": success,
+                "progress": progress,
+                "terminated": success | (reward == -1.0),
+            },
         },
         batch_size=[n],
     )
@@ -381,3 +389,75 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
         else:
             held = [float(agent.learners[m].buffer[0]["next", "reward"]) for m in mdac.modules]
         assert held == [1.75, 1.75, 1.75], stacked
+
+
+def test_the_clock_in_the_observation_is_the_elapsed_share_of_the_time_limit():
+    """obs.clock appends steps / max_steps, last: 0 at the start, 1 on the step that
+    truncates; the rays are those of the env without it, and the Gymnasium space grows by 1.
+    maze1 with max_steps=5: five steps straight up the first corridor touch no wall."""
+    import gymnasium as gym
+
+    env = MazeEnv("maze1", batch_size=[2], clock_in_obs=True, max_steps=5)
+    plain = MazeEnv("maze1", batch_size=[2], max_steps=5)
+    td, ref = env.reset(), plain.reset()
+    assert env.observation_spec["observation"].shape[-1] == 26
+    assert torch.equal(td["observation"][:, -1], torch.zeros(2))
+    clocks = []
+    for _ in range(5):
+        td["steer"] = torch.zeros(2, 1)
+        ref["steer"] = torch.zeros(2, 1)
+        td, ref = env.step(td)["next"], plain.step(ref)["next"]
+        assert torch.equal(td["observation"][:, :25], ref["observation"])
+        clocks.append(td["observation"][0, -1].item())
+    assert clocks == pytest.approx([0.2, 0.4, 0.6, 0.8, 1.0], abs=1e-7)
+    assert bool(td["truncated"].all()) and not bool(td["terminated"].any())
+    assert gym.make("mdac/Maze1-v0", clock_in_obs=True).observation_space.shape == (26,)
+
+
+def test_the_time_limit_is_stored_as_an_end_only_when_asked_on_both_paths():
+    """learner.time_limit=terminal stores the step that truncates as its episode's end, in
+    every module's memory; by default it is stored as it came (bootstrapped), and an arrival
+    or a collision is an end either way."""
+    from tensordict import TensorDict
+
+    from mdac.agents.storage import stored_steps
+    from mdac.methods import get_method
+
+    truncated = torch.tensor([[False], [True], [False]])
+    terminated = torch.tensor([[False], [False], [True]])
+    steps = TensorDict(
+        {
+            "observation": torch.rand(3, 25),
+            "manager": torch.ones(3, 1),
+            "steer": torch.zeros(3, 1),
+            "speed_cmd": torch.zeros(3, 1),
+            "speed_on": torch.ones(3, 1, dtype=torch.bool),
+            "next": {
+                "observation": torch.rand(3, 25),
+                "reward": torch.full((3, 1), 0.001),
+                "success": torch.zeros(3, 1, dtype=torch.bool),
+                "terminated": terminated,
+                "truncated": truncated,
+                "done": terminated | truncated,
+            },
+        },
+        batch_size=[3],
+    )
+    mdac = get_method("mdac")
+    assert torch.equal(stored_steps(mdac, steps, {})["speed"].terminated, terminated)
+    ended = stored_steps(mdac, steps, {}, time_limit="terminal")
+    assert all(torch.equal(ended[m].terminated, terminated | truncated) for m in mdac.modules)
+    for time_limit in ("bootstrap", "terminal"):
+        want = (terminated | truncated) if time_limit == "terminal" else terminated
+        for stacked in (True, False):
+            s = config("method=mdac", "train.num_envs=3", f"learner.time_limit={time_limit}")
+            s.train.stacked = stacked
+            agent = make_agent(s, 25)
+            agent.store(steps)
+            if stacked:
+                held = [agent.memory.data["terminated"][0, k, :3, 0] > 0.5 for k in range(3)]
+            else:
+                held = [
+                    agent.learners[m].buffer[:3]["next", "terminated"][:, 0] for m in mdac.modules
+                ]
+            assert all(torch.equal(h, want[:, 0]) for h in held), (time_limit, stacked)

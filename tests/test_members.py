@@ -180,6 +180,8 @@ def test_a_group_of_equal_members_is_the_seed_batched_run():
         "train.updates_per_step=2",
         "worker.name=td3",
         "obs.target=true",
+        "obs.clock=true",
+        "learner.time_limit=terminal",
         "reward.arrival=2.0",  # one value for a whole stack (mdac.agents.stacked)
         "train.episodes=50",
         "threads=2",

@@ -63,6 +63,7 @@ class ModuleLearner:
         )
         data.set(self.action_key, mine.action)
         data.set(("next", "reward"), mine.reward)
+        data.set(("next", "terminated"), mine.terminated)
         if mine.keep is not None:
             data = data[mine.keep]
         rows = data.batch_size[0]  # not numel(): a TensorDict reports at least 1
@@ -131,6 +132,7 @@ class ReferenceAgent(SeedBookkeeping):
         nets = make_networks(method, obs_dim, network, algorithm.twin_critics, device)
         super().__init__(method, [seed], robots_per_seed, noise, device)
         self.progress_weights, self.arrival = progress_weights or {}, arrival
+        self.time_limit = learner.time_limit
         self.policy = make_policy(method, nets["actor"], self.exploration.modules)
         self.eval_policy = self.policy  # evaluation turns the noise modules off
         critic_groups = [g for g in ("critic", "critic2") if g in nets]
@@ -145,7 +147,7 @@ class ReferenceAgent(SeedBookkeeping):
         if not bool(self.live[0]):
             return
         for m, mine in stored_steps(
-            self.method, steps, self.progress_weights, self.arrival
+            self.method, steps, self.progress_weights, self.arrival, self.time_limit
         ).items():
             self.learners[m].store(steps, mine)
 

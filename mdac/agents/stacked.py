@@ -229,13 +229,15 @@ class StackedAgent(SeedBookkeeping):
         """``steps`` as the memory's fields (S, E, ...) and which module stores which (S, K, E)."""
         S, E, K = len(self.seeds), self.robots, len(self.modules)
         nxt = steps.get("next")
-        mine = stored_steps(self.method, steps, self.progress_weights, self.arrival)
+        mine = stored_steps(
+            self.method, steps, self.progress_weights, self.arrival, self.config.time_limit
+        )
         fields = {
             "observation": steps.get("observation").view(S, E, -1),
             "action": torch.cat([mine[m].action for m in self.modules], -1).view(S, E, K),
             "reward": torch.cat([mine[m].reward for m in self.modules], -1).view(S, E, K),
             "next_observation": nxt.get("observation").view(S, E, -1),
-            "terminated": nxt.get("terminated").view(S, E, 1),
+            "terminated": mine[self.modules[0]].terminated.view(S, E, 1),  # every module's
         }
         mask = self.live.view(S, 1, 1).expand(S, K, E).clone()
         for k, m in enumerate(self.modules):

@@ -9,7 +9,9 @@ step (``module_reward``). A module's weight is a float, or (the seeds of a stack
 weighting it differently) a tensor of one weight per step's robot. ``reward.arrival``
 (``arrived``) adds its bonus to the shared reward of every step that reaches the target,
 before any module's own term (why: docs/world-notes.md, "The rewards pay a timeout more than
-an arrival").
+an arrival"). A module stores an arrival or a collision as the end of its episode (no
+bootstrap) and, with ``learner.time_limit=terminal`` (``stored_terminal``), the step that
+reaches ``max_steps`` too; by default that step is a truncation, bootstrapped like any other.
 
 Both update paths call ``stored_steps`` and only lay its answer out their own way: the
 reference path into one TorchRL ``ReplayBuffer`` per module, the stacked path into one
@@ -32,6 +34,7 @@ class StoredSteps(NamedTuple):
     action: torch.Tensor  # (N, 1) the module's own action
     reward: torch.Tensor  # (N, 1) the reward it learns from
     keep: torch.Tensor | None  # (N,) bool: the steps it stores; None: all of them
+    terminated: torch.Tensor  # (N, 1) bool: the steps it stores as an episode's end
 
 
 Weight = float | torch.Tensor  # a float, or (N, 1): each robot's
@@ -56,6 +59,21 @@ def arrived(next_step: TensorDictBase, arrival: float) -> torch.Tensor:
     return reward + arrival * next_step.get("success").to(reward.dtype)
 
 
+def stored_terminal(next_step: TensorDictBase, time_limit: str) -> torch.Tensor:
+    """Where a stored transition ends its episode (its target does not bootstrap): an arrival
+    or a collision (the env's ``terminated``) and, with ``time_limit="terminal"``, the step
+    that reaches ``max_steps`` (``truncated``). Pardo et al. (2018, "Time Limits in
+    Reinforcement Learning") pair that with a clock in the observation (``obs.clock``): a
+    robot that cannot see the time otherwise learns the end of a state it cannot tell apart
+    from one earlier in the episode."""
+    terminated = next_step.get("terminated")
+    if time_limit == "bootstrap":
+        return terminated
+    if time_limit != "terminal":
+        raise ValueError(f"time_limit={time_limit!r}: expected 'bootstrap' or 'terminal'")
+    return terminated | next_step.get("truncated")
+
+
 def weighted(progress_weights: dict[str, Weight]) -> bool:
     """Does any module learn from progress? (A weight per robot is one that differs between
     robots, so some robot's is not 0: no look at its values, no device sync per step.)"""
@@ -67,16 +85,18 @@ def stored_steps(
     steps: TensorDictBase,
     progress_weights: dict[str, Weight],
     arrival: float = 0.0,
+    time_limit: str = "bootstrap",
 ) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""
     nxt = steps.get("next")
     reward = arrived(nxt, arrival)
+    terminated = stored_terminal(nxt, time_limit)
     progress = nxt.get("progress") if weighted(progress_weights) else None
     out = {}
     for m in method.modules:
         keep = steps.get(GATE_KEY).reshape(-1) if m == method.gated else None
         weight = progress_weights.get(m, 0.0)
         out[m] = StoredSteps(
-            steps.get(ACTION_KEYS[m]), module_reward(reward, progress, weight), keep
+            steps.get(ACTION_KEYS[m]), module_reward(reward, progress, weight), keep, terminated
         )
     return out

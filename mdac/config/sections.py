@@ -66,6 +66,10 @@ class NetworkConfig:
             )
 
 
+# How a module stores the step that reaches max_steps (mdac.agents.storage.stored_terminal).
+TIME_LIMITS = ("bootstrap", "terminal")
+
+
 @dataclasses.dataclass
 class LearnerConfig:
     buffer_size: int = 1000  # replay memory per module (transitions)
@@ -76,6 +80,9 @@ class LearnerConfig:
     lr_critic: float = 1e-4  # ... and of every critic
     adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
     adam_eps: float = 1e-8  # Adam's denominator term
+    # the step that reaches max_steps, as stored: bootstrap (a truncation, as the env reports
+    # it) or terminal (the episode's end; with obs.clock the robot sees it coming)
+    time_limit: str = "bootstrap"
 
     def __post_init__(self):
         self.adam_betas = tuple(self.adam_betas)
@@ -103,6 +110,10 @@ class LearnerConfig:
             )
         if not (math.isfinite(self.adam_eps) and self.adam_eps > 0):
             raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
+        if self.time_limit not in TIME_LIMITS:
+            raise ValueError(
+                f"learner.time_limit={self.time_limit!r}: expected one of {list(TIME_LIMITS)}"
+            )
 
 
 # The learning algorithms: one file each in mdac/agents/algorithms/, found by its name.
@@ -258,6 +269,8 @@ class NoiseConfig:  # Gaussian exploration noise on every module's action
 @dataclasses.dataclass
 class ObsConfig:
     target: bool = False  # append the target's bearing and distance (3 values)
+    # append the episode's elapsed steps / max_steps (1 value, last): the time limit seen
+    clock: bool = False
 
 
 @dataclasses.dataclass

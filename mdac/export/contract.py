@@ -16,7 +16,7 @@ import numpy as np
 import torch
 
 from envs.layout import layout_digest, layout_to_dict
-from envs.physics import POSE_DIM, TARGET_DIM
+from envs.physics import CLOCK_DIM, POSE_DIM, TARGET_DIM
 from envs.registration import CORRIDOR_ID, GYM_IDS
 from envs.robot import N_RAYS, RAY_FAN, RAY_RANGE, SPEED_RATE_MIN, SPEED_RATE_SPAN
 from mdac.export.reading import CONTRACT_VERSION, INPUT_NAME, contract_path
@@ -32,7 +32,9 @@ FORMATS = ("pt2", "onnx")
 # -- the contract (the JSON) ------------------------------------------------------------
 
 
-def observation_layout(width: int, pose_in_obs: bool, target_in_obs: bool) -> dict:
+def observation_layout(
+    width: int, pose_in_obs: bool, target_in_obs: bool, clock_in_obs: bool = False
+) -> dict:
     """Which entries of the observation are which (``envs.physics.MazePhysics.observe``)."""
     parts = [
         {
@@ -68,6 +70,16 @@ def observation_layout(width: int, pose_in_obs: bool, target_in_obs: bool) -> di
             }
         )
         at += TARGET_DIM
+    if clock_in_obs:
+        parts.append(
+            {
+                "name": "clock",
+                "start": at,
+                "stop": at + CLOCK_DIM,
+                "meaning": "the episode's elapsed steps / max_steps (0 at the start)",
+            }
+        )
+        at += CLOCK_DIM
     if at != width:
         raise ValueError(f"observation layout adds up to {at} entries, the env gives {width}")
     return {
@@ -123,7 +135,12 @@ def action_contract(method_name: str, v0: float) -> list[dict]:
 
 
 def gymnasium_contract(
-    world_name: str, settings: dict, speed_control: bool, target_in_obs: bool, levels=None
+    world_name: str,
+    settings: dict,
+    speed_control: bool,
+    target_in_obs: bool,
+    levels=None,
+    clock_in_obs: bool = False,
 ) -> dict:
     """How to make the Gymnasium env of this world and feed it the outputs.
 
@@ -142,6 +159,7 @@ def gymnasium_contract(
             "speed": settings["v0"],
             "speed_control": speed_control,
             "target_in_obs": target_in_obs,
+            "clock_in_obs": clock_in_obs,
             **overrides,
         },
         "action": "[steer, u] with speed control, else [steer]; where speed_on is False, "
@@ -186,13 +204,16 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
         "modules": list(method.modules),
         "input_names": [INPUT_NAME],
         "output_names": [o["name"] for o in outputs],
-        "observation": observation_layout(width, layout.settings.pose_in_obs, settings.obs.target),
+        "observation": observation_layout(
+            width, layout.settings.pose_in_obs, settings.obs.target, settings.obs.clock
+        ),
         "outputs": outputs,
         "world": {
             "name": layout.name if env.levels is None else env.levels.name,
             "digest": digest,
             "settings": world_settings,
             "target_in_obs": settings.obs.target,
+            "clock_in_obs": settings.obs.clock,
             # the exact world, to rebuild it anywhere: the layout, or the level set's family
             **(
                 {"layout": layout_to_dict(layout)}
@@ -206,6 +227,7 @@ def build_contract(run_dir: Path, settings, env, counters, policy) -> dict:
             method.speed_control,
             settings.obs.target,
             env.levels,
+            settings.obs.clock,
         ),
         "run": {
             "run_dir": str(run_dir.resolve()),

@@ -212,6 +212,8 @@ def check_contract(contract: Any, source: str) -> None:
     for key in ("speed_control", "target_in_obs"):
         value = kwargs.get(key)
         need(isinstance(value, bool), f"gymnasium.kwargs.{key}", "true or false", value)
+    clock = kwargs.get("clock_in_obs", False)  # absent in contracts written before the clock
+    need(isinstance(clock, bool), "gymnasium.kwargs.clock_in_obs", "true or false", clock)
     for key in ("speed_rate_min", "speed_rate_span"):
         value = gym.get(key)
         need(_number(value), f"gymnasium.{key}", "a number", value)

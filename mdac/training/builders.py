@@ -104,6 +104,7 @@ def make_env(
         device=first.device,
         compile_physics=first.train.compile_physics,
         target_in_obs=first.obs.target,
+        clock_in_obs=first.obs.clock,
         # a module is rewarded for it
         progress=any(w for c in members for w in c.reward.weights().values()),
     )
