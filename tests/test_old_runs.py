@@ -37,3 +37,26 @@ def test_a_run_of_an_earlier_release_evaluates_in_the_world_it_recorded(path):
     assert counters.episodes == 3 and settings.method.name == "mdac"
     assert settings.train.stacked == (path == "stacked")
     assert env.layout.settings.max_turn_deg == 5.0
+
+
+@pytest.mark.parametrize("old_first", [True, False])
+def test_jobs_checkpointed_before_and_after_the_noise_counted_steps_resume_as_one_group(old_first):
+    """A group whose jobs' checkpoints were written by two releases, one from before the
+    exploration state held each seed's steps (noise.anneal_frames): the old job's steps are
+    0 (its noise annealed in episodes), the new job's its own, whichever job comes first."""
+    from configs import config
+
+    from mdac.agents import make_agent
+    from mdac.agents.seed_slices import concat_seeds
+
+    members = [config("method=mdac", "seed=0"), config("method=mdac", "seed=1")]
+    jobs = [make_agent(c, 25) for c in members]
+    jobs[0].anneal(0, 40)
+    jobs[1].anneal(0, 70)
+    new, old = (job.state_dict() for job in jobs)
+    old["exploration"] = {k: v for k, v in old["exploration"].items() if k != "frames"}
+    group = make_agent(members if not old_first else members[::-1], 25)
+    states = [old, new] if old_first else [new, old]
+    group.load_state_dict(concat_seeds([group.upgraded(s) for s in states], [1, 1]))
+    assert group.exploration.frames == ([0, 40] if old_first else [40, 0])
+    assert group.exploration.episodes == [1, 1]

@@ -22,6 +22,7 @@ from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 
 from mdac.agents.exploration import Exploration
 from mdac.methods import ACTION_KEYS, Method
+from mdac.record.upgrade import exploration_state
 
 # What an update returns, on both paths: per module, per loss name, one value per seed (S,),
 # NaN where that module did not learn for that seed. Tensors, so no device sync per step.
@@ -64,6 +65,10 @@ class TrainingAgent(Protocol):
 
     def load_state_dict(self, state: dict) -> None: ...
 
+    def upgraded(self, state: dict) -> dict:
+        """A checkpoint's state (of this path, any release) in today's format: jobs' states
+        are put together only once each is (``mdac.agents.seed_slices.concat_seeds``)."""
+
 
 class SeedBookkeeping:
     """What both paths keep per seed: the exploration noise (a schedule, a sigma and a
@@ -98,6 +103,9 @@ class SeedBookkeeping:
         """Seed i finished an episode at ``frames`` env steps: its noise decays linearly
         towards sigma_end."""
         self.exploration.anneal(i, frames)
+
+    def upgraded(self, state: dict) -> dict:
+        return {**state, "exploration": exploration_state(state["exploration"])}
 
     def freeze(self, i: int) -> None:
         """Seed i spent its budget: it stores and learns nothing more. Which seeds learn is

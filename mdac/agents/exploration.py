@@ -26,6 +26,8 @@ from tensordict.nn import TensorDictModule
 from torch import nn
 from torchrl.envs.utils import ExplorationType, exploration_type
 
+from mdac.record.upgrade import exploration_state
+
 _NOISE_SALT = 1000  # salts of the per-seed streams: one per (purpose, module)
 
 
@@ -183,10 +185,9 @@ class Exploration:
         }
 
     def load_state_dict(self, state: dict) -> None:
+        state = exploration_state(state)  # a checkpoint's of an earlier format too
         self.episodes = list(state["episodes"])
-        # A checkpoint from before noise.anneal_frames holds no frames: its run annealed in
-        # episodes, and a resume cannot change the schedule (noise.* is its identity).
-        self.frames = list(state.get("frames", [0] * len(self.episodes)))
+        self.frames = list(state["frames"])
         for i in range(len(self.episodes)):
             self._set_sigma(i)
         for m, stream in self.streams.items():

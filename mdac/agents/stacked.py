@@ -354,6 +354,9 @@ class StackedAgent(SeedBookkeeping):
             "streams": {k: v.state_dict() for k, v in self.streams.items()},
         }
 
+    def upgraded(self, state: dict) -> dict:
+        return stacked_state(state, self.params)
+
     def load_state_dict(self, state: dict) -> None:
         state = stacked_state(state, self.params)  # a checkpoint of an earlier layout too
         for mine, saved in (

@@ -4,7 +4,8 @@ Every committed run, checkpoint and sweep stays readable and resumable: a checkp
 settings are one flat record (before the typed config), a config recorded under keys that
 have been renamed since (``RENAMED_KEYS``: ``train.fused_update``, now ``train.stacked``), a
 stacked-path checkpoint with its parameters as lists (before 2026-12-14), a run that
-recorded no world (6deg, before the turn rate became a setting).
+recorded no world (6deg, before the turn rate became a setting), an exploration state
+without its seeds' step counts (before noise.anneal_frames).
 """
 
 from __future__ import annotations
@@ -87,7 +88,7 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
     one noise stream dict) in today's (by name): runs trained before 2026-12-14 stay
     loadable. ``names``: today's parameter names per group (``actor``, ``critic``)."""
     if "params" in state:  # today's
-        return state
+        return {**state, "exploration": exploration_state(state["exploration"])}
 
     def named(actor: list, critic: list) -> dict:
         return {
@@ -102,14 +103,27 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
         "params": named(state["actor"], state["critic"]),
         "target": named(state["target_actor"], state["target_critic"]),
         "adam": {k: named(v[:n], v[n:]) for k, v in state["adam"].items()},
-        "exploration": {
-            "episodes": state["episodes"],
-            "streams": {
-                k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")
-            },
-        },
+        "exploration": exploration_state(
+            {
+                "episodes": state["episodes"],
+                "streams": {
+                    k.removeprefix("noise/"): v
+                    for k, v in streams.items()
+                    if k.startswith("noise/")
+                },
+            }
+        ),
         "streams": {"sample": streams["sample"]},
     }
+
+
+def exploration_state(state: dict) -> dict:
+    """An exploration state (``mdac.agents.exploration.Exploration``) in today's format: one
+    written before noise.anneal_frames holds no step counts. Its run annealed in episodes,
+    and a resume cannot change the schedule (noise.* is its identity), so zeros are exact."""
+    if "frames" in state:
+        return state
+    return {**state, "frames": [0] * len(state["episodes"])}
 
 
 def world_of_unrecorded_run(cfg, job: Path):

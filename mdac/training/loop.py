@@ -127,7 +127,8 @@ def start_stack(run: TrainingRun, stack: Stack, carried: Carried | None) -> Coll
     )
     if carried is not None:  # after the collector: its construction runs the policy once
         # (which draws exploration noise); jobs go on together from one step
-        stack.agent.load_state_dict(concat_seeds(carried.agent, [j.n for j in run.stacked]))
+        states = [stack.agent.upgraded(state) for state in carried.agent]
+        stack.agent.load_state_dict(concat_seeds(states, [j.n for j in run.stacked]))
         set_rng_state(carried.rng)
     run.freeze_spent()
     run.finish_spent()  # a job killed after its last checkpoint, before its summaries
