@@ -327,6 +327,24 @@ def test_make_config_refuses_the_groups_it_cannot_read():
             make_config(override)
 
 
+def mdac_steps(n: int, **after: torch.Tensor):
+    """``n`` flat env steps of an mdac policy whose gate is open, ``after`` the next step's
+    keys beside its observation."""
+    from tensordict import TensorDict
+
+    return TensorDict(
+        {
+            "observation": torch.rand(n, 25),
+            "manager": torch.ones(n, 1),
+            "steer": torch.zeros(n, 1),
+            "speed_cmd": torch.zeros(n, 1),
+            "speed_on": torch.ones(n, 1, dtype=torch.bool),
+            "next": {"observation": torch.rand(n, 25), **after},
+        },
+        batch_size=[n],
+    )
+
+
 def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
     """reward.arrival is added to the shared reward where a step reaches the target, before a
     module's own progress term; 0 keeps the paper's reward bit for bit, on both paths."""
@@ -362,22 +380,12 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
     assert torch.equal(bonus["steer"].reward, want) and torch.equal(bonus["manager"].reward, want)
     assert torch.equal(bonus["speed"].reward, want + 0.5 * progress)
     # What each path's memory holds of one arriving step: the bonus, in every module's row.
-    arriving = TensorDict(
-        {
-            "observation": torch.rand(1, 25),
-            "manager": torch.ones(1, 1),
-            "steer": torch.zeros(1, 1),
-            "speed_cmd": torch.zeros(1, 1),
-            "speed_on": torch.ones(1, 1, dtype=torch.bool),
-            "next": {
-                "observation": torch.rand(1, 25),
-                "reward": torch.full((1, 1), -0.25),
-                "success": torch.ones(1, 1, dtype=torch.bool),
-                "terminated": torch.ones(1, 1, dtype=torch.bool),
-                "done": torch.ones(1, 1, dtype=torch.bool),
-            },
-        },
-        batch_size=[1],
+    arriving = mdac_steps(
+        1,
+        reward=torch.full((1, 1), -0.25),
+        success=torch.ones(1, 1, dtype=torch.bool),
+        terminated=torch.ones(1, 1, dtype=torch.bool),
+        done=torch.ones(1, 1, dtype=torch.bool),
     )
     for stacked in (True, False):
         s = config("method=mdac", "reward.arrival=2.0")
@@ -418,30 +426,19 @@ def test_the_time_limit_is_stored_as_an_end_only_when_asked_on_both_paths():
     """learner.time_limit=terminal stores the step that truncates as its episode's end, in
     every module's memory; by default it is stored as it came (bootstrapped), and an arrival
     or a collision is an end either way."""
-    from tensordict import TensorDict
 
     from mdac.agents.storage import stored_steps
     from mdac.methods import get_method
 
     truncated = torch.tensor([[False], [True], [False]])
     terminated = torch.tensor([[False], [False], [True]])
-    steps = TensorDict(
-        {
-            "observation": torch.rand(3, 25),
-            "manager": torch.ones(3, 1),
-            "steer": torch.zeros(3, 1),
-            "speed_cmd": torch.zeros(3, 1),
-            "speed_on": torch.ones(3, 1, dtype=torch.bool),
-            "next": {
-                "observation": torch.rand(3, 25),
-                "reward": torch.full((3, 1), 0.001),
-                "success": torch.zeros(3, 1, dtype=torch.bool),
-                "terminated": terminated,
-                "truncated": truncated,
-                "done": terminated | truncated,
-            },
-        },
-        batch_size=[3],
+    steps = mdac_steps(
+        3,
+        reward=torch.full((3, 1), 0.001),
+        success=torch.zeros(3, 1, dtype=torch.bool),
+        terminated=terminated,
+        truncated=truncated,
+        done=terminated | truncated,
     )
     mdac = get_method("mdac")
     assert torch.equal(stored_steps(mdac, steps, {})["speed"].terminated, terminated)
