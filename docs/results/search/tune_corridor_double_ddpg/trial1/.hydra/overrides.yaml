@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9364269442884489
+- learner.tau=0.03832216850492789
+- learner.lr_actor=0.00034269762466825087
+- learner.lr_critic=0.00041040285839180727
+- noise.sigma_init=0.7479176468048627
+- noise.sigma_end=0.007103605819788694
+- noise.anneal_frames=14356
+- reward.progress.steer=0.04043679488065144
+- reward.progress.speed=1.665239691095876

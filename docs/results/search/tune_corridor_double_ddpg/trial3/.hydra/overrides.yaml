@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9897435471197105
+- learner.tau=0.011058510725696462
+- learner.lr_actor=0.0002025093756478775
+- learner.lr_critic=0.00010144542803460859
+- noise.sigma_init=0.6419635826039517
+- noise.sigma_end=0.04561503322165486
+- noise.anneal_frames=38422
+- reward.progress.steer=0.037579600872710284
+- reward.progress.speed=1.2352709941517541

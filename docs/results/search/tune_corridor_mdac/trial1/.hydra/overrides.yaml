@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9752138786178531
+- learner.tau=0.011423254155608374
+- learner.lr_actor=0.00041040285839180727
+- learner.lr_critic=0.0021296808772217693
+- noise.sigma_init=0.14972524073852087
+- noise.sigma_end=0.008712929970154071
+- noise.anneal_frames=11010
+- reward.progress.manager=1.665239691095876
+- reward.progress.steer=1.556313501899701
+- reward.progress.speed=1.7400242964936383

@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9251327831499396
+- learner.tau=0.03535634629148812
+- learner.lr_actor=0.0002451443674534755
+- learner.lr_critic=0.0004111394517854704
+- noise.sigma_init=0.1131528603054486
+- noise.sigma_end=0.06176354970758771
+- noise.anneal_frames=40605
+- reward.progress.manager=1.2338679937495138
+- reward.progress.steer=1.8874961570292483
+- reward.progress.speed=1.3636405982069668
