@@ -186,6 +186,9 @@ FIXTURES = {
     "multirun/recipe_maze3_arrival": ("python train.py -m +experiment=recipe_maze3_arrival",),
     "multirun/recipe_maze3_anneal": ("python train.py -m +experiment=recipe_maze3_anneal",),
     "multirun/recipe_maze2": ("python train.py -m +experiment=recipe_maze2",),
+    "multirun/recipe_maze3_clock": (
+        "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
+    ),
     "multirun/reward_check": (
         "python train.py -m maze=maze1 method=mdac speed=40 seeds=5 learner.gamma=0.99 "
         "hydra.sweep.dir=multirun/reward_check",

@@ -36,7 +36,8 @@ metrics). A row of generalization.json has ``.arm``, ``.levels``,
 Recipe searches: ``search(name)``, a search kept under docs/results/search/<name>/ as
 its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
 ``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
-``.trials_at_best``; ``search_cost(prefix)``: the core-hours of every kept search whose name
+``.trials_at_best``, ``.validation`` (the best trial's validation block of its summary.json);
+``search_cost(prefix)``: the core-hours of every kept search whose name
 starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's); ``trial_runs(name, k)``: the
 kept seeds of its trial k, as Runs (scripts/docs_runs.py).
 
@@ -330,11 +331,16 @@ def fisher_p(a: Stat, b: Stat) -> float:
 
 
 def search(docs: Path, name: str) -> SimpleNamespace:
-    """A recipe search's figures (its report's study.json)."""
+    """A recipe search's figures (its report's study.json) and, as ``.validation``, its best
+    trial's validation figures (the trial's summary.json: the means over its seeds)."""
     path = docs / "results" / "search" / name / "report" / "study.json"
     if not path.exists():
         raise FigureError(f"no search {name!r}: {path} (python scripts/tune_report.py writes it)")
-    return SimpleNamespace(**json.loads(path.read_text()))
+    figures = json.loads(path.read_text())
+    best = path.parents[1] / f"trial{figures['best_trial']}" / "summary.json"
+    if not best.exists():
+        raise FigureError(f"search {name!r}: its best trial's record {best} is not kept")
+    return SimpleNamespace(**figures, validation=json.loads(best.read_text())["validation"])
 
 
 def trial_runs(docs: Path, name: str, trial: int) -> Runs:
