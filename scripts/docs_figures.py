@@ -33,6 +33,10 @@ difference ``.welch_p(metric)`` and ``.holm_p(metric)`` (Holm over the differenc
 metrics). A row of generalization.json has ``.arm``, ``.levels``,
 ``.label``, ``.on_levels``, ``.welch_p``, ``.holm_p``, ``.tested``.
 
+
+Actor saturation: ``saturation(report, method, module, end)``, from a report's saturation.json
+(scripts/actor_saturation.py): ``.seeds``, ``.least[figure]``, ``.most[figure]`` over the
+seeds of ``method`` whose final greedy episode ended ``end``.
 Recipe searches: ``search(name)``, a search kept under docs/results/search/<name>/ as
 its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
 ``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
@@ -352,6 +356,29 @@ def trial_runs(docs: Path, name: str, trial: int) -> Runs:
     return runs
 
 
+def saturation(docs: Path, name: str, method: str, module: str, end: str) -> SimpleNamespace:
+    """The greedy-episode saturation figures (``scripts/actor_saturation.py``'s
+    results/<name>/saturation.json) of ``module`` over the seeds of ``method`` whose final
+    greedy episode ended ``end`` ("timed out", "arrived", "collided"): how many, and the
+    least and greatest of each figure over them."""
+    path = docs / "results" / name / "saturation.json"
+    if not path.exists():
+        raise FigureError(f"no {path} (python scripts/actor_saturation.py writes it)")
+    seeds = [
+        s[module]
+        for key, s in json.loads(path.read_text()).items()
+        if key.split("/")[1] == method and s["end"] == end
+    ]
+    if not seeds:
+        raise FigureError(f"{path}: no {method} seed whose greedy episode {end}")
+    figures = {k: [s[k] for s in seeds] for k in seeds[0]}
+    return SimpleNamespace(
+        seeds=len(seeds),
+        least={k: min(v) for k, v in figures.items()},
+        most={k: max(v) for k, v in figures.items()},
+    )
+
+
 def search_cost(docs: Path, prefix: str) -> float:
     """The training core-hours of the kept searches named ``prefix...``."""
     names = [p.name for p in sorted((docs / "results" / "search").glob(f"{prefix}*"))]
@@ -411,6 +438,7 @@ def context(docs: Path) -> dict:
         "greedy_after_stable": greedy_after_stable,
         "search": functools.partial(search, docs),
         "search_cost": functools.partial(search_cost, docs),
+        "saturation": functools.partial(saturation, docs),
         "trial_runs": functools.partial(trial_runs, docs),
         "route": route,
         "compare": compare,

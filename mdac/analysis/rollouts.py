@@ -50,6 +50,13 @@ def load_run(run_dir: str | Path, device: str | None = None):
     ``run_dir`` is a run directory, or one seed's directory ``<run>/seed<k>`` of a
     seed-batched run (its checkpoint is in ``<run>``).
     """
+    settings, agent, i, env, counters = load_agent(run_dir, device)
+    return settings, agent.single_policy(i), env, counters
+
+
+def load_agent(run_dir: str | Path, device: str | None = None):
+    """(settings, training agent, the seed's index in it, env, counters): ``load_run``'s
+    parts before the seed's policy is taken out, for a look at its critics too."""
     run_dir = Path(run_dir)
     path = checkpoint_of(run_dir)
     state = read_checkpoint(path)  # data only; copied to the device below
@@ -65,7 +72,7 @@ def load_run(run_dir: str | Path, device: str | None = None):
         env = one_seed_env(settings, layout.replace(draw_mode="fixed"), streams=[0])
     else:
         env = one_seed_env(settings, layout)
-    return settings, agent.single_policy(i), env, counters_of(state).seeds[i]
+    return settings, agent, i, env, counters_of(state).seeds[i]
 
 
 def one_seed_env(settings, layout, batch: int = 1, streams: list[int] | None = None):
