@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.900446070238292
+- learner.tau=0.022679479000211118
+- learner.lr_actor=0.00010402487464129349
+- learner.lr_critic=0.000886154197486846
+- noise.sigma_init=0.7735319815822068
+- noise.sigma_end=0.024875314351995803
+- noise.anneal_frames=38808
+- reward.progress.steer=1.184083862543678
+- reward.progress.speed=1.1445038115817467

@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.95814909365863
+- learner.tau=0.017134364197119667
+- learner.lr_actor=0.0023153540586354176
+- learner.lr_critic=0.0006930456675054708
+- noise.sigma_init=0.3516555304016502
+- noise.sigma_end=0.04370319537993415
+- noise.anneal_frames=44882
+- reward.progress.steer=0.12045094325853967
+- reward.progress.speed=1.3335334308913354

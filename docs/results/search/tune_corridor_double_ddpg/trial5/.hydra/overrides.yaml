@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9637105976137251
+- learner.tau=0.0026349059741156123
+- learner.lr_actor=5.432176219989315e-05
+- learner.lr_critic=0.0001282265497211052
+- noise.sigma_init=0.35459753965983587
+- noise.sigma_end=0.05701967704178797
+- noise.anneal_frames=31930
+- reward.progress.steer=1.9767476761184524
+- reward.progress.speed=0.20408962149605614

@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9198432918290094
+- learner.tau=0.002101933809115441
+- learner.lr_actor=0.0006072085884399845
+- learner.lr_critic=9.631733548651176e-05
+- noise.sigma_init=0.4264175409994144
+- noise.sigma_end=0.024442559200160276
+- noise.anneal_frames=17948
+- reward.progress.steer=0.22075028232861027
+- reward.progress.speed=1.3126591789305468

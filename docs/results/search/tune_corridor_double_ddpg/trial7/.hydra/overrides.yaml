@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9131273803781184
+- learner.tau=0.002472661821977643
+- learner.lr_actor=0.00016389722333848646
+- learner.lr_critic=0.0013155510768255376
+- noise.sigma_init=0.1679708930551429
+- noise.sigma_end=0.0837944907498804
+- noise.anneal_frames=14805
+- reward.progress.steer=1.9529189300267915
+- reward.progress.speed=0.9373024032954032

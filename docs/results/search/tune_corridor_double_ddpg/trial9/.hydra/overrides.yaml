@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9393549844788937
+- learner.tau=0.0013436773384110738
+- learner.lr_actor=0.0007278895651105735
+- learner.lr_critic=0.00040768446533045994
+- noise.sigma_init=0.2857726436576118
+- noise.sigma_end=0.05232480534666997
+- noise.anneal_frames=14697
+- reward.progress.steer=1.1518929911123585
+- reward.progress.speed=1.8585923951524281

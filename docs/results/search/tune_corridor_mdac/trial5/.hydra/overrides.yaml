@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9541686931896985
+- learner.tau=0.007537078298264382
+- learner.lr_actor=0.0028436027845904007
+- learner.lr_critic=4.799664447789444e-05
+- noise.sigma_init=0.2462137292663843
+- noise.sigma_end=0.016130951788499628
+- noise.anneal_frames=42656
+- reward.progress.manager=0.5065832050795642
+- reward.progress.steer=0.9326215457126126
+- reward.progress.speed=0.4888511840032055

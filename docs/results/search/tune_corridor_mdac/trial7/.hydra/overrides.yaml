@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9927636491762726
+- learner.tau=0.008655704137361813
+- learner.lr_actor=0.002695525415821816
+- learner.lr_critic=0.0004861970217611154
+- noise.sigma_init=0.6174845055788112
+- noise.sigma_end=0.003918779225432068
+- noise.anneal_frames=24140
+- reward.progress.manager=0.2403931224263378
+- reward.progress.steer=0.5922803950442899
+- reward.progress.speed=0.2374554379084881
