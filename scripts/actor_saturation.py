@@ -9,10 +9,10 @@ pre-activation z. Where |z| is large that factor is 0 in float32 and the actor c
 whatever the critic says. For each seed of a stacked run (its checkpoint), this replays the
 seed's greedy episode (``mdac.analysis.rollouts.load_agent``: the trained seed, its world)
 and reports per module, over the episode's steps: the mean pre-activation, the share of steps
-with |z| > 5 (1 - tanh^2 < 2e-4), the mean 1 - tanh(z)^2 in float32, and the share of steps on
+with |z| > 5 (1 - tanh^2 < 2e-4), the mean 1 - tanh(z)^2 in float32, the share of steps on
 which the module's first critic's dQ/da at the greedy action is positive (the critic would
-raise the action). Needs the runs' checkpoints: the kept runs under docs/results hold only
-their CSVs.
+raise the action), and its mean |dQ/da|. Needs the runs' checkpoints: the kept runs under
+docs/results hold only their CSVs.
 """
 
 from __future__ import annotations
@@ -73,6 +73,7 @@ def module_figures(agent, i: int, module: str, obs: torch.Tensor) -> dict:
         "saturated_share": float((z.abs() > SATURATED).float().mean()),
         "mean_tanh_slope": float((1 - torch.tanh(z) ** 2).mean()),
         "critic_raises_share": float((dq[:, 0] > 0).float().mean()),
+        "mean_critic_slope": float(dq[:, 0].abs().mean()),
         "mean_action": float(torch.tanh(z).mean()),
     }
 

@@ -186,6 +186,10 @@ FIXTURES = {
     "multirun/recipe_maze3_arrival": ("python train.py -m +experiment=recipe_maze3_arrival",),
     "multirun/recipe_maze3_anneal": ("python train.py -m +experiment=recipe_maze3_anneal",),
     "multirun/recipe_maze2": ("python train.py -m +experiment=recipe_maze2",),
+    "multirun/recipe_maze3_preactivation": (
+        "python train.py -m +experiment=recipe_maze3_preactivation "
+        "hydra.sweeper.params.method=mdac",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),

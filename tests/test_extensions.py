@@ -14,6 +14,7 @@ import torch
 from configs import config, resumed
 from jobs import rows
 from omegaconf import OmegaConf
+from tensordict import TensorDict
 
 from envs import MazeEnv
 from envs.layout import geodesic_field, resolve_layout
@@ -34,6 +35,7 @@ SWITCHES = {
     "reward.arrival": ["reward.arrival=2.0"],
     "noise.anneal_frames": ["noise.per_module.steer.anneal_frames=60"],
     "obs.clock": ["obs.clock=true", "learner.time_limit=terminal"],
+    "worker.preactivation_l2": ["worker.preactivation_l2=0.5"],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -49,6 +51,7 @@ AS_KEYS = {
     "reward.arrival": SWITCHES["reward.arrival"],
     "noise.anneal_frames": SWITCHES["noise.anneal_frames"],
     "obs.clock": SWITCHES["obs.clock"],
+    "worker.preactivation_l2": SWITCHES["worker.preactivation_l2"],
 }
 
 
@@ -127,6 +130,7 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
         ),
         (["maze.episodes=0"], r"maze.episodes must be >= 1"),
         (["learner.time_limit=end"], r"learner.time_limit='end': expected one of"),
+        (["worker.preactivation_l2=-1"], r"worker.preactivation_l2 must be a finite number >= 0"),
     ],
 )
 def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
@@ -202,6 +206,53 @@ def test_td3_trains_a_second_critic_and_delays_the_actor():
         else:
             loss = agent.learners["steer"].loss
             assert type(loss).__name__ == "TD3Loss" and loss.num_qvalue_nets == 2
+
+
+@pytest.mark.parametrize("stacked", [True, False])
+def test_only_the_preactivation_penalty_moves_an_actor_saturated_past_tanh_s_slope(stacked):
+    """A ddpg steering actor whose last bias is -50 outputs exactly -1, and tanh's gradient
+    there is exactly 0 in float32: 20 updates leave it where it is, unless
+    worker.preactivation_l2 pulls its pre-activation back (on both paths)."""
+    batch = {
+        "observation": torch.rand(1, 16, 25),
+        "action": torch.rand(1, 16, 1) * 2 - 1,
+        "reward": torch.rand(1, 16, 1),
+        "next_observation": torch.rand(1, 16, 25),
+        "terminated": torch.zeros(1, 16, 1, dtype=torch.bool),
+    }
+    biases = {}
+    for weight in (0.0, 0.5):
+        s = config("method=ddpg", f"worker.preactivation_l2={weight}")
+        s.train.stacked = stacked
+        agent = make_agent(s, 25)
+        if stacked:
+            bias = agent.params["actor"]["0.4.bias"]
+            bias.fill_(-50.0)
+            for _ in range(20):
+                agent.update_on(batch, torch.ones(1, 1, dtype=torch.bool))
+        else:
+            learner = agent.learners["steer"]
+            bias = learner.loss.actor_network_params["module", "0", "4", "bias"]
+            with torch.no_grad():
+                bias.fill_(-50.0)
+            rows = TensorDict(
+                {
+                    "observation": batch["observation"][0],
+                    "steer": batch["action"][0],
+                    "next": {
+                        "observation": batch["next_observation"][0],
+                        "reward": batch["reward"][0],
+                        "terminated": batch["terminated"][0],
+                        "done": batch["terminated"][0],
+                    },
+                },
+                batch_size=[16],
+            )
+            for _ in range(20):
+                learner.update(rows)
+        biases[weight] = float(bias.reshape(-1)[0])
+    assert biases[0.0] == -50.0  # no slope, no step: Adam's update of a zero gradient is 0
+    assert biases[0.5] > -50.0 + 1e-3  # the penalty's gradient 2 x 0.5 x z moves it
 
 
 def test_the_target_in_the_observation_is_its_bearing_and_distance():
@@ -330,8 +381,6 @@ def test_make_config_refuses_the_groups_it_cannot_read():
 def mdac_steps(n: int, **after: torch.Tensor):
     """``n`` flat env steps of an mdac policy whose gate is open, ``after`` the next step's
     keys beside its observation."""
-    from tensordict import TensorDict
-
     return TensorDict(
         {
             "observation": torch.rand(n, 25),

@@ -182,6 +182,7 @@ def test_a_group_of_equal_members_is_the_seed_batched_run():
         "obs.target=true",
         "obs.clock=true",
         "learner.time_limit=terminal",
+        "worker.preactivation_l2=0.5",
         "reward.arrival=2.0",  # one value for a whole stack (mdac.agents.stacked)
         "train.episodes=50",
         "threads=2",

@@ -84,9 +84,11 @@ WORKERS = {
     "td3": AlgorithmConfig(
         "td3", twin_critics=True, policy_noise=0.2, noise_clip=0.5, policy_delay=2
     ),  # conf/worker/td3.yaml
+    "ddpg+preactivation_l2": AlgorithmConfig(preactivation_l2=0.5),
 }
 # Every network with DDPG; TD3 with the paper's network and a deeper ELU one.
 CASES = [(n, "ddpg") for n in NETWORKS] + [("relu-100-20", "td3"), ("elu-64-32-16", "td3")]
+CASES += [("relu-100-20", "ddpg+preactivation_l2")]
 # By default: the paper's modules for each method (ddpg: one module, double_ddpg: two that
 # act every step, mdac: three, one masked), and mdac with a deeper ELU network and TD3's
 # workers. The rest of the grid, and every compiled case, under -m slow.
@@ -95,6 +97,7 @@ DEFAULT = {
     ("double_ddpg", "relu-100-20", "ddpg"),
     ("ddpg", "relu-100-20", "ddpg"),
     ("mdac", "elu-64-32-16", "td3"),
+    ("mdac", "relu-100-20", "ddpg+preactivation_l2"),
 }
 UPDATE_CASES = [
     pytest.param(

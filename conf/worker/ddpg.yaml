@@ -4,3 +4,4 @@ twin_critics: false
 policy_noise: 0.0
 noise_clip: 0.5
 policy_delay: 1
+preactivation_l2: 0.0

@@ -7,3 +7,4 @@ twin_critics: true
 policy_noise: 0.2
 noise_clip: 0.5
 policy_delay: 2
+preactivation_l2: 0.0

@@ -16,6 +16,7 @@ from torchrl.objectives import SoftUpdate, ValueEstimators
 
 from mdac.agents.agent import Losses, SeedBookkeeping
 from mdac.agents.algorithms import algorithm_module
+from mdac.agents.algorithms.ddpg import reference_actor_penalty
 from mdac.agents.memory import module_buffer
 from mdac.agents.networks import make_networks
 from mdac.agents.policy import make_policy
@@ -80,17 +81,20 @@ class ModuleLearner:
         ``policy_delay``-th one (every one for DDPG) also on the actor, then soft targets."""
         batch = self.buffer.sample() if batch is None else batch
         losses = self.loss(batch)
-        loss_value = losses[self.value_loss_key]
+        loss_value, loss_actor = losses[self.value_loss_key], losses["loss_actor"]
+        penalty = reference_actor_penalty(self.loss, self.algorithm, batch["observation"])
+        if penalty is not None:
+            loss_actor = loss_actor + penalty
         self.critic_optim.zero_grad(set_to_none=True)
         self.actor_optim.zero_grad(set_to_none=True)
-        (loss_value + losses["loss_actor"]).backward()
+        (loss_value + loss_actor).backward()
         self.critic_optim.step()
         self.updates += 1
         if self.updates % self.algorithm.policy_delay == 0:
             self.actor_optim.step()
             self.target_update.step()
         return {
-            "loss_actor": losses["loss_actor"].detach().reshape(1),
+            "loss_actor": loss_actor.detach().reshape(1),
             "loss_value": loss_value.detach().reshape(1),
         }
 

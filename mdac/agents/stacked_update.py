@@ -107,6 +107,22 @@ class StackedModule:
         return vmap(self.one)(params, *inputs)
 
 
+class ActorNet:
+    """One module's actor called with its own parameters, and (``pre``) the same actor
+    before its final tanh (``mdac.agents.networks.make_actor``: Sequential(mlp, Tanh)), for
+    the actor's loss (``mdac.agents.algorithms.ddpg.actor_loss``)."""
+
+    def __init__(self, actor: StackedModule):
+        self.actor = actor
+
+    def __call__(self, params: Params, obs: torch.Tensor) -> torch.Tensor:
+        return self.actor.one(params, obs)
+
+    def pre(self, params: Params, obs: torch.Tensor) -> torch.Tensor:
+        mlp = {k.removeprefix("0."): v for k, v in params.items() if k.startswith("0.")}
+        return functional_call(self.actor.template[0], mlp, (obs,))
+
+
 class StackedUpdate:
     """The losses, gradients and update of K stacked actor-critic modules, with the loss of
     the learning algorithm ``algorithm`` calls for (DDPG, or TD3 with its switches on)."""
@@ -133,7 +149,7 @@ class StackedUpdate:
         gamma: torch.Tensor,
     ):
         """One module's summed loss and (actor loss, value loss); ``gamma`` its own (0-dim)."""
-        q, mu = self.critic.one, self.actor.one
+        q, mu = self.critic.one, ActorNet(self.actor)
         return self._loss(
             q,
             mu,

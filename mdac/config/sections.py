@@ -135,6 +135,9 @@ class AlgorithmConfig:
     policy_noise: float = 0.0  # std of the noise on the target action (target smoothing)
     noise_clip: float = 0.5  # ... clipped to +-noise_clip, then the action to [-1, 1]
     policy_delay: int = 1  # the actor and the targets update every policy_delay critic steps
+    # adds this x the mean square of the actor's pre-tanh output to the actor's loss: its
+    # gradient pulls a saturated tanh back where it has a slope (0: the paper's loss)
+    preactivation_l2: float = 0.0
 
     @property
     def is_ddpg(self) -> bool:
@@ -149,7 +152,7 @@ class AlgorithmConfig:
             )
         if self.policy_delay < 1:
             raise ValueError(f"worker.policy_delay must be >= 1, got {self.policy_delay}")
-        for key in ("policy_noise", "noise_clip"):
+        for key in ("policy_noise", "noise_clip", "preactivation_l2"):
             value = getattr(self, key)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"worker.{key} must be a finite number >= 0, got {value}")

@@ -2,7 +2,10 @@
 
 - the critic regresses on r + gamma * (1 - terminated) * Q'(s', mu'(s')) with target nets
   (mean squared error);
-- the actor ascends Q(s, mu(s)) with the critic held fixed.
+- the actor ascends Q(s, mu(s)) with the critic held fixed; with
+  ``worker.preactivation_l2`` > 0 its loss gains that weight x the mean square of mu's
+  pre-tanh output z (``actor_loss``: a tanh saturated at +-1 has no slope left to carry the
+  critic's gradient, the square's gradient 2z has).
 
 ``reference_loss`` is TorchRL's ``DDPGLoss``; ``functional_loss`` is the same loss of one
 module as a pure function of its parameters, for ``torch.func.grad`` under ``vmap`` (the
@@ -30,6 +33,30 @@ def reference_loss(actor, critics: list, algorithm: AlgorithmConfig, action_key:
     return loss, loss.value_network_params
 
 
+def actor_loss(
+    q: Net, mu: Net, algorithm: AlgorithmConfig, actor: Params, critic: Params, obs: torch.Tensor
+) -> torch.Tensor:
+    """-Q(s, mu(s)), plus ``algorithm.preactivation_l2`` x mean(z^2) of mu's pre-tanh z
+    (``mu.pre``) where that weight is not 0; both paths' one definition (the reference path
+    adds the same term to TorchRL's loss: ``reference_actor_penalty``)."""
+    if not algorithm.preactivation_l2:
+        return -q(critic, obs, mu(actor, obs)).mean()
+    z = mu.pre(actor, obs)
+    penalty = algorithm.preactivation_l2 * z.pow(2).mean()
+    return -q(critic, obs, torch.tanh(z)).mean() + penalty
+
+
+def reference_actor_penalty(loss, algorithm: AlgorithmConfig, obs: torch.Tensor):
+    """``actor_loss``'s penalty for a TorchRL loss's actor (its own parameters, which its
+    optimizer steps), or None without one."""
+    if not algorithm.preactivation_l2:
+        return None
+    actor = loss.actor_network
+    with loss.actor_network_params.to_module(actor):
+        z = actor.module[0](obs)  # the actor's net before its final tanh (make_actor)
+    return algorithm.preactivation_l2 * z.pow(2).mean()
+
+
 def bellman_losses(
     q: Net,
     mu: Net,
@@ -40,17 +67,19 @@ def bellman_losses(
     fixed_critic: Params,
     target_critics: tuple[Params, ...],
     batch: dict,
+    algorithm: AlgorithmConfig,
 ):
     """(summed loss, (actor loss, value loss)) given the target action: the TD target takes
     the smallest target critic's value; the value loss sums every critic's MSE; the actor
-    ascends ``fixed_critic`` (the first critic, held fixed: not differentiated)."""
+    ascends ``fixed_critic`` (the first critic, held fixed: not differentiated;
+    ``actor_loss``)."""
     next_obs = batch["next_observation"]
     next_q = torch.stack([q(c, next_obs, next_action) for c in target_critics]).amin(0)
     alive = (~batch["terminated"]).to(next_q.dtype)
     target = batch["reward"] + gamma * alive * next_q
     obs, action = batch["observation"], batch["action"]
     loss_value = sum((q(c, obs, action) - target).pow(2).mean() for c in critics)
-    loss_actor = -q(fixed_critic, obs, mu(actor, obs)).mean()
+    loss_actor = actor_loss(q, mu, algorithm, actor, fixed_critic, obs)
     return loss_actor + loss_value, (loss_actor, loss_value)
 
 
@@ -69,5 +98,5 @@ def functional_loss(
     """One module's DDPG loss, as ``DDPGLoss`` has it."""
     next_action = mu(target_actor, batch["next_observation"])
     return bellman_losses(
-        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch
+        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch, algorithm
     )

@@ -71,5 +71,5 @@ def functional_loss(
         next_action = next_action + smoothing.clamp(-algorithm.noise_clip, algorithm.noise_clip)
         next_action = next_action.clamp(-1.0, 1.0)
     return bellman_losses(
-        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch
+        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch, algorithm
     )
