@@ -1,13 +1,13 @@
 study: tune_corridor_double_ddpg
-trial: 0
-objective: 1.1906514359524996
+trial: 15
+objective: 1.2117180820261853
 overrides:
-- learner.gamma=0.9521372828730958
-- learner.tau=0.02693883019285411
-- learner.lr_actor=0.0004815573400076282
-- learner.lr_critic=0.000368882133219771
-- noise.sigma_init=0.3965583595372333
-- noise.sigma_end=0.06458941130666561
-- noise.anneal_frames=31879
-- reward.progress.steer=1.7835460015641595
-- reward.progress.speed=1.9273255210020586
+- learner.gamma=0.9392422304854828
+- learner.tau=0.08145196406375589
+- learner.lr_actor=0.00033099267466873354
+- learner.lr_critic=0.0005780964489736047
+- noise.sigma_init=0.6247694744642253
+- noise.sigma_end=0.023565058806383873
+- noise.anneal_frames=23946
+- reward.progress.steer=0.5204531751760941
+- reward.progress.speed=1.52216979846276

@@ -1,14 +1,14 @@
 study: tune_corridor_mdac
-trial: 2
-objective: 1.0312590939142343
+trial: 10
+objective: 1.1195381832484017
 overrides:
-- learner.gamma=0.9929687425121125
-- learner.tau=0.03965675081771011
-- learner.lr_actor=0.0002512349060531042
-- learner.lr_critic=0.0010918918070359166
-- noise.sigma_init=0.18279209810825325
-- noise.sigma_end=0.06399210213275239
-- noise.anneal_frames=17167
-- reward.progress.manager=1.8893378340991678
-- reward.progress.steer=1.0436966435001434
-- reward.progress.speed=0.8293238799810472
+- learner.gamma=0.9643925709956419
+- learner.tau=0.0034674958213764535
+- learner.lr_actor=0.000886154197486846
+- learner.lr_critic=0.002520567574032668
+- noise.sigma_init=0.27412720046397065
+- noise.sigma_end=0.057615733441783695
+- noise.anneal_frames=39602
+- reward.progress.manager=1.1445038115817467
+- reward.progress.steer=0.4461632652812366
+- reward.progress.speed=1.90549802303397

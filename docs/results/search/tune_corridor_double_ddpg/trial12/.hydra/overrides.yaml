@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9419255633434749
+- learner.tau=0.03412503944848265
+- learner.lr_actor=0.00016257877151370324
+- learner.lr_critic=0.0003098943276545691
+- noise.sigma_init=0.7664803563558465
+- noise.sigma_end=0.04701020483120765
+- noise.anneal_frames=17626
+- reward.progress.steer=1.8594285075860155
+- reward.progress.speed=1.6919327015804524

@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9263213684084145
+- learner.tau=0.024115609371307887
+- learner.lr_actor=0.0002600775342737706
+- learner.lr_critic=0.00020970255948143907
+- noise.sigma_init=0.6301904196649915
+- noise.sigma_end=0.02923883543520493
+- noise.anneal_frames=34475
+- reward.progress.steer=1.1133583375436595
+- reward.progress.speed=1.964433879373887

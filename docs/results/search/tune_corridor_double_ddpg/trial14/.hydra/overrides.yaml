@@ -1,0 +1,10 @@
+- +experiment=tune_corridor_double_ddpg
+- learner.gamma=0.9483297593451898
+- learner.tau=0.04984881856239729
+- learner.lr_actor=0.00044453789299585055
+- learner.lr_critic=0.00043976303270058147
+- noise.sigma_init=0.286049650344051
+- noise.sigma_end=0.044689521186628695
+- noise.anneal_frames=12565
+- reward.progress.steer=0.26897136060866933
+- reward.progress.speed=1.698388401569391

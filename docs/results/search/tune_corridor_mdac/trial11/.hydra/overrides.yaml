@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9424769109686746
+- learner.tau=0.0492966429113595
+- learner.lr_actor=0.0007517610238948644
+- learner.lr_critic=0.00011803074719251266
+- noise.sigma_init=0.669658473791734
+- noise.sigma_end=0.039650574084698464
+- noise.anneal_frames=54056
+- reward.progress.manager=1.1625457452717174
+- reward.progress.steer=1.7634707237097056
+- reward.progress.speed=1.3850631801555318

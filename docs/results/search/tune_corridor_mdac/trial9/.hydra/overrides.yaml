@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9302640504828757
+- learner.tau=0.021618261203953774
+- learner.lr_actor=5.50448863686021e-05
+- learner.lr_critic=0.0008124107528147291
+- noise.sigma_init=0.3025842650630408
+- noise.sigma_end=0.018319136200711683
+- noise.anneal_frames=39326
+- reward.progress.manager=0.040215092374987105
+- reward.progress.steer=1.6578800584347262
+- reward.progress.speed=0.009390952385094131
