@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9591800488496872
+- learner.tau=0.0068241660193624305
+- learner.lr_actor=0.002853251783745606
+- learner.lr_critic=0.0007228210454275548
+- noise.sigma_init=0.20130954043639757
+- noise.sigma_end=0.07057851901883172
+- noise.anneal_frames=36669
+- reward.progress.manager=0.5716762179840617
+- reward.progress.steer=0.9948984845052554
+- reward.progress.speed=1.7284881206482015

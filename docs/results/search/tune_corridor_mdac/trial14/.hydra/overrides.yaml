@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.9657228451865849
+- learner.tau=0.0035797814429476796
+- learner.lr_actor=0.0008628962648165593
+- learner.lr_critic=0.0012493971645020404
+- noise.sigma_init=0.21098952892868628
+- noise.sigma_end=0.04888181145210238
+- noise.anneal_frames=38069
+- reward.progress.manager=1.5034173808149767
+- reward.progress.steer=0.6085683584982429
+- reward.progress.speed=1.9496516894782767

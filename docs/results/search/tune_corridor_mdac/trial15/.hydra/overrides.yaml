@@ -1,0 +1,11 @@
+- +experiment=tune_corridor_mdac
+- learner.gamma=0.956840935370204
+- learner.tau=0.0037254475494339816
+- learner.lr_actor=0.00034800628426692927
+- learner.lr_critic=0.002409264351654764
+- noise.sigma_init=0.25537710666609037
+- noise.sigma_end=0.026152471037941646
+- noise.anneal_frames=34943
+- reward.progress.manager=0.5442218531999362
+- reward.progress.steer=0.35289024541315894
+- reward.progress.speed=1.4191948518733077
