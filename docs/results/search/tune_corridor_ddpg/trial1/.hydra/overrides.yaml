@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9915479622475978
+- learner.tau=0.005846326121643413
+- learner.lr_actor=0.0011496650551478349
+- learner.lr_critic=0.00034269762466825087
+- noise.sigma_init=0.49763119276575263
+- noise.sigma_end=0.09255966382926611
+- noise.anneal_frames=13551
+- reward.progress.steer=0.17425859940308142

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9112360704575486
+- learner.tau=0.019047678084282035
+- learner.lr_actor=5.805342265678576e-05
+- learner.lr_critic=0.0023251934389025733
+- noise.sigma_init=0.46529382522505025
+- noise.sigma_end=0.04146619399905236
+- noise.anneal_frames=23228
+- reward.progress.steer=1.5484673788684333
