@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9302084020424277
+- learner.tau=0.006737922153052583
+- learner.lr_actor=4.0310320152332134e-05
+- learner.lr_critic=0.0007278895651105735
+- noise.sigma_init=0.49662101794460267
+- noise.sigma_end=0.026538949093944542
+- noise.anneal_frames=36162
+- reward.progress.steer=0.18788102151688335

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9547149170778371
+- learner.tau=0.07220917699605245
+- learner.lr_actor=0.00013009456689728287
+- learner.lr_critic=0.0006485478361186128
+- noise.sigma_init=0.19225850368307454
+- noise.sigma_end=0.07163272041185656
+- noise.anneal_frames=24470
+- reward.progress.steer=0.36638272401423366

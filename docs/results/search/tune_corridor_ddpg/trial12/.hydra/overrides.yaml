@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9136495719363481
+- learner.tau=0.036973348553921606
+- learner.lr_actor=0.00034450165846552043
+- learner.lr_critic=0.0008324944520627732
+- noise.sigma_init=0.7845708070745423
+- noise.sigma_end=0.07394090782847967
+- noise.anneal_frames=35600
+- reward.progress.steer=1.2173285528030964

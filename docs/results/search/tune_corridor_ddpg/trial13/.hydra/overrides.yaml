@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9006095207901443
+- learner.tau=0.04787206630040195
+- learner.lr_actor=0.0028206703699619204
+- learner.lr_critic=0.0015039431642705288
+- noise.sigma_init=0.6211497986804649
+- noise.sigma_end=0.09576094138873593
+- noise.anneal_frames=30095
+- reward.progress.steer=0.6575925993167898

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9175011071423593
+- learner.tau=0.0027786304623730685
+- learner.lr_actor=0.001490289964805098
+- learner.lr_critic=0.0023637555282727683
+- noise.sigma_init=0.7560560837069492
+- noise.sigma_end=0.09818849202786335
+- noise.anneal_frames=27124
+- reward.progress.steer=1.4208987304184413

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9265792784063122
+- learner.tau=0.004798210334135446
+- learner.lr_actor=0.000902729345718102
+- learner.lr_critic=7.460013432549612e-05
+- noise.sigma_init=0.734157377993407
+- noise.sigma_end=0.017098476726281835
+- noise.anneal_frames=17249
+- reward.progress.steer=0.5477820505751103

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9433342815605721
+- learner.tau=0.013704648392849027
+- learner.lr_actor=3.271152984590554e-05
+- learner.lr_critic=0.0005156942022995812
+- noise.sigma_init=0.5284670059056951
+- noise.sigma_end=0.0616933996874757
+- noise.anneal_frames=57188
+- reward.progress.steer=1.3636405982069668

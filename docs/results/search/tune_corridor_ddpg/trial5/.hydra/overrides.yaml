@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9341532505545097
+- learner.tau=0.007482796037620797
+- learner.lr_actor=0.0007453901450694715
+- learner.lr_critic=3.9588787255266586e-05
+- noise.sigma_init=0.5667367008119675
+- noise.sigma_end=0.06706378696181595
+- noise.anneal_frames=20519
+- reward.progress.steer=0.2578525953097066

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9299656933377974
+- learner.tau=0.0053385282088766394
+- learner.lr_actor=0.0004144907046772433
+- learner.lr_critic=0.00022611234894793125
+- noise.sigma_init=0.7918616866414584
+- noise.sigma_end=0.010204481074802808
+- noise.anneal_frames=20444
+- reward.progress.steer=0.3226190357699925

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9620452909192129
+- learner.tau=0.0032105778495503954
+- learner.lr_actor=0.0002568873983645468
+- learner.lr_critic=9.246394924328834e-05
+- noise.sigma_init=0.21127870855186381
+- noise.sigma_end=0.011037514116430515
+- noise.anneal_frames=42817
+- reward.progress.steer=0.2763659026972276

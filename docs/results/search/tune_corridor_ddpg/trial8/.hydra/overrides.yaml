@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.9186753243596051
+- learner.tau=0.005463240777949555
+- learner.lr_actor=0.0013155510768255376
+- learner.lr_critic=4.6916305579283356e-05
+- noise.sigma_init=0.6865614352491628
+- noise.sigma_end=0.009609840789396307
+- noise.anneal_frames=58823
+- reward.progress.steer=0.9373024032954032

@@ -1,0 +1,9 @@
+- +experiment=tune_corridor_ddpg
+- learner.gamma=0.992792303378082
+- learner.tau=0.016206567392037196
+- learner.lr_actor=0.0009029182132844189
+- learner.lr_critic=3.5933278154136825e-05
+- noise.sigma_init=0.29796487380348674
+- noise.sigma_end=0.01201965612131689
+- noise.anneal_frames=24807
+- reward.progress.steer=0.2374554379084881
