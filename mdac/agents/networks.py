@@ -33,9 +33,21 @@ def make_actor(
     network: NetworkConfig | None = None,
     obs_key: str = "observation",
 ) -> TensorDictModule:
-    """obs -> hidden... -> 1, tanh output: one action in [-1, 1]."""
+    """obs -> hidden... -> 1, tanh output: one action in [-1, 1] (``pre_tanh``: the same
+    net before its tanh)."""
     net = nn.Sequential(_mlp(obs_dim, network), nn.Tanh())
     return TensorDictModule(net, in_keys=[obs_key], out_keys=[action_key])
+
+
+def pre_tanh(net: nn.Sequential) -> nn.Module:
+    """An actor's net (``make_actor``'s module) before its final tanh: its pre-activation."""
+    return net[0]
+
+
+def pre_tanh_params(params: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """An actor's parameters, by ``make_actor``'s module's names, as ``pre_tanh``'s names
+    them (the tanh has none)."""
+    return {k.removeprefix("0."): v for k, v in params.items() if k.startswith("0.")}
 
 
 class QNet(nn.Module):

@@ -41,6 +41,7 @@ from torch.func import functional_call, grad, stack_module_state, vmap
 
 from mdac.agents.algorithms import algorithm_module
 from mdac.agents.algorithms.ddpg import Params
+from mdac.agents.networks import pre_tanh, pre_tanh_params
 from mdac.config import AlgorithmConfig, LearnerConfig
 
 
@@ -109,8 +110,8 @@ class StackedModule:
 
 class ActorNet:
     """One module's actor called with its own parameters, and (``pre``) the same actor
-    before its final tanh (``mdac.agents.networks.make_actor``: Sequential(mlp, Tanh)), for
-    the actor's loss (``mdac.agents.algorithms.ddpg.actor_loss``)."""
+    before its final tanh (``mdac.agents.networks.pre_tanh``), for the actor's loss
+    (``mdac.agents.algorithms.ddpg.actor_loss``)."""
 
     def __init__(self, actor: StackedModule):
         self.actor = actor
@@ -119,8 +120,7 @@ class ActorNet:
         return self.actor.one(params, obs)
 
     def pre(self, params: Params, obs: torch.Tensor) -> torch.Tensor:
-        mlp = {k.removeprefix("0."): v for k, v in params.items() if k.startswith("0.")}
-        return functional_call(self.actor.template[0], mlp, (obs,))
+        return functional_call(pre_tanh(self.actor.template), pre_tanh_params(params), (obs,))
 
 
 class StackedUpdate:

@@ -19,6 +19,7 @@ from collections.abc import Callable
 import torch
 from torchrl.objectives import DDPGLoss
 
+from mdac.agents.networks import pre_tanh
 from mdac.config import AlgorithmConfig
 
 Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
@@ -53,7 +54,7 @@ def reference_actor_penalty(loss, algorithm: AlgorithmConfig, obs: torch.Tensor)
         return None
     actor = loss.actor_network
     with loss.actor_network_params.to_module(actor):
-        z = actor.module[0](obs)  # the actor's net before its final tanh (make_actor)
+        z = pre_tanh(actor.module)(obs)
     return algorithm.preactivation_l2 * z.pow(2).mean()
 
 
