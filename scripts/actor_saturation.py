@@ -33,29 +33,16 @@ SATURATED = 5.0  # |z| beyond which 1 - tanh(z)^2 < 2e-4
 log = logging.getLogger("actor_saturation")
 
 
-def greedy_observations(policy, env) -> tuple[torch.Tensor, str]:
-    """The observations of one greedy episode (T, obs_dim) and how it ended."""
-    td, seen = env.reset(), []
-    with torch.no_grad():
-        while True:
-            td = policy(td)
-            seen.append(td["observation"].reshape(1, -1).clone())
-            td = env.step(td)["next"]
-            if bool(td["done"].all()):
-                break
-    end = (
-        "arrived"
-        if bool(td["success"].all())
-        else "collided"
-        if bool(td["collision"].all())
-        else "timed out"
-    )
-    return torch.cat(seen), end
+def greedy_end(episode: dict) -> str:
+    """How a greedy episode (``mdac.training.greedy.greedy_episodes``) ended."""
+    if episode["success"]:
+        return "arrived"
+    return "collided" if episode["collision"] else "timed out"
 
 
 def module_figures(agent, i: int, module: str, obs: torch.Tensor) -> dict:
     """Pre-activation and critic figures of seed i's ``module`` over ``obs``."""
-    from mdac.agents.networks import make_actor, make_critic
+    from mdac.agents.networks import make_actor, make_critic, pre_tanh
     from mdac.methods import ACTION_KEYS
 
     k = agent.modules.index(module)
@@ -64,7 +51,7 @@ def module_figures(agent, i: int, module: str, obs: torch.Tensor) -> dict:
     with torch.no_grad():
         actor.module.load_state_dict({n: p[i, k] for n, p in agent.params["actor"].items()})
         critic.module.load_state_dict({n: p[i, k] for n, p in agent.params["critic"].items()})
-        z = actor.module[0](obs)[:, 0]  # before the tanh
+        z = pre_tanh(actor.module)(obs)[:, 0]
     action = torch.tanh(z)[:, None].requires_grad_(True)
     q = critic.module(obs, action)
     (dq,) = torch.autograd.grad(q.sum(), action)
@@ -92,18 +79,21 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(message)s")
 
     from mdac.analysis.rollouts import load_agent
+    from mdac.training.greedy import greedy_episodes
 
     seeds = seed_dirs(args.sweep)
     if not seeds:
         parser.error(f"{args.sweep}: no run below it (no episodes.csv)")
     out = {}
     for seed_dir in seeds:
-        settings, agent, i, env, _ = load_agent(seed_dir, device="cpu")
+        _, agent, i, env, _ = load_agent(seed_dir, device="cpu")
         if not hasattr(agent, "params"):
             parser.error(f"{seed_dir}: a reference-path run (train.stacked=false) is not read")
-        obs, end = greedy_observations(agent.single_policy(i), env)
+        (episode,) = greedy_episodes(agent.single_policy(i), env)
+        obs, end = torch.from_numpy(episode["observations"]), greedy_end(episode)
         figures = {m: module_figures(agent, i, m, obs) for m in agent.modules}
         out[seed_dir.relative_to(args.sweep).as_posix()] = {
+            "method": agent.method.name,
             "steps": len(obs),
             "end": end,
             **figures,

@@ -33,10 +33,10 @@ difference ``.welch_p(metric)`` and ``.holm_p(metric)`` (Holm over the differenc
 metrics). A row of generalization.json has ``.arm``, ``.levels``,
 ``.label``, ``.on_levels``, ``.welch_p``, ``.holm_p``, ``.tested``.
 
-
 Actor saturation: ``saturation(report, method, module, end)``, from a report's saturation.json
 (scripts/actor_saturation.py): ``.seeds``, ``.least[figure]``, ``.most[figure]`` over the
 seeds of ``method`` whose final greedy episode ended ``end``.
+
 Recipe searches: ``search(name)``, a search kept under docs/results/search/<name>/ as
 its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
 ``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
@@ -366,8 +366,8 @@ def saturation(docs: Path, name: str, method: str, module: str, end: str) -> Sim
         raise FigureError(f"no {path} (python scripts/actor_saturation.py writes it)")
     seeds = [
         s[module]
-        for key, s in json.loads(path.read_text()).items()
-        if key.split("/")[1] == method and s["end"] == end
+        for s in json.loads(path.read_text()).values()
+        if s["method"] == method and s["end"] == end
     ]
     if not seeds:
         raise FigureError(f"{path}: no {method} seed whose greedy episode {end}")

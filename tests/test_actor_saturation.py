@@ -36,5 +36,6 @@ def test_a_speed_actor_pushed_past_tanh_s_slope_reads_as_saturated_at_the_lowest
     assert after["speed"]["saturated_share"] == 1.0 and after["speed"]["mean_action"] == -1.0
     assert after["speed"]["mean_tanh_slope"] == 0.0
     assert before["speed"]["saturated_share"] < 1.0  # two episodes of training: not yet
-    assert set(after) == {"steps", "end", "manager", "steer", "speed"} and after["steps"] >= 1
+    assert set(after) == {"method", "steps", "end", "manager", "steer", "speed"}
+    assert after["method"] == "mdac" and after["steps"] >= 1
     assert 0.0 <= after["speed"]["critic_raises_share"] <= 1.0

@@ -19,13 +19,14 @@ from envs.robot import N_RAYS
 
 def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
     """One greedy episode (exploration off) of every robot of ``env``, each to its own end:
-    success, steps, return, mean speed, poses and readings (T + 1 frames), the speed it
-    starts at and the speed of each step (T)."""
+    success, collision, steps, return, mean speed, poses and readings (T + 1 frames), the
+    observations acted on (T), the speed it starts at and the speed of each step (T)."""
     n, max_steps = env.batch_size.numel(), env.layout.settings.max_steps
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = env.reset()
         start_speed = td["speed"].reshape(n).cpu()
-        poses, obs, speeds, rewards, success = [td["pose"]], [td["observation"]], [], [], []
+        poses, obs, speeds, rewards = [td["pose"]], [td["observation"]], [], []
+        success, collision = [], []
         ended_at = torch.full((n,), -1, dtype=torch.int64)
         for t in range(max_steps):
             td, root = env.step_and_maybe_reset(policy(td))  # a robot that ended restarts:
@@ -35,6 +36,7 @@ def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
             speeds.append(nxt["speed"])
             rewards.append(nxt["reward"])
             success.append(nxt["success"])
+            collision.append(nxt["collision"])
             done = nxt["done"].reshape(-1).cpu()
             ended_at[done & (ended_at < 0)] = t
             if bool((ended_at >= 0).all()):
@@ -42,19 +44,21 @@ def greedy_episodes(policy, env: MazeEnv) -> list[dict]:
             td = root
     stack = lambda xs: torch.stack(xs).reshape(len(xs), n, -1).cpu()  # noqa: E731 (T, robot, .)
     poses, obs, speeds = stack(poses), stack(obs), stack(speeds)
-    rewards, success = stack(rewards), stack(success)
+    rewards, success, collision = stack(rewards), stack(success), stack(collision)
     out = []
     for i in range(n):
         steps = int(ended_at[i]) + 1 if ended_at[i] >= 0 else len(speeds)
         out.append(
             {
                 "success": bool(success[steps - 1, i, 0]),
+                "collision": bool(collision[steps - 1, i, 0]),
                 "steps": steps,
                 # fsum: exact, so a robot's figures do not depend on how many share the batch
                 "return": math.fsum(rewards[:steps, i, 0].tolist()),
                 "mean_speed": math.fsum(speeds[:steps, i, 0].tolist()) / steps,
                 "poses": poses[: steps + 1, i].numpy(),
                 "readings": obs[: steps + 1, i, :N_RAYS].numpy(),
+                "observations": obs[:steps, i].numpy(),
                 "start_speed": float(start_speed[i]),
                 "speeds": speeds[:steps, i, 0].numpy(),
             }
