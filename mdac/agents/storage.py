@@ -25,6 +25,7 @@ from typing import NamedTuple
 import torch
 from tensordict import TensorDictBase
 
+from mdac.config.sections import TIME_LIMITS
 from mdac.methods import ACTION_KEYS, GATE_KEY, Method
 
 
@@ -66,11 +67,11 @@ def stored_terminal(next_step: TensorDictBase, time_limit: str) -> torch.Tensor:
     Reinforcement Learning") pair that with a clock in the observation (``obs.clock``): a
     robot that cannot see the time otherwise learns the end of a state it cannot tell apart
     from one earlier in the episode."""
+    if time_limit not in TIME_LIMITS:
+        raise ValueError(f"time_limit={time_limit!r}: expected one of {list(TIME_LIMITS)}")
     terminated = next_step.get("terminated")
     if time_limit == "bootstrap":
         return terminated
-    if time_limit != "terminal":
-        raise ValueError(f"time_limit={time_limit!r}: expected 'bootstrap' or 'terminal'")
     return terminated | next_step.get("truncated")
 
 
