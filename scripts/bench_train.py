@@ -7,6 +7,8 @@
         --batched-methods ddpg double_ddpg mdac --no-peer --skip-full   # docs/performance.md
     python scripts/bench_train.py --mazes maze1 --methods mdac ddpg --paths fused+compiled \
         --seeds 16 --speed 20 --threads 1 --frames 6000 --skip-full [--busy]  # against SB3
+    python scripts/bench_train.py --mazes maze1 --methods mdac ddpg --paths fused+compiled \
+        --seeds --speed 20 --threads 1 --frames 6000 --skip-full --floor  # the Collector alone
 
 Prints frames/s of ddpg, double_ddpg and mdac (1 robot, one gradient step per module per
 env step, batch 16) on each update path; of seed-batched runs at S seeds (aggregate over
@@ -97,6 +99,50 @@ def sb3_ddpg_fps(maze: str, frames: int, warmup: int, speed: float | None = None
     return frames / (time.perf_counter() - start)
 
 
+def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None) -> float:
+    """The pipeline's floor: TorchRL's Collector, as training builds it, over the same
+    compiled env, with a policy that returns a constant action and no store or update. No
+    agent trained through this collector can be faster; against the peer's frames/s it is
+    the ratio within reach before any learning is paid for."""
+    from tensordict.nn import TensorDictModule
+    from torchrl.collectors import Collector
+
+    from mdac.training.builders import make_env
+
+    settings = make_config(
+        f"maze.layout={maze}",
+        f"maze.name={maze}",
+        f"method={method}",
+        *((f"speed={speed:g}",) if speed else ()),
+    )
+    env = make_env(settings)
+    keys = list(env.action_spec.keys())
+    zeros = env.action_spec.zero()
+
+    def constant(observation: torch.Tensor):
+        return tuple(zeros[k] for k in keys)
+
+    policy = TensorDictModule(constant, in_keys=["observation"], out_keys=keys)
+    collector = Collector(
+        env,
+        policy,
+        frames_per_batch=1,
+        total_frames=-1,
+        trust_policy=True,
+        auto_register_policy_transforms=False,
+        track_traj_ids=False,
+    )
+    stream = iter(collector)
+    for _ in range(max(frames // 4, 100)):  # untimed: pays the physics' compile
+        next(stream)
+    start = time.perf_counter()
+    for _ in range(frames):
+        next(stream)
+    wall = time.perf_counter() - start
+    collector.shutdown()
+    return frames / wall
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -132,6 +178,11 @@ def main() -> None:
         help="a second process keeps one core busy all along (a shared machine)",
     )
     parser.add_argument("--skip-full", action="store_true", help="skip the full maze1 runs")
+    parser.add_argument(
+        "--floor",
+        action="store_true",
+        help="also the Collector and env alone (constant action, no learning) per method",
+    )
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -163,6 +214,10 @@ def main() -> None:
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
+            if args.floor:
+                f = collector_floor_fps(maze, method, args.frames, args.speed)
+                ratio = f"{f / peer:.2f}x sb3" if peer else ""
+                print(f"{maze:6} {method:12} {'collector only':15} {f:9.1f}  {ratio}", flush=True)
 
     for method in args.batched_methods:
         for seeds in args.seeds:
