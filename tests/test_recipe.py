@@ -77,3 +77,20 @@ def test_a_recipe_without_a_method_s_values_names_the_file_that_would_hold_them(
     line = missing_plugin("recipe_values/maze3_double_ddpg", ["maze3_mdac"])
     assert line.startswith("recipe=maze3: it has no values for method=double_ddpg")
     assert "conf/recipe_values/maze3_double_ddpg.yaml" in line
+
+
+recipe_ladder = importlib.import_module("recipe_ladder")
+REPORTS = ROOT / "docs" / "results"
+
+
+def test_the_ladder_figure_draws_each_report_s_seeds_and_names_a_report_without_the_condition(
+    tmp_path,
+):
+    out = tmp_path / "ladder.png"
+    reports = [str(REPORTS / n) for n in ("recipe_maze3", "recipe_maze3_preactivation")]
+    assert recipe_ladder.main([*reports, "--v0", "40", "--goal", "0.8", "--out", str(out)]) == 0
+    assert out.read_bytes().startswith(b"\x89PNG")
+    with pytest.raises(
+        SystemExit, match=r"recipe_maze3/results.json: 0 conditions of mdac at v0 55"
+    ):
+        recipe_ladder.main([reports[0], "--v0", "55", "--out", str(out)])
