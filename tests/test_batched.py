@@ -11,8 +11,10 @@ import time
 from pathlib import Path
 
 import pytest
+import torch
 from jobs import EAGER, ROOT, rows, sweep_dirs, train_job, train_py
 
+from mdac.record.checkpoint import read_checkpoint
 from mdac.record.directory import EPISODES, EVALS, checkpoint_of
 from mdac.record.files import read_summary
 
@@ -57,6 +59,41 @@ def test_a_group_of_jobs_that_differ_in_values_trains_each_as_if_alone(tmp_path,
         assert 0.9 < size / alone_size < 1.1, (where, size, alone_size)
 
 
+def test_a_job_s_spent_seeds_leave_the_stack_and_its_records_are_as_if_it_ran_alone(
+    tmp_path, capfd
+):
+    """One job of four seeds through the batched launcher: once half of them have spent
+    their budgets they leave the stack, the others go on in a smaller one, and every seed's
+    rows, summary and final greedy episode, the job's summary and its checkpoint (every
+    seed's state) are those of the job trained alone in one stack."""
+    common = (*COMMON, "seeds=4", "speed=40")
+    sweep = tmp_path / "sweep"
+    train_py("-m", "hydra/launcher=batched", *EAGER, *common, f"hydra.sweep.dir={sweep}")
+    log = "".join(capfd.readouterr())
+    assert "of 4 seeds of the stack finished" in log, log  # seeds left before the job ended
+    where = "maze1/mdac/v0_40/seeds0-3"
+    alone = train_job(tmp_path / "alone" / where, *common)
+    for k in range(4):
+        run, solo = sweep / where / f"seed{k}", tmp_path / "alone" / where / f"seed{k}"
+        assert _files(run) == _files(solo), k
+        assert (run / "greedy_episode.csv").read_text() == (solo / "greedy_episode.csv").read_text()
+        mine, theirs = (read_summary(d / "summary.json") for d in (run, solo))
+        for key in ("episodes", "frames", "first_greedy_success", "final_greedy", "updates"):
+            assert mine[key] == theirs[key], (k, key)
+    summary = read_summary(sweep / where / "summary.json")
+    assert summary["steps"] == alone["steps"] and summary["seeds"] == alone["seeds"]
+    # the checkpoint holds every seed, those that left put back: it resumes as the job alone
+    saved, solo = (
+        read_checkpoint(checkpoint_of(sweep / where)),
+        read_checkpoint(checkpoint_of(tmp_path / "alone" / where)),
+    )
+    params, solo_params = saved["agent"]["params"], solo["agent"]["params"]
+    for group in solo_params:
+        for name, p in solo_params[group].items():
+            assert torch.equal(params[group][name], p), (group, name)
+    assert torch.equal(saved["agent"]["updates"], solo["agent"]["updates"])
+
+
 @pytest.mark.slow  # the maze-1 group above pins compaction in the default suite
 def test_a_group_on_a_level_set_goes_on_without_its_finished_job_as_if_each_ran_alone(
     tmp_path, capfd
@@ -83,6 +120,38 @@ def test_a_group_on_a_level_set_goes_on_without_its_finished_job_as_if_each_ran_
             assert _files(sweep / where / seed) == _files(tmp_path / "alone" / where / seed)
         summary = read_summary(sweep / where / "summary.json")
         assert summary["validation"] == alone["validation"], where
+
+
+@pytest.mark.slow  # the maze-1 job above pins a job's seeds leaving in the default suite
+def test_a_job_s_spent_seeds_leave_a_level_set_stack_with_their_levels_and_validation(
+    tmp_path, capfd
+):
+    """One job of four seeds on corridor levels (each robot its own level stream), validated
+    on held-out levels: the seeds that leave the stack early keep their levels' sequence in
+    the job's checkpoints and their validation in its summary, as the job alone has them."""
+    common = (*COMMON, "maze=corridor", "maze.levels=4", "seeds=4", "validation.levels=2")
+    sweep = tmp_path / "sweep"
+    train_py("-m", "hydra/launcher=batched", *EAGER, *common, f"hydra.sweep.dir={sweep}")
+    assert "of 4 seeds of the stack finished" in "".join(capfd.readouterr())
+    where = "corridor_levels4/mdac/v0_default/seeds0-3"
+    alone = train_job(tmp_path / "alone" / where, *common)
+    for k in range(4):
+        run, solo = sweep / where / f"seed{k}", tmp_path / "alone" / where / f"seed{k}"
+        assert _files(run) == _files(solo), k
+        assert (
+            read_summary(run / "summary.json")["validation"]
+            == read_summary(solo / "summary.json")["validation"]
+        ), k
+    assert read_summary(sweep / where / "summary.json")["validation"] == alone["validation"]
+    saved, solo = (
+        read_checkpoint(checkpoint_of(d)) for d in (sweep / where, tmp_path / "alone" / where)
+    )
+    # Every seed's level sequence is in the checkpoint, in seed order. A seed that left
+    # stopped driving there, while alone it drove on, frozen and unrecorded, until the last
+    # seed ended (docs/sweeps.md): only the last seed's entry is the same in both.
+    last = max(range(4), key=lambda k: alone["per_seed"][k]["frames"])
+    mine, theirs = saved["counters"]["level_episodes"], solo["counters"]["level_episodes"]
+    assert len(mine) == len(theirs) == 4 and mine[last] == theirs[last]
 
 
 def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd):

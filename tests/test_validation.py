@@ -12,7 +12,7 @@ from jobs import train_job
 
 from mdac.config import ConfigError, make_config
 from mdac.training.builders import make_layout
-from mdac.training.validation import validate, validation_envs
+from mdac.training.validation import job_validation, validate, validation_envs
 
 
 def _reactive_then_straight(td):
@@ -37,7 +37,8 @@ def test_each_seed_is_validated_on_its_own_robots_and_the_objective_averages_the
     envs = validation_envs(config, make_layout(config), obs_dim=25)
     assert list(envs) == ["levels", "maze1", "maze2"]
     assert envs["levels"].levels.split == "validation"
-    per_seed, run = validate(_reactive_then_straight, envs, config, range(2), stack=2)
+    per_seed = validate(_reactive_then_straight, envs, config, range(2), stack=2)
+    run = job_validation(per_seed)
     arrived, crashed = per_seed
     for world in envs:
         assert arrived[world]["success_rate"] == 1.0 and crashed[world]["success_rate"] == 0.0

@@ -43,10 +43,11 @@ class BatchedLauncherConf:
     # jobs one group; inner_params: that launcher's settings (n_jobs, partition, ...).
     inner: str = "basic"
     inner_params: Dict[str, Any] = dataclasses.field(default_factory=dict)  # noqa: UP006
-    # Once the finished jobs of a group hold this share of its stack's seeds, the others go
-    # on in a smaller stack (None: the stack stays whole, stepping the finished seeds
-    # frozen). A smaller stack costs a compile, tens of seconds, and saves every later step
-    # the finished seeds' share; at a half, a group of n jobs compacts at most log2(n) times.
+    # Once the seeds of a group that have spent their budgets (of finished jobs or not) hold
+    # this share of its stack, the others go on in a smaller stack (None: the stack stays
+    # whole, stepping the spent seeds frozen). A smaller stack costs a compile, tens of
+    # seconds, and saves every later step the spent seeds' share; at a half, a stack of n
+    # seeds compacts at most log2(n) times.
     compact_at: Optional[float] = 0.5  # noqa: UP045 (a structured config's type)
 
 

@@ -38,18 +38,30 @@ def slice_seeds(state, offset: int, n: int, size: int):
     return state
 
 
-def concat_seeds(states: list, sizes: list[int]):
+def take_seeds(state, indices: list[int], size: int):
+    """The part of ``state`` (of ``size`` seeds) of the seeds ``indices``, in that order:
+    ``slice_seeds`` where they are one run of seeds, else their slices put together."""
+    if indices == list(range(indices[0], indices[0] + len(indices))):
+        return slice_seeds(state, indices[0], len(indices), size)
+    return concat_seeds([slice_seeds(state, i, 1, size) for i in indices], [1] * len(indices))
+
+
+def concat_seeds(states: list, sizes: list[int], shared_from: int | None = None):
     """The state of one stack from its jobs' states (``slice_seeds``' inverse); ``sizes``:
-    each job's seeds. Shared values (a stream's step) must agree."""
+    each job's seeds. Shared values (a stream's step) must agree, unless ``shared_from``
+    names the state whose shared values hold for all (a job's seeds that left its stack
+    earlier, frozen, put back beside those that trained on: ``mdac.training.run``)."""
     if len(states) == 1:
         return states[0]
     first = states[0]
     if isinstance(first, dict):
-        return {k: concat_seeds([s[k] for s in states], sizes) for k in first}
+        return {k: concat_seeds([s[k] for s in states], sizes, shared_from) for k in first}
     if all(_is_per_seed(s, n) for s, n in zip(states, sizes, strict=True)):
         if isinstance(first, torch.Tensor):
             return torch.cat(states)
         return [x for s in states for x in s]
+    if shared_from is not None:
+        return states[shared_from]
     if any(s != first for s in states):
         raise ValueError(f"jobs that differ in a shared value ({states}) cannot train together")
     return first

@@ -44,8 +44,8 @@ def run_job(
 
 def run_jobs(specs: list[JobSpec], compact_at: float | None = None) -> list[dict]:
     """Train the jobs ``specs`` in this process, in one stack where they can share one (the
-    caller grouped them: ``mdac.config.members``); returns each job's summary. Once finished
-    jobs hold ``compact_at`` of a stack's seeds, the others go on in a smaller stack
+    caller grouped them: ``mdac.config.members``); returns each job's summary. Once spent
+    seeds hold ``compact_at`` of a stack's seeds, the others go on in a smaller stack
     (``mdac.training.loop.train``; None: never; the batched launcher's
     ``hydra.launcher.compact_at``).
 

@@ -37,8 +37,9 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
     one stack: one job, or a group whose configs differ only in values
     (``mdac.config.members``). Each job's seed directories get episodes.csv, eval.csv,
     greedy_episode.csv and summary.json, its run directory checkpoint.pt, exactly as if it
-    trained alone. Once finished jobs hold ``compact_at`` of the stack's slots (None: never),
-    the others go on in a stack of their own, as if resumed from checkpoints taken then.
+    trained alone. Once seeds that have spent their budgets hold ``compact_at`` of the
+    stack's slots (None: never), the others go on in a stack of their own, as if resumed from
+    checkpoints taken then: finished jobs leave it, and so do the spent seeds of the others.
     Returns each job's summary."""
     starts = [job.start for job in jobs]
     seed_everything(starts[0].config.seed)
@@ -79,14 +80,14 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
                 live = run.unfinished()
                 log.info(
                     "%d of %d seeds of the stack finished: %s go on in a stack of %d",
-                    len(run.slots) - sum(j.n for j in live),
+                    len(run.slots) - sum(len(j.in_stack) for j in live),
                     len(run.slots),
                     ", ".join(run.names(live)),
-                    sum(j.n for j in live),
+                    sum(len(j.in_stack) for j in live),
                 )
                 del collector, stack
                 run.release()  # the old stack's memories go before the new one's are made
-                stack = make_stack([j.config for j in live], live[0].layout)
+                stack = make_stack([c for j in live for c in j.stack_configs()], live[0].layout)
     finally:
         run.close()
     return [j.summary for j in run.jobs]
@@ -128,7 +129,8 @@ def start_stack(run: TrainingRun, stack: Stack, carried: Carried | None) -> Coll
     if carried is not None:  # after the collector: its construction runs the policy once
         # (which draws exploration noise); jobs go on together from one step
         states = [stack.agent.upgraded(state) for state in carried.agent]
-        stack.agent.load_state_dict(concat_seeds(states, [j.n for j in run.stacked]))
+        sizes = [len(j.in_stack) for j in run.stacked]
+        stack.agent.load_state_dict(concat_seeds(states, sizes))
         set_rng_state(carried.rng)
     run.freeze_spent()
     run.finish_spent()  # a job killed after its last checkpoint, before its summaries

@@ -10,11 +10,13 @@ written, and its directory holds what a run of it alone would hold. Greedy evalu
 in slots (a snapshot of the seed's actors each) and run as one batched rollout when every
 slot is taken, before a checkpoint and at a job's end.
 
-A stack (``Stack``: the env, the agent, the evaluation worlds) holds the jobs that still
-train. Once finished jobs hold enough of its slots (``compaction_due``), the others go on in
-a smaller stack without them: each carries its part of the old one (``carry``: what its
-checkpoint would hold), exactly as a resume from that checkpoint would, so a frozen slot is
-not stepped until the slowest job ends.
+A stack (``Stack``: the env, the agent, the evaluation worlds) holds the seeds that still
+train. Once spent seeds hold enough of its slots (``compaction_due``), the others go on in
+a smaller stack without them: each job carries its part of the old one (``carry``: what its
+checkpoint would hold, less its spent seeds), exactly as a resume from that checkpoint
+would, so a frozen slot is not stepped until the slowest seed ends. A spent seed of a job
+that goes on waits outside the stack (``LeftSeed``) with its end taken as it left, and is
+put back into each of the job's checkpoints.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ import torch
 from tqdm.auto import tqdm
 
 from mdac.agents.agent import Losses, TrainingAgent, losses_of
-from mdac.agents.seed_slices import slice_seeds
+from mdac.agents.seed_slices import concat_seeds, slice_seeds, take_seeds
 from mdac.record.checkpoint import checkpoint_payload, counters_of
 from mdac.record.counters import RunCounters, SeedCounters
 from mdac.record.files import EPISODE_FIELDS, seed_summary
@@ -41,7 +43,7 @@ from mdac.training.loggers import rewind_logger
 from mdac.training.rng import rng_state
 from mdac.training.start import RunStart, spent
 from mdac.training.tracker import EpisodeTracker
-from mdac.training.validation import validate
+from mdac.training.validation import job_validation, validate
 
 log = logging.getLogger(__name__)
 
@@ -63,8 +65,13 @@ class JobState:
         start = job.start
         self.config, self.directory, self.logger = start.config, start.directory, job.logger
         self.layout = start.layout  # its world (a stack's env is its first job's world)
-        # its seeds: slots offset .. + n of the stack it trains in (``TrainingRun.use``)
+        # its seeds (n), of which those of ``in_stack`` (indices into them) are slots
+        # offset .. of the stack it trains in (``TrainingRun.use``); a seed that has spent its
+        # budget leaves the stack at a compaction (``TrainingRun.carry``), with what its
+        # summary and the job's checkpoints need of it (``left``)
         self.offset, self.n = 0, start.config.seeds
+        self.in_stack: list[int] = list(range(self.n))
+        self.left: dict[int, LeftSeed] = {}
         self.record = record  # config, world, code, obs_dim: saved with every checkpoint
         self.restored = start.restored
         if self.restored is None:
@@ -89,12 +96,48 @@ class JobState:
 
     @property
     def seeds(self) -> range:
-        """Its slots in the stack."""
-        return range(self.offset, self.offset + self.n)
+        """Its slots in the stack (its seeds ``in_stack``, in order)."""
+        return range(self.offset, self.offset + len(self.in_stack))
 
     def robots(self, per_seed: int) -> slice:
         """Its robots in the stack's env (``per_seed`` robots a seed, seed after seed)."""
-        return slice(self.offset * per_seed, (self.offset + self.n) * per_seed)
+        return slice(self.offset * per_seed, (self.offset + len(self.in_stack)) * per_seed)
+
+    def stack_configs(self) -> list:
+        """What its seeds in the stack train as, for ``make_stack``: its config, or where
+        seeds have left, one config of each run of consecutive seeds that stayed (a seed's
+        streams and values follow from its seed and config, not from its place)."""
+        if len(self.in_stack) == self.n:
+            return [self.config]
+        runs: list[list[int]] = []
+        for k in self.in_stack:
+            if runs and runs[-1][-1] == k - 1:
+                runs[-1].append(k)
+            else:
+                runs.append([k])
+        return [
+            dataclasses.replace(self.config, seed=self.config.seed + r[0], seeds=len(r))
+            for r in runs
+        ]
+
+
+class SeedEnd(NamedTuple):
+    """What a seed's summary holds of its end: its final greedy episode, its modules'
+    updates and its validation block (None: no validation worlds)."""
+
+    final: dict
+    updates: dict
+    validation: dict | None
+
+
+class LeftSeed(NamedTuple):
+    """A seed that left its job's stack, frozen (its budget spent): its part of the stack
+    as a checkpoint holds it (``agent``, ``robots``: one seed's) and its ``end``, taken as it
+    left (a frozen seed's actors no longer change: they are what the job's end would take)."""
+
+    agent: dict
+    robots: dict
+    end: SeedEnd
 
 
 class Stack(NamedTuple):
@@ -148,8 +191,8 @@ class TrainingRun:
         self.stacked = self.unfinished()
         offset = 0
         for j in self.stacked:
-            j.offset, offset = offset, offset + j.n
-        self.slots = [(j, k) for j in self.stacked for k in range(j.n)]
+            j.offset, offset = offset, offset + len(j.in_stack)
+        self.slots = [(j, k) for j in self.stacked for k in j.in_stack]
         # A level set's training env: each checkpoint records the episodes each robot has
         # finished, which (with its stream) decides the levels it plays next.
         self.level_env = self.env if self.env.levels is not None else None
@@ -204,15 +247,50 @@ class TrainingRun:
         )
 
     def carry(self) -> Carried:
-        """The unfinished jobs' parts of this stack, as their checkpoints would hold them."""
+        """The unfinished jobs' parts of this stack, as their checkpoints would hold them,
+        less their seeds that have spent their budgets: those leave the stack here, each
+        with what its job still needs of it (``LeftSeed``)."""
         self.run_evaluations()  # their rows belong to episodes counted so far
-        parts = self._parts(self.unfinished())
+        live = self.unfinished()
+        leaving = [i for i, (j, _) in enumerate(self.slots) if j.summary is None and self.spent(i)]
+        if leaving:
+            self._leave(leaving)
+        parts = self._parts(live, staying=True)
+        for j in live:
+            j.in_stack = [k for k in j.in_stack if k not in j.left]
         return Carried([a for _, a, _ in parts], [r for _, _, r in parts], rng_state())
 
+    def _leave(self, slots: list[int]) -> None:
+        """The spent seeds at ``slots`` (of unfinished jobs) as ``LeftSeed``s of their jobs."""
+        agent = self.agent.state_dict()
+        robots = self._robot_states()
+        ends = self._finals(slots, self.slots[slots[0]][0].config)  # validation.*: the group's
+        for i, end in zip(slots, ends, strict=True):
+            job, k = self.slots[i]
+            job.left[k] = LeftSeed(
+                agent=slice_seeds(agent, i, 1, len(self.slots)),
+                robots={key: v[self._robot_rows([i])].clone() for key, v in robots.items()},
+                end=end,
+            )
+
+    def _finals(self, slots: list[int], config) -> list[SeedEnd]:
+        """Each of ``slots``' end, its actors as they are now (one batched rollout of every
+        evaluation world; ``config``: the validation's settings, a group's)."""
+        for i in slots:
+            self.agent.snapshot(i, i)
+        episodes = greedy_episodes(self.agent.eval_policy, self.eval_env)
+        validation = validate(
+            self.agent.eval_policy, self.validation_envs, config, slots, len(self.slots)
+        )
+        return [
+            SeedEnd(episodes[i], self.agent.module_updates(i), v)
+            for i, v in zip(slots, validation, strict=True)
+        ]
+
     def compaction_due(self, share: float | None) -> bool:
-        """Do the finished jobs of this stack hold at least ``share`` of its slots, while
-        others still train (None: never)?"""
-        done = sum(j.n for j in self.stacked if j.summary is not None)
+        """Do the seeds that have spent their budgets (of finished jobs or not) hold at least
+        ``share`` of this stack's slots, while others still train (None: never)?"""
+        done = sum(1 for i in range(len(self.slots)) if self.spent(i))
         return share is not None and 0 < done < len(self.slots) and done >= share * len(self.slots)
 
     def resume_robots(self, saved: list[dict | None]) -> None:
@@ -230,7 +308,13 @@ class TrainingRun:
                 }
             )
         elif self.level_env is not None:  # each robot's next level, as if it had not stopped
-            levels = [e for j in self.stacked for e in j.counters.level_episodes]
+            r = self.robots
+            levels = [
+                e
+                for j in self.stacked
+                for k in j.in_stack
+                for e in j.counters.level_episodes[k * r : (k + 1) * r]
+            ]
             self.env.set_level_episodes(levels)
 
     def episodes(self) -> int:
@@ -345,20 +429,55 @@ class TrainingRun:
             self.checkpoint(live)
         self.episodes_at_checkpoint = finished
 
-    def _parts(self, jobs: list[JobState]) -> list[tuple[JobState, dict, dict]]:
-        """Each of ``jobs``' part of the stack: (the job, its seeds' agent state, its robots),
-        copies that own their memory."""
-        agent = self.agent.state_dict()
-        robots = {
+    def _robot_states(self) -> dict[str, torch.Tensor]:
+        """Every robot of the stack mid-episode: the env's state and the episodes' sums."""
+        return {
             **self.env.state_dict(),
             **{f"tracker/{k}": v for k, v in self.tracker.state_dict().items()},
         }
+
+    def _robot_rows(self, slots: list[int]) -> torch.Tensor:
+        """The env's rows of the robots of ``slots``, slot after slot."""
+        return torch.tensor([i * self.robots + r for i in slots for r in range(self.robots)])
+
+    def _parts(
+        self, jobs: list[JobState], staying: bool = False
+    ) -> list[tuple[JobState, dict, dict]]:
+        """Each of ``jobs``' part of the stack: (the job, its seeds' agent state, its robots),
+        copies that own their memory. A checkpoint's part holds every seed of the job, those
+        that left the stack put back in their places; with ``staying``, a part holds only
+        the seeds that go on (``carry``)."""
+        agent, robots = self.agent.state_dict(), self._robot_states()
         parts = []
         for j in jobs:
-            mine = j.robots(self.robots)
-            own = slice_seeds(agent, j.offset, j.n, len(self.slots))
-            parts.append((j, own, {k: v[mine].clone() for k, v in robots.items()}))
+            slots = [i for i in j.seeds if not (staying and self.spent(i))]
+            rows = self._robot_rows(slots)
+            own = take_seeds(agent, slots, len(self.slots))
+            own_robots = {k: v[rows].clone() for k, v in robots.items()}
+            if j.left and not staying:
+                own, own_robots = self._with_left(j, own, own_robots)
+            parts.append((j, own, own_robots))
         return parts
+
+    def _with_left(self, job: JobState, agent: dict, robots: dict) -> tuple[dict, dict]:
+        """``job``'s state of all its seeds: ``agent`` and ``robots`` (its seeds in the
+        stack, ``in_stack``) with its ``left`` seeds put back in their places. What every
+        seed shares (a stream's step) is the stack's: the seeds that left are frozen."""
+        m, per = len(job.in_stack), self.robots
+        pieces = {k: (slice_seeds(agent, p, 1, m), p) for p, k in enumerate(job.in_stack)}
+        order = [pieces[k] if k in pieces else (job.left[k].agent, None) for k in range(job.n)]
+        shared = next(n for n, (_, p) in enumerate(order) if p is not None)
+        merged = concat_seeds([a for a, _ in order], [1] * job.n, shared_from=shared)
+        merged_robots = {
+            key: torch.cat(
+                [
+                    value[p * per : (p + 1) * per] if p is not None else job.left[k].robots[key]
+                    for k, (_, p) in enumerate(order)
+                ]
+            )
+            for key, value in robots.items()
+        }
+        return merged, merged_robots
 
     def checkpoint(self, jobs: list[JobState]) -> None:
         self.run_evaluations()  # their rows belong to episodes the checkpoints have counted
@@ -367,8 +486,7 @@ class TrainingRun:
             j.counters.seconds = j.seconds_before + time.perf_counter() - self.started
             j.counters.advance()
             if self.level_env is not None:  # every robot is inside an episode it began
-                episodes = self.level_env.level_episodes[j.robots(self.robots)]
-                j.counters.level_episodes = (episodes - 1).tolist()
+                j.counters.level_episodes = (robots["level_episodes"] - 1).tolist()
             payload = checkpoint_payload(
                 agent=agent,
                 counters=j.counters,
@@ -384,13 +502,8 @@ class TrainingRun:
         its seeds' final greedy episode and summary."""
         self.checkpoint([job])
         job.writer.close()
-        for i in job.seeds:
-            self.agent.snapshot(i, i)
-        episodes = greedy_episodes(self.agent.eval_policy, self.eval_env)
-        final = [episodes[i] for i in job.seeds]
-        validation, job_validation = validate(
-            self.agent.eval_policy, self.validation_envs, job.config, job.seeds, len(self.slots)
-        )
+        stayed = dict(zip(job.in_stack, self._finals(list(job.seeds), job.config), strict=True))
+        ends = [stayed[k] if k in stayed else job.left[k].end for k in range(job.n)]
         world = job.record["world"]
         provenance = {
             "world": {key: world[key] for key in ("name", "digest", "settings")},
@@ -399,14 +512,15 @@ class TrainingRun:
         }
         seconds = job.counters.seconds
         per_seed = [
-            seed_summary(
-                seed, c, seconds, final[k], self.agent.module_updates(i), provenance, validation[k]
-            )
-            for k, (seed, c, i) in enumerate(
-                zip(job.config.seed_list, job.counters.seeds, job.seeds, strict=True)
-            )
+            seed_summary(seed, c, seconds, e.final, e.updates, provenance, e.validation)
+            for seed, c, e in zip(job.config.seed_list, job.counters.seeds, ends, strict=True)
         ]
-        job.summary = job.writer.summaries(per_seed, final, provenance, job_validation)
+        job.summary = job.writer.summaries(
+            per_seed,
+            [e.final for e in ends],
+            provenance,
+            job_validation([e.validation for e in ends]),
+        )
         log.info("finished %s: %d seed(s)", job.directory.path, job.n)
 
     def close(self) -> None:

@@ -60,15 +60,14 @@ def validation_envs(
 
 
 def validate(
-    policy, envs: dict[str, MazeEnv], config: RunConfig, slots: range, stack: int
-) -> tuple[list[dict | None], dict | None]:
-    """The validation blocks of the stack's ``slots`` (a job's seeds: their figures per world
-    and their objective) and the job's (the objective and each figure, means over its
-    seeds), from one greedy episode of every robot of ``envs`` under ``policy`` (the
-    ``stack`` evaluation slots, robots slot after slot); None for each
-    where the run has no validation worlds."""
+    policy, envs: dict[str, MazeEnv], config: RunConfig, slots: Sequence[int], stack: int
+) -> list[dict | None]:
+    """The validation blocks of the stack's ``slots`` (seeds of one job: their figures per
+    world and their objective), from one greedy episode of every robot of ``envs`` under
+    ``policy`` (the ``stack`` evaluation slots, robots slot after slot); None for each where
+    the run has no validation worlds."""
     if not envs:
-        return [None] * len(slots), None
+        return [None] * len(slots)
     per_seed: list[dict] = [{} for _ in slots]
     for name, env in envs.items():
         episodes = greedy_episodes(policy, env)
@@ -86,10 +85,18 @@ def validate(
         block["objective"] = _mean(
             [block[w]["success_rate"] + weight * block[w]["arrival_speed"] for w in envs]
         )
+    return per_seed
+
+
+def job_validation(per_seed: list[dict | None]) -> dict | None:
+    """A job's validation block from its seeds' (``validate``): the objective and each
+    world's figures, means over its seeds; None where the run has no validation worlds."""
+    if per_seed[0] is None:
+        return None
     run = {"objective": _mean([b["objective"] for b in per_seed])}
-    for name in envs:
+    for name in (k for k in per_seed[0] if k != "objective"):
         run[name] = {k: _mean([b[name][k] for b in per_seed]) for k in FIGURES}
-    return per_seed, run
+    return run
 
 
 def _mean(values: list[float]) -> float:
