@@ -202,6 +202,36 @@ def test_a_group_killed_mid_run_resumes_to_the_rows_of_an_uninterrupted_group(tm
         assert _files(killed / where) == _files(tmp_path / "straight" / where), where
 
 
+@pytest.mark.slow  # a process to kill (about a minute)
+def test_a_job_killed_after_its_seeds_left_the_stack_resumes_to_the_uninterrupted_rows(tmp_path):
+    """kill -9 after two of a job's four seeds have left its stack and a checkpoint has put
+    them back beside the others, then resume=true: every seed's rows are those of the
+    job that never stopped."""
+    args = ["-m", "hydra/launcher=batched", *EAGER, *COMMON, "train.episodes=12", "seeds=4"]
+    args += ["checkpoint.interval=1", "speed=40"]
+    train_py(*args, f"hydra.sweep.dir={tmp_path / 'straight'}")
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "train.py", *args, f"hydra.sweep.dir={killed}"]
+    proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    job = killed / "maze1/mdac/v0_40/seeds0-3"
+    csvs = [job / f"seed{k}" / EPISODES for k in range(4)]
+    deadline, seen = time.time() + 300, None
+    while time.time() < deadline and proc.poll() is None:
+        counts = [len(rows(c)) if c.exists() else 0 for c in csvs]
+        if seen is None and sum(n == 12 for n in counts) >= 2:
+            seen = sum(counts)  # two seeds spent: they leave at this step
+        elif seen is not None and sum(counts) >= seen + 5:  # a checkpoint (every 4) since
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.01)
+    assert proc.wait() == -signal.SIGKILL, "the job ended before it could be killed"
+    assert not (job / "summary.json").exists()
+    train_py(*args, "resume=true", f"hydra.sweep.dir={killed}")
+    for k in range(4):
+        where = f"maze1/mdac/v0_40/seeds0-3/seed{k}"
+        assert _files(killed / where) == _files(tmp_path / "straight" / where), k
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(
     importlib.util.find_spec("hydra_plugins.hydra_joblib_launcher") is None,
