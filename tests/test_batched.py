@@ -35,6 +35,17 @@ JOBS = [  # (overrides of the job alone, its directory in the sweep)
 ]
 
 
+def _flat(block: dict, prefix: str = "") -> dict:
+    """A nested summary block as one level of keys (what ``pytest.approx`` compares)."""
+    out = {}
+    for key, value in block.items():
+        if isinstance(value, dict):
+            out |= _flat(value, f"{prefix}{key}/")
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
+
+
 def _files(run: Path) -> dict[str, str]:
     return {name: (run / name).read_text() for name in (EPISODES, EVALS)}
 
@@ -126,23 +137,28 @@ def test_a_group_on_a_level_set_goes_on_without_its_finished_job_as_if_each_ran_
 def test_a_job_s_spent_seeds_leave_a_level_set_stack_with_their_levels_and_validation(
     tmp_path, capfd
 ):
-    """One job of four seeds on corridor levels (each robot its own level stream), validated
-    on held-out levels: the seeds that leave the stack early keep their levels' sequence in
-    the job's checkpoints and their validation in its summary, as the job alone has them."""
+    """One job of four seeds of two robots each on corridor levels (each robot its own
+    level stream), validated on held-out levels: the seeds that leave the stack early keep
+    their levels' sequence in the job's checkpoints and their validation in its summary, as
+    the job alone has them."""
     common = (*COMMON, "maze=corridor", "maze.levels=4", "seeds=4", "validation.levels=2")
+    common += ("train.num_envs=2",)
     sweep = tmp_path / "sweep"
     train_py("-m", "hydra/launcher=batched", *EAGER, *common, f"hydra.sweep.dir={sweep}")
     assert "of 4 seeds of the stack finished" in "".join(capfd.readouterr())
-    where = "corridor_levels4/mdac/v0_default/seeds0-3"
+    where = "corridor_levels4/mdac/v0_default/train.num_envs=2/seeds0-3"
     alone = train_job(tmp_path / "alone" / where, *common)
     for k in range(4):
         run, solo = sweep / where / f"seed{k}", tmp_path / "alone" / where / f"seed{k}"
         assert _files(run) == _files(solo), k
-        assert (
-            read_summary(run / "summary.json")["validation"]
-            == read_summary(solo / "summary.json")["validation"]
-        ), k
-    assert read_summary(sweep / where / "summary.json")["validation"] == alone["validation"]
+        # A seed that left is validated in a stack of another size than alone, and the
+        # policy's batched matmuls may then round otherwise (docs/sweeps.md): equal to float
+        # precision, not always to the bit.
+        mine = read_summary(run / "summary.json")["validation"]
+        theirs = read_summary(solo / "summary.json")["validation"]
+        assert _flat(mine) == pytest.approx(_flat(theirs), rel=1e-6), k
+    mine = read_summary(sweep / where / "summary.json")["validation"]
+    assert _flat(mine) == pytest.approx(_flat(alone["validation"]), rel=1e-6)
     saved, solo = (
         read_checkpoint(checkpoint_of(d)) for d in (sweep / where, tmp_path / "alone" / where)
     )
@@ -151,7 +167,8 @@ def test_a_job_s_spent_seeds_leave_a_level_set_stack_with_their_levels_and_valid
     # seed ended (docs/sweeps.md): only the last seed's entry is the same in both.
     last = max(range(4), key=lambda k: alone["per_seed"][k]["frames"])
     mine, theirs = saved["counters"]["level_episodes"], solo["counters"]["level_episodes"]
-    assert len(mine) == len(theirs) == 4 and mine[last] == theirs[last]
+    assert len(mine) == len(theirs) == 8  # two robots a seed
+    assert mine[2 * last : 2 * last + 2] == theirs[2 * last : 2 * last + 2]
 
 
 def test_jobs_that_cannot_share_a_stack_get_groups_of_their_own(tmp_path, capfd):

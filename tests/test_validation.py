@@ -51,6 +51,28 @@ def test_each_seed_is_validated_on_its_own_robots_and_the_objective_averages_the
     assert run["objective"] == 0.75
 
 
+def test_each_member_of_a_group_is_validated_at_its_own_speed():
+    """Two members at v0 = 20 and 25, both steering by their rays at their fixed speed:
+    each one's arrival speed is its success x its mean speed over its own v0 (1 where it
+    arrives everywhere), not over the first member's."""
+    members = [
+        make_config("method=ddpg", f"speed={v}", "seed=" + str(k), "validation.mazes=[maze1]")
+        for k, v in enumerate((20, 25))
+    ]
+    envs = validation_envs(members, make_layout(members[0]), obs_dim=25)
+
+    def reactive(td):
+        steer = [reactive_steer(o) for o in td["observation"].numpy()]
+        td["steer"] = torch.tensor(steer, dtype=torch.float32).unsqueeze(-1)
+        return td
+
+    slow, fast = validate(reactive, envs, members[0], range(2), stack=2)
+    for block in (slow, fast):
+        assert block["maze1"]["success_rate"] == 1.0
+        assert block["maze1"]["arrival_speed"] == pytest.approx(1.0)
+    assert fast["maze1"]["mean_speed"] == pytest.approx(25.0)
+
+
 def test_a_run_validates_each_seed_as_the_evaluation_command_would_and_records_it(tmp_path):
     from mdac.analysis.rollouts import evaluate_levels, load_run, zero_shot_env
     from mdac.training.greedy import greedy_summary

@@ -65,3 +65,13 @@ def concat_seeds(states: list, sizes: list[int], shared_from: int | None = None)
     if any(s != first for s in states):
         raise ValueError(f"jobs that differ in a shared value ({states}) cannot train together")
     return first
+
+
+def seeds_on(state, device):
+    """``state`` with every tensor on ``device`` (a seed's part kept off the training device
+    while it waits outside the stack: ``mdac.training.run.LeftSeed``)."""
+    if isinstance(state, dict):
+        return {k: seeds_on(v, device) for k, v in state.items()}
+    if isinstance(state, torch.Tensor):
+        return state.to(device)
+    return state

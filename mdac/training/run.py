@@ -8,7 +8,7 @@ spent its budget is frozen while the others go on, and a job whose seeds have al
 theirs is finished then and there: its final checkpoint, greedy episode and summaries are
 written, and its directory holds what a run of it alone would hold. Greedy evaluations wait
 in slots (a snapshot of the seed's actors each) and run as one batched rollout when every
-slot is taken, before a checkpoint and at a job's end.
+slot is taken, before a checkpoint, at a compaction and at a job's end.
 
 A stack (``Stack``: the env, the agent, the evaluation worlds) holds the seeds that still
 train. Once spent seeds hold enough of its slots (``compaction_due``), the others go on in
@@ -33,7 +33,7 @@ import torch
 from tqdm.auto import tqdm
 
 from mdac.agents.agent import Losses, TrainingAgent, losses_of
-from mdac.agents.seed_slices import concat_seeds, slice_seeds, take_seeds
+from mdac.agents.seed_slices import concat_seeds, seeds_on, slice_seeds, take_seeds
 from mdac.record.checkpoint import checkpoint_payload, counters_of
 from mdac.record.counters import RunCounters, SeedCounters
 from mdac.record.files import EPISODE_FIELDS, seed_summary
@@ -99,10 +99,6 @@ class JobState:
         """Its slots in the stack (its seeds ``in_stack``, in order)."""
         return range(self.offset, self.offset + len(self.in_stack))
 
-    def robots(self, per_seed: int) -> slice:
-        """Its robots in the stack's env (``per_seed`` robots a seed, seed after seed)."""
-        return slice(self.offset * per_seed, (self.offset + len(self.in_stack)) * per_seed)
-
     def stack_configs(self) -> list:
         """What its seeds in the stack train as, for ``make_stack``: its config, or where
         seeds have left, one config of each run of consecutive seeds that stayed (a seed's
@@ -131,9 +127,12 @@ class SeedEnd(NamedTuple):
 
 
 class LeftSeed(NamedTuple):
-    """A seed that left its job's stack, frozen (its budget spent): its part of the stack
-    as a checkpoint holds it (``agent``, ``robots``: one seed's) and its ``end``, taken as it
-    left (a frozen seed's actors no longer change: they are what the job's end would take)."""
+    """A seed that left its job's stack, frozen (its budget spent): its part of the stack as
+    it left (``agent``, ``robots``: one seed's, on the CPU), which the job's checkpoints put
+    back in its place, and its ``end``, taken as it left (a frozen seed's actors no longer
+    change: they are what the job's end would take). Its robots and noise streams stay as
+    they were when it left, while a seed of a job trained alone drives on, frozen and
+    unrecorded: the same records, but a resume with a larger budget goes on from there."""
 
     agent: dict
     robots: dict
@@ -151,8 +150,8 @@ class Stack(NamedTuple):
 
 
 class Carried(NamedTuple):
-    """The jobs' parts of a stack as their checkpoints hold them (``agent``: each job's seeds'
-    state; ``robots``: each job's robots mid-episode, None where a checkpoint predates
+    """The jobs' parts of a stack, of the seeds that go on in it (``agent``: each job's
+    seeds' state; ``robots``: each job's robots mid-episode, None where a checkpoint predates
     them), and the random state they go on from: what a new stack of them starts from."""
 
     agent: list[dict]
@@ -252,24 +251,24 @@ class TrainingRun:
         with what its job still needs of it (``LeftSeed``)."""
         self.run_evaluations()  # their rows belong to episodes counted so far
         live = self.unfinished()
+        state = self.agent.state_dict(), self._robot_states()  # once: it copies the memories
         leaving = [i for i, (j, _) in enumerate(self.slots) if j.summary is None and self.spent(i)]
         if leaving:
-            self._leave(leaving)
-        parts = self._parts(live, staying=True)
+            self._leave(leaving, *state)
+        parts = self._parts(live, staying=True, state=state)
         for j in live:
             j.in_stack = [k for k in j.in_stack if k not in j.left]
         return Carried([a for _, a, _ in parts], [r for _, _, r in parts], rng_state())
 
-    def _leave(self, slots: list[int]) -> None:
-        """The spent seeds at ``slots`` (of unfinished jobs) as ``LeftSeed``s of their jobs."""
-        agent = self.agent.state_dict()
-        robots = self._robot_states()
+    def _leave(self, slots: list[int], agent: dict, robots: dict) -> None:
+        """The spent seeds at ``slots`` (of unfinished jobs) as ``LeftSeed``s of their jobs;
+        ``agent``, ``robots``: the stack's state now."""
         ends = self._finals(slots, self.slots[slots[0]][0].config)  # validation.*: the group's
         for i, end in zip(slots, ends, strict=True):
             job, k = self.slots[i]
             job.left[k] = LeftSeed(
-                agent=slice_seeds(agent, i, 1, len(self.slots)),
-                robots={key: v[self._robot_rows([i])].clone() for key, v in robots.items()},
+                agent=seeds_on(slice_seeds(agent, i, 1, len(self.slots)), "cpu"),
+                robots={key: v[self._robot_rows([i])].cpu() for key, v in robots.items()},
                 end=end,
             )
 
@@ -441,13 +440,13 @@ class TrainingRun:
         return torch.tensor([i * self.robots + r for i in slots for r in range(self.robots)])
 
     def _parts(
-        self, jobs: list[JobState], staying: bool = False
+        self, jobs: list[JobState], staying: bool = False, state: tuple | None = None
     ) -> list[tuple[JobState, dict, dict]]:
         """Each of ``jobs``' part of the stack: (the job, its seeds' agent state, its robots),
         copies that own their memory. A checkpoint's part holds every seed of the job, those
         that left the stack put back in their places; with ``staying``, a part holds only
-        the seeds that go on (``carry``)."""
-        agent, robots = self.agent.state_dict(), self._robot_states()
+        the seeds that go on (``carry``). ``state``: the stack's (agent, robots), if taken."""
+        agent, robots = state or (self.agent.state_dict(), self._robot_states())
         parts = []
         for j in jobs:
             slots = [i for i in j.seeds if not (staying and self.spent(i))]
@@ -462,16 +461,22 @@ class TrainingRun:
     def _with_left(self, job: JobState, agent: dict, robots: dict) -> tuple[dict, dict]:
         """``job``'s state of all its seeds: ``agent`` and ``robots`` (its seeds in the
         stack, ``in_stack``) with its ``left`` seeds put back in their places. What every
-        seed shares (a stream's step) is the stack's: the seeds that left are frozen."""
-        m, per = len(job.in_stack), self.robots
+        seed shares (a stream's step) is the stack's; a left seed's own stream states are as
+        it left (``LeftSeed``)."""
+        m, per, device = len(job.in_stack), self.robots, job.config.device
         pieces = {k: (slice_seeds(agent, p, 1, m), p) for p, k in enumerate(job.in_stack)}
-        order = [pieces[k] if k in pieces else (job.left[k].agent, None) for k in range(job.n)]
+        order = [
+            pieces[k] if k in pieces else (seeds_on(job.left[k].agent, device), None)
+            for k in range(job.n)
+        ]
         shared = next(n for n, (_, p) in enumerate(order) if p is not None)
         merged = concat_seeds([a for a, _ in order], [1] * job.n, shared_from=shared)
         merged_robots = {
             key: torch.cat(
                 [
-                    value[p * per : (p + 1) * per] if p is not None else job.left[k].robots[key]
+                    value[p * per : (p + 1) * per]
+                    if p is not None
+                    else job.left[k].robots[key].to(value.device)
                     for k, (_, p) in enumerate(order)
                 ]
             )
@@ -504,6 +509,7 @@ class TrainingRun:
         job.writer.close()
         stayed = dict(zip(job.in_stack, self._finals(list(job.seeds), job.config), strict=True))
         ends = [stayed[k] if k in stayed else job.left[k].end for k in range(job.n)]
+        job.left = {}  # their state is in the final checkpoint; their ends are in ``ends``
         world = job.record["world"]
         provenance = {
             "world": {key: world[key] for key in ("name", "digest", "settings")},

@@ -62,19 +62,20 @@ def validation_envs(
 def validate(
     policy, envs: dict[str, MazeEnv], config: RunConfig, slots: Sequence[int], stack: int
 ) -> list[dict | None]:
-    """The validation blocks of the stack's ``slots`` (seeds of one job: their figures per
-    world and their objective), from one greedy episode of every robot of ``envs`` under
-    ``policy`` (the ``stack`` evaluation slots, robots slot after slot); None for each where
-    the run has no validation worlds."""
+    """The validation blocks of the stack's ``slots`` (seeds of one group, whose
+    ``validation.*`` they share: their figures per world and their objective), from one
+    greedy episode of every robot of ``envs`` under ``policy`` (the ``stack`` evaluation
+    slots, robots slot after slot); None for each where the run has no validation worlds."""
     if not envs:
         return [None] * len(slots)
     per_seed: list[dict] = [{} for _ in slots]
     for name, env in envs.items():
         episodes = greedy_episodes(policy, env)
         n = len(episodes) // stack  # robots of each slot
-        v0 = env.layout.settings.v0
         for block, i in zip(per_seed, slots, strict=True):
             mine = episodes[i * n : (i + 1) * n]
+            # the slot's own v0: in a group each member's robots drive at its speed
+            v0 = env.layout.settings.v0 if env.speeds is None else env.speeds[i * n]
             figures = {k: v for k, v in summarize(mine).items() if k != "episodes"}
             arrival = [e["success"] * e["mean_speed"] / v0 for e in mine]
             block[name] = {**figures, "arrival_speed": math.fsum(arrival) / n, "episodes": n}
