@@ -588,3 +588,25 @@ def test_the_differences_of_the_benchmark_are_per_n_and_pooled_over_the_n_both_r
     assert "| mdac - double_ddpg | 100 | **+0.40 [" in markdown
     assert "| mdac - double_ddpg | 10 | +0.10 (n = 1, no CI) |" in markdown
     assert table[1]["welch_p_test_success"] == pytest.approx(0.0080, abs=1e-4)  # t = 4.90, df 4
+
+
+def test_arms_that_share_a_reward_are_contrasted_mdac_against_each_baseline():
+    """A recipe's arms each train with ``per_module`` reward: mdac against double_ddpg and
+    ddpg at 30 under it, as the benchmark's plain arms are contrasted."""
+    from mdac.analysis.generalization import differences_table
+
+    def row(arm, test):
+        return {"arm": arm, "levels": "infinite", "test_success": test, "gap": 0.0}
+
+    rows = [
+        row(f"{name} + per_module reward", t)
+        for name in ("mdac", "double_ddpg", "ddpg at 30")
+        for t in (0.8, 0.9)
+    ]
+    for r in rows:
+        r["test_speed"] = 30.0
+    table, _ = differences_table(rows)
+    assert [(d["first"], d["second"]) for d in table] == [
+        ("mdac + per_module reward", "double_ddpg + per_module reward"),
+        ("mdac + per_module reward", "ddpg at 30 + per_module reward"),
+    ]

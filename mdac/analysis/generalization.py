@@ -166,6 +166,21 @@ CONTRASTS = (
     ("mdac + per_module reward", "double_ddpg"),
     ("mdac + per_module reward", "ddpg at 30"),
 )
+BASELINES = ("double_ddpg", "ddpg at 30")  # mdac's, under any reward the arms share
+
+
+def contrasts(arms: set[str]) -> list[tuple[str, str]]:
+    """CONTRASTS, and mdac against each baseline under every other reward that all three
+    train with (a recipe's arms, each ``+ per_module reward``): first - second pairs."""
+    out = list(CONTRASTS)
+    for reward in sorted({a.partition(" + ")[2] for a in arms} - {""}):
+        for base in BASELINES:
+            pair = (f"mdac + {reward}", f"{base} + {reward}")
+            if pair not in out:
+                out.append(pair)
+    return out
+
+
 CONTRASTED = (
     ("test_success", "success, test levels", 2),
     ("gap", "train - test", 2),
@@ -179,7 +194,7 @@ def pooled_levels(levels: list) -> str:
 
 
 def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
-    """first - second of each of CONTRASTS at each N both ran, [95% bootstrap CI], each
+    """first - second of each of ``contrasts`` at each N both ran, [95% bootstrap CI], each
     arm's seeds resampled on their own, with Welch's p; then, where both ran two or more N,
     over those N: the mean of the per-N differences (``stratified_difference``, ``welch_p``),
     each N weighed alike whatever its seeds. A per-N difference of 5 seeds against 5 is the
@@ -211,7 +226,7 @@ def differences_table(rows: list[dict]) -> tuple[list[dict], str]:
         )
 
     levels = sorted({lv for _, lv in cells}, key=_row_order)
-    for first, second in CONTRASTS:
+    for first, second in contrasts({name for name, _ in cells}):
         both = [lv for lv in levels if (first, lv) in cells and (second, lv) in cells]
         for lv in both:
             contrast(first, second, [lv], lv)
