@@ -187,9 +187,9 @@ FIXTURES = {
     "multirun/recipe_maze3_anneal": ("python train.py -m +experiment=recipe_maze3_anneal",),
     "multirun/recipe_maze2": ("python train.py -m +experiment=recipe_maze2",),
     "multirun/recipe_maze3_preactivation": (
-        "python train.py -m +experiment=recipe_maze3_preactivation "
-        "hydra.sweeper.params.method=mdac",
+        "python train.py -m +experiment=recipe_maze3_preactivation",
     ),
+    "multirun/recipe_corridor": ("python train.py -m +experiment=recipe_corridor",),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),
