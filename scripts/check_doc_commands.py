@@ -190,6 +190,7 @@ FIXTURES = {
         "python train.py -m +experiment=recipe_maze3_preactivation",
     ),
     "multirun/recipe_corridor": ("python train.py -m +experiment=recipe_corridor",),
+    "multirun/recipe_maze1": ("python train.py -m +experiment=recipe_maze1",),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),

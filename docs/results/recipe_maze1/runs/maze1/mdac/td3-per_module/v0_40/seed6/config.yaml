@@ -1,0 +1,162 @@
+seed: 6
+seeds: 1
+speed: 40.0
+device: cpu
+threads: 1
+experiment: recipe_maze1
+resume: true
+maze:
+  name: maze1
+  layout: maze1
+  episodes: 1000
+  noise_anneal_episodes: 800
+  settings: {}
+  family: null
+  levels: null
+  family_parameters: {}
+method:
+  name: mdac
+  modules:
+  - manager
+  - steer
+  - speed
+  gate: manager
+train:
+  episodes: 1000
+  frames: 100000
+  num_envs: 1
+  updates_per_step: 1
+  compile_physics: true
+  stacked: true
+  fused_update: null
+  compile_update: true
+  progress: true
+learner:
+  buffer_size: 100000
+  batch_size: 128
+  gamma: 0.9918678347062992
+  tau: 0.012429810235032868
+  lr_actor: 0.0026453916272095607
+  lr_critic: 0.0008067765048083088
+  adam_betas:
+  - 0.9
+  - 0.999
+  adam_eps: 1.0e-08
+  time_limit: bootstrap
+worker:
+  name: td3
+  twin_critics: true
+  policy_noise: 0.2
+  noise_clip: 0.5
+  policy_delay: 2
+  preactivation_l2: 0.0
+reward:
+  name: per_module
+  progress:
+    manager: 0.012460510409179726
+    steer: 0.5059647247668879
+    speed: 0.8695830648088916
+  arrival: 0.0
+obs:
+  target: false
+  clock: false
+network:
+  hidden:
+  - 100
+  - 20
+  activation: relu
+noise:
+  sigma_init: 0.5884101772180896
+  sigma_end: 0.02160894955803764
+  anneal_episodes: 491
+  anneal_frames: null
+  per_module:
+    manager:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+    steer:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+    speed:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+eval:
+  interval: 10
+  episodes: 1
+validation:
+  levels: 0
+  mazes: []
+  speed_weight: 0.0
+checkpoint:
+  interval: 50
+logger:
+  backend: csv
+  project: mdac
+  mode: offline
+  group: null
+world:
+  name: maze1
+  walls:
+  - - - 20.0
+      - 20.0
+    - - 60.0
+      - 20.0
+    - - 60.0
+      - 160.0
+    - - 300.0
+      - 160.0
+    - - 300.0
+      - 200.0
+    - - 20.0
+      - 200.0
+    - - 20.0
+      - 20.0
+  start:
+  - 40.0
+  - 40.0
+  - 90.0
+  target:
+  - 260.0
+  - 160.0
+  - 300.0
+  - 200.0
+  settings:
+    step_reward: 0.001
+    collision_reward: -1.0
+    success_divisor: 700.0
+    max_steps: 1000
+    v0: 40.0
+    pose_in_obs: false
+    max_turn_deg: 5.0
+  world_size: 500.0
+  turns:
+    corners:
+    - - 60.0
+      - 160.0
+    tightest:
+    - - 60.0
+      - 160.0
+  source: /work/rmaze1/envs/layouts/maze1.yaml
+  digest: 7098c1a4ff431ae2
+code:
+  commit: af8d445271afb312281edf2a59970ec00d54ab01
+  dirty: false
+history:
+- commit: af8d445271afb312281edf2a59970ec00d54ab01
+  dirty: false
+  started:
+    episodes:
+    - 0
+    frames:
+    - 0
+  ended:
+    episodes:
+    - 571
+    frames:
+    - 100000
