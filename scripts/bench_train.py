@@ -100,14 +100,13 @@ def sb3_ddpg_fps(maze: str, frames: int, warmup: int, speed: float | None = None
 
 
 def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None) -> float:
-    """The pipeline's floor: TorchRL's Collector, as training builds it, over the same
-    compiled env, with a policy that returns a constant action and no store or update. No
-    agent trained through this collector can be faster; against the peer's frames/s it is
-    the ratio within reach before any learning is paid for."""
+    """The pipeline's floor: TorchRL's Collector as training builds it (``make_collector``),
+    over the same compiled env, with a policy that returns a constant action and no store or
+    update. No agent trained through this collector can be faster; against the peer's
+    frames/s it is the ratio within reach before any learning is paid for."""
     from tensordict.nn import TensorDictModule
-    from torchrl.collectors import Collector
 
-    from mdac.training.builders import make_env
+    from mdac.training.builders import make_collector, make_env
 
     settings = make_config(
         f"maze.layout={maze}",
@@ -123,15 +122,7 @@ def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None
         return tuple(zeros[k] for k in keys)
 
     policy = TensorDictModule(constant, in_keys=["observation"], out_keys=keys)
-    collector = Collector(
-        env,
-        policy,
-        frames_per_batch=1,
-        total_frames=-1,
-        trust_policy=True,
-        auto_register_policy_transforms=False,
-        track_traj_ids=False,
-    )
+    collector = make_collector(env, policy, frames_per_batch=1)
     stream = iter(collector)
     for _ in range(max(frames // 4, 100)):  # untimed: pays the physics' compile
         next(stream)

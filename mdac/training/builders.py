@@ -1,5 +1,6 @@
 """The builders of a run's parts from its typed config: its world and its env, and the
-worlds a trained policy is evaluated in beside its own (level splits, other mazes). The
+worlds a trained policy is evaluated in beside its own (level splits, other mazes), and the
+collector that steps it. The
 env's builders also take a group's member configs (``mdac.config.members``): one env of
 every member's robots, each at its member's speed. (Where each seed's records go is the run
 record's, ``mdac.record.directory``; the agent's builder, the one place that picks the update
@@ -10,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import torch
+from torchrl.collectors import Collector
 
 from envs import MazeEnv
 from envs.generation import FAMILIES, CorridorFamily
@@ -146,3 +148,19 @@ def check_observation_width(env: MazeEnv, width: int, what: str) -> None:
             f"{what}: its observation has width {have} "
             f"(pose_in_obs={env.layout.settings.pose_in_obs}), the policy expects {width}"
         )
+
+
+def make_collector(env, policy, frames_per_batch: int) -> Collector:
+    """TorchRL's single-process collector over ``env`` as training steps it: an endless
+    stream of batches of ``frames_per_batch`` frames (one env step of every robot), the
+    policy trusted and its transforms not registered, no trajectory ids (the loop tracks
+    episodes itself: ``mdac.training.tracker``)."""
+    return Collector(
+        env,
+        policy,
+        frames_per_batch=frames_per_batch,
+        total_frames=-1,
+        trust_policy=True,
+        auto_register_policy_transforms=False,
+        track_traj_ids=False,
+    )

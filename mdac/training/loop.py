@@ -23,7 +23,7 @@ from torchrl.collectors import Collector
 from mdac.agents import make_agent
 from mdac.agents.seed_slices import concat_seeds
 from mdac.config import RunConfig
-from mdac.training.builders import greedy_levels, make_env
+from mdac.training.builders import greedy_levels, make_collector, make_env
 from mdac.training.rng import seed_everything, set_rng_state
 from mdac.training.run import Carried, Job, Stack, TrainingRun
 from mdac.training.stop import Stopped, stop_requests
@@ -117,15 +117,7 @@ def start_stack(run: TrainingRun, stack: Stack, carried: Carried | None) -> Coll
     run.use(stack)
     if carried is not None:
         run.resume_robots(carried.robots)  # before the collector, whose first reset puts them
-    collector = Collector(
-        stack.env,
-        stack.agent.policy,
-        frames_per_batch=len(run.slots) * run.robots,  # one env step of every robot
-        total_frames=-1,
-        trust_policy=True,
-        auto_register_policy_transforms=False,
-        track_traj_ids=False,
-    )
+    collector = make_collector(stack.env, stack.agent.policy, len(run.slots) * run.robots)
     if carried is not None:  # after the collector: its construction runs the policy once
         # (which draws exploration noise); jobs go on together from one step
         states = [stack.agent.upgraded(state) for state in carried.agent]
