@@ -449,35 +449,36 @@ class TrainingRun:
         agent, robots = state or (self.agent.state_dict(), self._robot_states())
         parts = []
         for j in jobs:
-            slots = [i for i in j.seeds if not (staying and self.spent(i))]
-            rows = self._robot_rows(slots)
-            own = take_seeds(agent, slots, len(self.slots))
-            own_robots = {k: v[rows].clone() for k, v in robots.items()}
             if j.left and not staying:
-                own, own_robots = self._with_left(j, own, own_robots)
-            parts.append((j, own, own_robots))
+                parts.append((j, *self._with_left(j, agent, robots)))
+                continue
+            slots = [i for i in j.seeds if not (staying and self.spent(i))]
+            own = take_seeds(agent, slots, len(self.slots))
+            rows = self._robot_rows(slots)
+            parts.append((j, own, {k: v[rows].clone() for k, v in robots.items()}))
         return parts
 
     def _with_left(self, job: JobState, agent: dict, robots: dict) -> tuple[dict, dict]:
-        """``job``'s state of all its seeds: ``agent`` and ``robots`` (its seeds in the
-        stack, ``in_stack``) with its ``left`` seeds put back in their places. What every
-        seed shares (a stream's step) is the stack's; a left seed's own stream states are as
-        it left (``LeftSeed``)."""
-        m, per, device = len(job.in_stack), self.robots, job.config.device
-        pieces = {k: (slice_seeds(agent, p, 1, m), p) for p, k in enumerate(job.in_stack)}
-        order = [
-            pieces[k] if k in pieces else (seeds_on(job.left[k].agent, device), None)
+        """``job``'s state of all its seeds, from the stack's ``agent`` and ``robots`` (its
+        seeds ``in_stack``) and its ``left`` seeds put back in their places. What every seed
+        shares (a stream's step) is the stack's; a left seed's own stream states are as it
+        left (``LeftSeed``)."""
+        size, device = len(self.slots), job.config.device
+        slot = dict(zip(job.in_stack, job.seeds, strict=True))  # seed index -> stack slot
+        pieces = [
+            slice_seeds(agent, slot[k], 1, size)
+            if k in slot
+            else seeds_on(job.left[k].agent, device)
             for k in range(job.n)
         ]
-        shared = next(n for n, (_, p) in enumerate(order) if p is not None)
-        merged = concat_seeds([a for a, _ in order], [1] * job.n, shared_from=shared)
+        merged = concat_seeds(pieces, [1] * job.n, shared_from=job.in_stack[0])
         merged_robots = {
             key: torch.cat(
                 [
-                    value[p * per : (p + 1) * per]
-                    if p is not None
+                    value[self._robot_rows([slot[k]])]
+                    if k in slot
                     else job.left[k].robots[key].to(value.device)
-                    for k, (_, p) in enumerate(order)
+                    for k in range(job.n)
                 ]
             )
             for key, value in robots.items()
