@@ -428,6 +428,10 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
     want = reward + 2.0 * success.float()
     assert torch.equal(bonus["steer"].reward, want) and torch.equal(bonus["manager"].reward, want)
     assert torch.equal(bonus["speed"].reward, want + 0.5 * progress)
+    # A bonus per robot (the members of a stack): the robots whose bonus is 0 keep the bits.
+    for arrival, bits in (([0.0, 0.0, 2.0, 0.0], want), ([2.0, 2.0, 0.0, 2.0], reward)):
+        per_robot = stored_steps(mdac, steps, {}, arrival=torch.tensor(arrival).unsqueeze(-1))
+        assert all(torch.equal(per_robot[m].reward, bits) for m in mdac.modules)
     # What each path's memory holds of one arriving step: the bonus, in every module's row.
     arriving = mdac_steps(
         1,
@@ -446,6 +450,19 @@ def test_the_arrival_bonus_goes_to_every_module_on_the_arriving_step_only():
         else:
             held = [float(agent.learners[m].buffer[0]["next", "reward"]) for m in mdac.modules]
         assert held == [1.75, 1.75, 1.75], stacked
+    # Two members of one stack, with the bonus and without: each seed's rows its own reward.
+    group = [config("method=mdac", "reward.arrival=2.0"), config("method=mdac", "seed=1")]
+    agent = make_agent(group, 25)
+    both = mdac_steps(
+        2,
+        reward=torch.full((2, 1), -0.25),
+        success=torch.ones(2, 1, dtype=torch.bool),
+        terminated=torch.ones(2, 1, dtype=torch.bool),
+        done=torch.ones(2, 1, dtype=torch.bool),
+    )
+    agent.store(both)
+    held = agent.memory.data["reward"][:, :, 0, 0]
+    assert held.tolist() == [[1.75] * 3, [-0.25] * 3]
 
 
 def test_the_clock_in_the_observation_is_the_elapsed_share_of_the_time_limit():

@@ -1,5 +1,6 @@
 """Members of one stacked group: configs that differ in values (learning rates, gamma, tau,
-Adam's settings, the noise schedule, the progress weights, the world's speed) share a
+Adam's settings, the noise schedule, the progress weights, the arrival bonus, the actor's
+pre-activation penalty, the world's speed) share a
 process, and each member's seed equals its own run bitwise; configs that differ in a shape
 make separate groups."""
 
@@ -46,6 +47,9 @@ MEMBERS = {
     "progress": ("seed=4", "reward.name=per_module", "reward.progress.steer=1.0"),
     "speed": ("seed=5", "speed=30"),
     "speed as a maze setting": ("seed=1", "maze.settings.v0=50"),
+    "arrival bonus": ("seed=7", "reward.arrival=2.0"),
+    # the others take the penalty's branch with a weight of 0 (mdac.agents.stacked)
+    "pre-activation penalty": ("seed=8", "worker.preactivation_l2=0.5"),
 }
 
 
@@ -182,8 +186,6 @@ def test_a_group_of_equal_members_is_the_seed_batched_run():
         "obs.target=true",
         "obs.clock=true",
         "learner.time_limit=terminal",
-        "worker.preactivation_l2=0.5",
-        "reward.arrival=2.0",  # one value for a whole stack (mdac.agents.stacked)
         "train.episodes=50",
         "threads=2",
     ],

@@ -17,19 +17,14 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
 
     ``config`` may be a list of member configs of one group (``mdac.config.members``):
     one stack of every member's seeds, member after member (``group_seeds``), each seed
-    with its member's learner values, noise schedules and progress weights."""
+    with its member's learner values, noise schedules, progress weights, arrival bonus and
+    pre-activation penalty."""
     members = check_group([config] if isinstance(config, RunConfig) else config)
     first = members[0]
     method, robots = get_method(first.method), first.train.num_envs
     slots = per_seed(members)  # each seed's member
     noise = [{m: c.noise.schedule(m) for m in method.modules} for c in slots]
-    common = dict(
-        network=first.network,
-        robots_per_seed=robots,
-        device=first.device,
-        algorithm=first.worker,
-        arrival=first.reward.arrival,  # not a member value: one for the whole group
-    )
+    common = dict(network=first.network, robots_per_seed=robots, device=first.device)
     if not first.train.stacked:
         return ReferenceAgent(
             method,
@@ -37,7 +32,9 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
             obs_dim,
             learner=first.learner,
             noise=noise[0],
+            algorithm=first.worker,
             progress_weights=first.reward.weights(),
+            arrival=first.reward.arrival,
             **common,
         )
     return StackedAgent(
@@ -46,7 +43,9 @@ def make_agent(config: RunConfig | Sequence[RunConfig], obs_dim: int) -> Trainin
         obs_dim,
         learner=[c.learner for c in slots],
         noise=noise,
+        algorithm=[c.worker for c in slots],
         progress_weights=[c.reward.weights() for c in slots],
+        arrival=[c.reward.arrival for c in slots],
         compile_update=first.train.compile_update,
         **common,
     )

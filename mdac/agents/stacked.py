@@ -21,9 +21,10 @@ seed k (tested bitwise on the CPU):
 
 The seeds of one stack may also be members of different configs (a sweep's conditions):
 every value that changes no tensor's shape (``mdac.config.members.MEMBER_VALUES``) is then
-per seed. The learner's values enter the update as per-module tensors
-(``learner_values``), each seed's noise schedules its exploration, its progress weights the
-reward it stores; the world's speed is the env's, per robot. Seed j of member k equals a
+per seed. The learner's values and the actor's pre-activation penalty enter the update as
+per-module tensors (``learner_values``), each seed's noise schedules its exploration, its
+progress weights and arrival bonus the reward it stores; the world's speed is the env's,
+per robot. Seed j of member k equals a
 run of member k alone (tested bitwise on the CPU), and a stack whose members share every
 value equals a seed-batched run of them.
 
@@ -37,6 +38,7 @@ Every module's replay memory is a slice of one stacked table (``mdac.agents.memo
 from __future__ import annotations
 
 import copy
+import dataclasses
 import functools
 
 import torch
@@ -101,9 +103,10 @@ class StackedActor(nn.Module):
 class StackedAgent(SeedBookkeeping):
     """S agents of one method: stacked modules, memories, noise and one update.
 
-    ``learner``, ``noise`` and ``progress_weights`` are each one value for every seed, or a
-    list of one per seed (the seeds of a group's members); the learners' shapes
-    (``buffer_size``, ``batch_size``) must agree."""
+    ``learner``, ``noise``, ``algorithm``, ``progress_weights`` and ``arrival`` are each one
+    value for every seed, or a list of one per seed (the seeds of a group's members); the
+    learners' shapes (``buffer_size``, ``batch_size``) must agree, and the algorithms in
+    everything but their ``preactivation_l2``."""
 
     def __init__(
         self,
@@ -116,21 +119,22 @@ class StackedAgent(SeedBookkeeping):
         robots_per_seed: int = 1,
         device: str | torch.device = "cpu",
         compile_update: bool = False,
-        algorithm: AlgorithmConfig | None = None,
+        algorithm: AlgorithmConfig | list[AlgorithmConfig] | None = None,
         progress_weights: dict[str, float] | list[dict[str, float]] | None = None,
-        arrival: float = 0.0,
+        arrival: float | list[float] = 0.0,
     ):
         super().__init__(method, seeds, robots_per_seed, noise, device)
-        self.arrival = arrival  # one for the whole stack: reward.arrival is a group key
         learners = _per_seed(learner, len(self.seeds), "learner")
         for key in ("buffer_size", "batch_size"):
             if len({getattr(c, key) for c in learners}) > 1:
                 raise ValueError(f"learner.{key} differs between the seeds of one stack")
-        self.config, self.algorithm = learners[0], algorithm or AlgorithmConfig()
+        algorithms = _per_seed(algorithm or AlgorithmConfig(), len(self.seeds), "algorithm")
+        self.config, self.algorithm = learners[0], _shared_algorithm(algorithms)
         self.progress_weights = self._robot_weights(
             _per_seed(progress_weights or {}, len(self.seeds), "progress_weights"),
             list(method.modules),
         )
+        self.arrival = self._per_robot(_per_seed(arrival, len(self.seeds), "arrival"))
         self.modules = list(method.modules)
         self.network, self.obs_dim = network, obs_dim
         S, K = len(self.seeds), len(self.modules)
@@ -145,7 +149,8 @@ class StackedAgent(SeedBookkeeping):
         self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], self.algorithm)
         # Each module's learner values, (S*K,) as the update sees the modules (seed-major).
         self.values = {
-            k: v.repeat_interleave(K) for k, v in learner_values(learners, self.device).items()
+            k: v.repeat_interleave(K)
+            for k, v in learner_values(learners, algorithms, self.device).items()
         }
         self.groups = ("actor", *self.update_step.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
@@ -193,17 +198,16 @@ class StackedAgent(SeedBookkeeping):
         }
 
     def _robot_weights(self, per_seed: list[dict[str, float]], modules: list[str]):
-        """Per module its progress weight: a float where every seed has the same, else an
-        (S * robots, 1) tensor of each robot's seed's (``mdac.agents.storage.Weight``)."""
-        out: dict[str, Weight] = {}
-        for m in modules:
-            weights = [float(w.get(m, 0.0)) for w in per_seed]
-            if len(set(weights)) == 1:
-                out[m] = weights[0]
-            else:
-                rows = torch.tensor(weights, device=self.device).repeat_interleave(self.robots)
-                out[m] = rows.unsqueeze(-1)
-        return out
+        """Per module its progress weight (``_per_robot``)."""
+        return {m: self._per_robot([float(w.get(m, 0.0)) for w in per_seed]) for m in modules}
+
+    def _per_robot(self, per_seed: list[float]) -> Weight:
+        """A float where every seed has the same, else an (S * robots, 1) tensor of each
+        robot's seed's (``mdac.agents.storage.Weight``)."""
+        if len(set(per_seed)) == 1:
+            return float(per_seed[0])
+        rows = torch.tensor(per_seed, device=self.device).repeat_interleave(self.robots)
+        return rows.unsqueeze(-1)
 
     def _actor_modules(self, stacked: Params, compile: bool | None = None):
         compile = self._compile if compile is None else compile
@@ -382,6 +386,21 @@ def _per_seed(value, seeds: int, name: str) -> list:
     if len(value) != seeds:
         raise ValueError(f"{name}: {len(value)} entries for {seeds} seeds")
     return list(value)
+
+
+def _shared_algorithm(algorithms: list[AlgorithmConfig]) -> AlgorithmConfig:
+    """The stack's one algorithm: its seeds' own where they agree, which they must but in
+    ``preactivation_l2`` (a per-module value of the update); that holds the largest, the
+    switch that puts the penalty into every module's loss, each with its own weight."""
+    first = dataclasses.asdict(algorithms[0])
+    differ = sorted(
+        {k for a in algorithms for k, v in dataclasses.asdict(a).items() if v != first[k]}
+        - {"preactivation_l2"}
+    )
+    if differ:
+        raise ValueError(f"worker.{differ[0]} differs between the seeds of one stack")
+    penalty = max(a.preactivation_l2 for a in algorithms)
+    return dataclasses.replace(algorithms[0], preactivation_l2=penalty)
 
 
 def _map(groups: dict[str, Params], fn) -> dict[str, Params]:

@@ -14,10 +14,11 @@ modules the config describes (``mdac.agents.networks``), called with
 the mechanism: Adam per module, then soft target updates (tau), with a module whose memory
 does not yet hold a batch masked out of the step entirely.
 
-The learner's values (learning rates, gamma, tau, Adam's betas and eps) come in per module
-as float32 tensors (``learner_values``), so the modules of one stack may each have their
-member's. Each is the float a single run uses, rounded once to float32 as a float is when it
-meets a float32 tensor, and it enters the same operation in the same order (``1 - beta``
+The learner's values (learning rates, gamma, tau, Adam's betas and eps, and the weight of
+the actor's pre-activation penalty) come in per module as float32 tensors
+(``learner_values``), so the modules of one stack may each have their member's. Each is
+the float a single run uses, rounded once to float32 as a float is when it meets a float32
+tensor, and it enters the same operation in the same order (``1 - beta``
 computed in double first, as the float expression is; ``lr / bias`` as
 ``bias.reciprocal() * lr``, which is what ``float / Tensor`` computes): a module's step is
 bitwise the step with floats (eager, on the CPU).
@@ -56,10 +57,14 @@ def stack_parameters(modules: list[nn.Module]) -> Params:
     return {name: p.detach() for name, p in params.items()}
 
 
-def learner_values(learners: Sequence[LearnerConfig], device=None) -> dict[str, torch.Tensor]:
+def learner_values(
+    learners: Sequence[LearnerConfig], algorithms: Sequence[AlgorithmConfig], device=None
+) -> dict[str, torch.Tensor]:
     """Each learner's values as (len(learners),) float32 tensors, one entry per module: the
     learning rates, gamma, tau, Adam's betas, 1 - betas (in double, then rounded, as a
-    single run's float expression) and eps."""
+    single run's float expression) and eps; and its algorithm's ``preactivation_l2``."""
+    if len(algorithms) != len(learners):
+        raise ValueError(f"{len(learners)} learners but {len(algorithms)} algorithms")
     rows = [
         {
             "lr_actor": c.lr_actor,
@@ -71,8 +76,9 @@ def learner_values(learners: Sequence[LearnerConfig], device=None) -> dict[str, 
             "one_minus_beta1": 1 - c.adam_betas[0],
             "one_minus_beta2": 1 - c.adam_betas[1],
             "eps": c.adam_eps,
+            "preactivation_l2": a.preactivation_l2,
         }
-        for c in learners
+        for c, a in zip(learners, algorithms, strict=True)
     ]
     return {
         k: torch.tensor([float(r[k]) for r in rows], dtype=torch.float32, device=device)
@@ -125,7 +131,9 @@ class ActorNet:
 
 class StackedUpdate:
     """The losses, gradients and update of K stacked actor-critic modules, with the loss of
-    the learning algorithm ``algorithm`` calls for (DDPG, or TD3 with its switches on)."""
+    the learning algorithm ``algorithm`` calls for (DDPG, or TD3 with its switches on). Its
+    ``preactivation_l2`` only switches the actor's penalty on (not 0: some module has one);
+    each module's weight comes with its values."""
 
     def __init__(
         self, actor: nn.Module, critic: nn.Module, algorithm: AlgorithmConfig | None = None
@@ -147,8 +155,10 @@ class StackedUpdate:
         target_critics: tuple[Params, ...],
         batch: dict,
         gamma: torch.Tensor,
+        penalty_weight: torch.Tensor,
     ):
-        """One module's summed loss and (actor loss, value loss); ``gamma`` its own (0-dim)."""
+        """One module's summed loss and (actor loss, value loss); ``gamma`` and the actor's
+        ``penalty_weight`` its own (0-dim)."""
         q, mu = self.critic.one, ActorNet(self.actor)
         return self._loss(
             q,
@@ -161,6 +171,7 @@ class StackedUpdate:
             target_actor,
             target_critics,
             batch,
+            penalty_weight,
         )
 
     def step(
@@ -187,6 +198,7 @@ class StackedUpdate:
             tuple(target[g] for g in groups),
             batch,
             values["gamma"],
+            values["preactivation_l2"],
         )
         grads = {"actor": grad_actor, **dict(zip(groups, grad_critics, strict=True))}
         lrs = {"actor": values["lr_actor"], **{g: values["lr_critic"] for g in groups}}

@@ -7,11 +7,12 @@ worker) stores only the steps on which its gate opened, i.e. on which it acted (
 module's stored reward is the shared one plus its weight x the env's ``progress`` of that
 step (``module_reward``). A module's weight is a float, or (the seeds of a stacked group
 weighting it differently) a tensor of one weight per step's robot. ``reward.arrival``
-(``arrived``) adds its bonus to the shared reward of every step that reaches the target,
-before any module's own term (why: docs/world-notes.md, "The rewards pay a timeout more than
-an arrival"). A module stores an arrival or a collision as the end of its episode (no
-bootstrap) and, with ``learner.time_limit=terminal`` (``stored_terminal``), the step that
-reaches ``max_steps`` too; by default that step is a truncation, bootstrapped like any other.
+(``arrived``; a float, or a tensor of each robot's) adds its bonus to the shared reward of
+every step that reaches the target, before any module's own term (why: docs/world-notes.md,
+"The rewards pay a timeout more than an arrival"). A module stores an arrival or a collision
+as the end of its episode (no bootstrap) and, with ``learner.time_limit=terminal``
+(``stored_terminal``), the step that reaches ``max_steps`` too; by default that step is a
+truncation, bootstrapped like any other.
 
 Both update paths call ``stored_steps`` and only lay its answer out their own way: the
 reference path into one TorchRL ``ReplayBuffer`` per module, the stacked path into one
@@ -50,11 +51,14 @@ def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: W
     return reward if not weight else reward + weight * progress
 
 
-def arrived(next_step: TensorDictBase, arrival: float) -> torch.Tensor:
+def arrived(next_step: TensorDictBase, arrival: Weight) -> torch.Tensor:
     """The shared reward plus ``arrival`` on the steps that reach the target (the env's
     ``success`` flag, read only with a bonus to add); 0 leaves the paper's reward, the same
-    bits."""
+    bits, for a robot whose bonus of a per-robot tensor is 0 as well."""
     reward = next_step.get("reward")
+    if isinstance(arrival, torch.Tensor):
+        bonus = reward + arrival * next_step.get("success").to(reward.dtype)
+        return torch.where(arrival != 0, bonus, reward)
     if not arrival:
         return reward
     return reward + arrival * next_step.get("success").to(reward.dtype)
@@ -85,7 +89,7 @@ def stored_steps(
     method: Method,
     steps: TensorDictBase,
     progress_weights: dict[str, Weight],
-    arrival: float = 0.0,
+    arrival: Weight = 0.0,
     time_limit: str = "bootstrap",
 ) -> dict[str, StoredSteps]:
     """Per module of ``method``, in acting order: what it stores of ``steps`` (flat, N)."""

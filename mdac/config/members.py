@@ -47,6 +47,8 @@ MEMBER_VALUES = (
     "maze.noise_anneal_episodes",  # only the default of noise.anneal_episodes
     "reward.name",  # names what the weights say (shared: all zero)
     "reward.progress",  # per-seed weights of the stored reward (mdac.agents.storage)
+    "reward.arrival",  # per-seed, as the progress weights
+    "worker.preactivation_l2",  # a per-module value of the stacked update, as gamma
 )
 
 

@@ -23,6 +23,7 @@ from mdac.agents.networks import pre_tanh
 from mdac.config import AlgorithmConfig
 
 Params = dict[str, torch.Tensor]  # parameter name (as ``named_parameters``) -> tensor
+Weight = float | torch.Tensor  # a loss's weight: a float, or (stacked, under vmap) 0-dim
 Net = Callable[..., torch.Tensor]  # a module called with its parameters: net(params, *inputs)
 
 VALUE_LOSS = "loss_value"  # the key of the critic's loss in the TorchRL loss's output
@@ -35,15 +36,25 @@ def reference_loss(actor, critics: list, algorithm: AlgorithmConfig, action_key:
 
 
 def actor_loss(
-    q: Net, mu: Net, algorithm: AlgorithmConfig, actor: Params, critic: Params, obs: torch.Tensor
+    q: Net,
+    mu: Net,
+    algorithm: AlgorithmConfig,
+    actor: Params,
+    critic: Params,
+    obs: torch.Tensor,
+    penalty_weight: Weight | None = None,
 ) -> torch.Tensor:
-    """-Q(s, mu(s)), plus ``algorithm.preactivation_l2`` x mean(z^2) of mu's pre-tanh z
-    (``mu.pre``) where that weight is not 0; both paths' one definition (the reference path
-    adds the same term to TorchRL's loss: ``reference_actor_penalty``)."""
+    """-Q(s, mu(s)), plus a weight x mean(z^2) of mu's pre-tanh z (``mu.pre``) where
+    ``algorithm.preactivation_l2`` is not 0; both paths' one definition (the reference path
+    adds the same term to TorchRL's loss: ``reference_actor_penalty``). The weight is
+    ``algorithm.preactivation_l2``, or ``penalty_weight``: this module's own, where the
+    modules of a stack differ in it (``algorithm`` then holds the largest, so the term is
+    there for all; a weight of 0 adds exact zeros, the same bits as no term)."""
     if not algorithm.preactivation_l2:
         return -q(critic, obs, mu(actor, obs)).mean()
+    weight = algorithm.preactivation_l2 if penalty_weight is None else penalty_weight
     z = mu.pre(actor, obs)
-    penalty = algorithm.preactivation_l2 * z.pow(2).mean()
+    penalty = weight * z.pow(2).mean()
     return -q(critic, obs, torch.tanh(z)).mean() + penalty
 
 
@@ -69,6 +80,7 @@ def bellman_losses(
     target_critics: tuple[Params, ...],
     batch: dict,
     algorithm: AlgorithmConfig,
+    penalty_weight: Weight | None = None,
 ):
     """(summed loss, (actor loss, value loss)) given the target action: the TD target takes
     the smallest target critic's value; the value loss sums every critic's MSE; the actor
@@ -80,7 +92,7 @@ def bellman_losses(
     target = batch["reward"] + gamma * alive * next_q
     obs, action = batch["observation"], batch["action"]
     loss_value = sum((q(c, obs, action) - target).pow(2).mean() for c in critics)
-    loss_actor = actor_loss(q, mu, algorithm, actor, fixed_critic, obs)
+    loss_actor = actor_loss(q, mu, algorithm, actor, fixed_critic, obs, penalty_weight)
     return loss_actor + loss_value, (loss_actor, loss_value)
 
 
@@ -95,9 +107,20 @@ def functional_loss(
     target_actor: Params,
     target_critics: tuple[Params, ...],
     batch: dict,
+    penalty_weight: Weight | None = None,
 ):
-    """One module's DDPG loss, as ``DDPGLoss`` has it."""
+    """One module's DDPG loss, as ``DDPGLoss`` has it (``penalty_weight``: ``actor_loss``'s)."""
     next_action = mu(target_actor, batch["next_observation"])
     return bellman_losses(
-        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch, algorithm
+        q,
+        mu,
+        gamma,
+        next_action,
+        actor,
+        critics,
+        fixed_critic,
+        target_critics,
+        batch,
+        algorithm,
+        penalty_weight,
     )

@@ -20,7 +20,7 @@ from tensordict import TensorDict
 from torchrl.data import Bounded
 from torchrl.objectives import TD3Loss
 
-from mdac.agents.algorithms.ddpg import Net, Params, bellman_losses
+from mdac.agents.algorithms.ddpg import Net, Params, Weight, bellman_losses
 from mdac.config import AlgorithmConfig
 
 VALUE_LOSS = "loss_qvalue"
@@ -63,13 +63,25 @@ def functional_loss(
     target_actor: Params,
     target_critics: tuple[Params, ...],
     batch: dict,
+    penalty_weight: Weight | None = None,
 ):
-    """One module's TD3 loss, as ``TD3Loss`` has it (one or two critics)."""
+    """One module's TD3 loss, as ``TD3Loss`` has it (one or two critics; ``penalty_weight``:
+    ``mdac.agents.algorithms.ddpg.actor_loss``'s)."""
     next_action = mu(target_actor, batch["next_observation"])
     if algorithm.policy_noise > 0:  # target policy smoothing
         smoothing = batch["smoothing"] * algorithm.policy_noise
         next_action = next_action + smoothing.clamp(-algorithm.noise_clip, algorithm.noise_clip)
         next_action = next_action.clamp(-1.0, 1.0)
     return bellman_losses(
-        q, mu, gamma, next_action, actor, critics, fixed_critic, target_critics, batch, algorithm
+        q,
+        mu,
+        gamma,
+        next_action,
+        actor,
+        critics,
+        fixed_critic,
+        target_critics,
+        batch,
+        algorithm,
+        penalty_weight,
     )
