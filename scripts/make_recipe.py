@@ -8,7 +8,8 @@ Each search's sweep directory holds ``report/best.yaml`` (``scripts/tune_report.
 study's best trial and its objective) and the trial's own record (its ``config.yaml``: every
 value it trained with, its method). The values file holds, as that record has them, every
 value of how a method learns that may differ between the members of one stack (the
-learner's, the noise schedule, the progress weights: ``recipe_values``), the ones the search
+learner's, the noise schedule, the progress weights, the arrival bonus, the pre-activation
+penalty: ``recipe_values``), the ones the search
 drew and the ones its preset fixed alike; the recipe's own file (conf/recipe/<recipe>.yaml)
 holds what every method shares (the shapes). ``--check`` writes nothing and fails where a
 committed file differs from what the searches say.
@@ -32,13 +33,14 @@ VALUES_DIR = ROOT / "conf" / "recipe_values"
 
 def recipe_values() -> list[str]:
     """The keys of a method's values: the member values (``mdac.config.members``) of its
-    learner, noise and reward, but the reward's name (the recipe's own file picks it)."""
+    learner, noise, reward and worker, but the reward's name (the recipe's own file picks
+    it)."""
     from mdac.config.members import MEMBER_VALUES
 
     return [
         k
         for k in MEMBER_VALUES
-        if k.split(".")[0] in ("learner", "noise", "reward") and k != "reward.name"
+        if k.split(".")[0] in ("learner", "noise", "reward", "worker") and k != "reward.name"
     ]
 
 

@@ -207,14 +207,15 @@ def test_a_failing_trial_is_recorded_as_failed_and_the_search_goes_on(tmp_path):
 PRESETS = sorted(p.stem for p in (ROOT / "conf" / "experiment").glob("tune_*.yaml"))
 
 
-def test_every_search_preset_searches_keys_of_the_config_on_seeds_no_result_uses():
+def test_every_search_preset_searches_member_values_of_the_config_on_seeds_no_result_uses():
     from omegaconf import OmegaConf
 
     from mdac.composition import compose
+    from mdac.config.members import is_member_value
 
-    assert PRESETS == [
-        f"tune_{w}_{m}" for w in ("corridor", "maze3") for m in ("ddpg", "double_ddpg", "mdac")
-    ]
+    methods = ("ddpg", "double_ddpg", "mdac")
+    worlds = ("corridor", "maze3", "maze3_switches")
+    assert PRESETS == sorted(f"tune_{w}_{m}" for w in worlds for m in methods)
     budgets = {}
     for name in PRESETS:
         cfg = compose(f"+experiment={name}")
@@ -224,12 +225,14 @@ def test_every_search_preset_searches_keys_of_the_config_on_seeds_no_result_uses
         absent = object()
         for key in sweeper.params:  # a key of the schema (a value, a section or a group)
             assert OmegaConf.select(cfg, key.lstrip("+"), default=absent) is not absent, key
+            # ... that may differ inside a stack: a batch of trials trains as one process
+            assert is_member_value(key.lstrip("+")), key
         config = typed(cfg)  # the preset's fixed settings are a valid run
         assert not set(config.seed_list) & set(range(10))  # results are reported on 0-9
         assert config.validation.enabled and config.threads == 1
         if config.maze.family is not None:
             assert config.validation.levels > 0 and config.maze.levels == "infinite"
-        world = name.split("_")[1]
+        world = next(w for w in worlds if name in (f"tune_{w}_{m}" for m in methods))
         budget = (sweeper.n_trials, sweeper.n_jobs, config.train.episodes, config.train.frames)
         budget += (config.seeds,)
         assert budgets.setdefault(world, budget) == budget  # every method the same budget

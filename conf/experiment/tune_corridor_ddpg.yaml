@@ -1,20 +1,11 @@
 # @package _global_
 # Recipe search: ddpg (steering only, at a fixed speed) on corridor, the budget every method gets
-# (docs/tuning.md). Each module's own progress reward weight is searched as well.
+# (docs/tuning.md).
 #   python train.py -m +experiment=tune_corridor_ddpg
 defaults:
   - /tune/search
   - /tune/corridor
-  - override /method: ddpg
-  - override /reward: per_module
+  - /tune/modules/ddpg
 
 experiment: tune_corridor_ddpg
 speed: 30          # below the sensing limit, as conf/arm/ddpg_30.yaml
-
-reward:  # ddpg has no speed module (conf/reward/per_module.yaml rewards it); steer is searched
-  progress: {manager: 0.0, steer: 1.0, speed: 0.0}
-
-hydra:
-  sweeper:
-    params:
-      reward.progress.steer: interval(0.0, 2.0)

@@ -1,18 +1,10 @@
 # @package _global_
 # Recipe search: mdac (manager, steer and speed modules) on corridor, the budget every method gets
-# (docs/tuning.md). Each module's own progress reward weight is searched as well.
+# (docs/tuning.md).
 #   python train.py -m +experiment=tune_corridor_mdac
 defaults:
   - /tune/search
   - /tune/corridor
-  - override /method: mdac
-  - override /reward: per_module
+  - /tune/modules/mdac
 
 experiment: tune_corridor_mdac
-
-hydra:
-  sweeper:
-    params:
-      reward.progress.manager: interval(0.0, 2.0)
-      reward.progress.steer: interval(0.0, 2.0)
-      reward.progress.speed: interval(0.0, 2.0)

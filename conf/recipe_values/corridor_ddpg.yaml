@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.07991585642167237
   sigma_init: 0.7850328395629348
 reward:
+  arrival: 0.0
   progress:
     manager: 0.0
     speed: 0.0
     steer: 1.561058352572911
+worker:
+  preactivation_l2: 0.0

@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.023565058806383873
   sigma_init: 0.6247694744642253
 reward:
+  arrival: 0.0
   progress:
     manager: 0.0
     speed: 1.52216979846276
     steer: 0.5204531751760941
+worker:
+  preactivation_l2: 0.0

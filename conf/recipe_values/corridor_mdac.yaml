@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.03704800882078689
   sigma_init: 0.24003581258665518
 reward:
+  arrival: 0.0
   progress:
     manager: 0.8537728029086097
     speed: 1.7092800074031642
     steer: 0.599448661159215
+worker:
+  preactivation_l2: 0.0

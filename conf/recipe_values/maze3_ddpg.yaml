@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.06458941130666561
   sigma_init: 0.3965583595372333
 reward:
+  arrival: 0.0
   progress:
     manager: 0.0
     speed: 0.0
     steer: 1.7835460015641595
+worker:
+  preactivation_l2: 0.0

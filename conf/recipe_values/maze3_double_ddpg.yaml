@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.07805291762864555
   sigma_init: 0.42303555357705236
 reward:
+  arrival: 0.0
   progress:
     manager: 0.0
     speed: 0.2867065748180928
     steer: 1.2798420426550476
+worker:
+  preactivation_l2: 0.0

@@ -33,7 +33,10 @@ noise:
   sigma_end: 0.02160894955803764
   sigma_init: 0.5884101772180896
 reward:
+  arrival: 0.0
   progress:
     manager: 0.012460510409179726
     speed: 0.8695830648088916
     steer: 0.5059647247668879
+worker:
+  preactivation_l2: 0.0
