@@ -10,6 +10,7 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from mdac.composition import CONF_DIR, compose, missing_plugin, typed
@@ -80,6 +81,7 @@ def test_a_recipe_without_a_method_s_values_names_the_file_that_would_hold_them(
 
 
 recipe_ladder = importlib.import_module("recipe_ladder")
+greedy_curves = importlib.import_module("greedy_curves")
 REPORTS = ROOT / "docs" / "results"
 
 
@@ -94,3 +96,20 @@ def test_the_ladder_figure_draws_each_report_s_seeds_and_names_a_report_without_
         SystemExit, match=r"recipe_maze3/results.json: 0 conditions of mdac at v0 55"
     ):
         recipe_ladder.main([reports[0], "--v0", "55", "--out", str(out)])
+
+
+def test_the_greedy_curves_draw_each_method_s_seeds_and_name_a_folder_without_the_speed(tmp_path):
+    out = tmp_path / "curves.png"
+    runs = str(REPORTS / "recipe_maze3_preactivation" / "runs")
+    assert greedy_curves.main([runs, "--v0", "40", "--mark", "80000", "--out", str(out)]) == 0
+    assert out.read_bytes().startswith(b"\x89PNG")
+    with pytest.raises(SystemExit, match=r"runs: no run at v0 55 with evaluations"):
+        greedy_curves.main([runs, "--v0", "55", "--out", str(out)])
+
+
+def test_a_trailing_share_averages_the_evaluations_up_to_each_one():
+    share = greedy_curves.trailing_share(np.array([0.0, 1.0, 1.0, 0.0, 1.0]), window=2)
+    assert share.tolist() == [0.0, 0.5, 1.0, 0.5, 0.5]
+    grid = np.array([0.0, 5.0, 10.0, 25.0, 40.0])
+    held = greedy_curves.on_grid(np.array([5.0, 20.0]), np.array([0.25, 0.75]), grid)
+    assert np.isnan(held[0]) and held[1:].tolist() == [0.25, 0.25, 0.75, 0.75]

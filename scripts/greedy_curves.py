@@ -1,0 +1,104 @@
+"""Greedy success against env steps, one panel a method: where in its budget a seed's greedy
+policy began to reach the target, and whether it still rose where the budget ended.
+
+    python scripts/greedy_curves.py docs/results/recipe_maze3_long/runs --v0 40 \
+        --mark 100000 --out docs/results/recipe_maze3_long/greedy_curves.png
+
+Reads every run below the folder given (a report's kept runs or a sweep directory,
+``mdac.analysis.runs.find_runs``) at ``--v0``: each seed's greedy evaluations (eval.csv), as
+the share of its last ``--window`` evaluations that reached the target (10 evaluations,
+every 10 episodes: the report's "greedy success, last evals" taken at every evaluation
+instead of only at the end), against the env steps it had trained. A thin line a seed, the
+mean over seeds thick (a seed that stopped early, at its episode budget, counts with its
+last value); ``--mark`` draws a vertical line at a step count (where a shorter budget
+ended).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # this checkout's mdac
+
+from mdac.analysis.plots import pyplot  # noqa: E402
+from mdac.analysis.runs import find_runs  # noqa: E402
+
+
+def trailing_share(success: np.ndarray, window: int) -> np.ndarray:
+    """At each evaluation, the mean of it and the ``window - 1`` before it (fewer at the
+    start)."""
+    sums = np.cumsum(np.concatenate([[0.0], success]))
+    i = np.arange(1, len(success) + 1)
+    low = np.maximum(0, i - window)
+    return (sums[i] - sums[low]) / (i - low)
+
+
+def on_grid(frames: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """A seed's value at each grid step: its latest evaluation's (NaN before its first; a
+    seed that stopped before the grid's end keeps its last, the policy it ended with)."""
+    at = np.searchsorted(frames, grid, side="right") - 1
+    return np.where(at >= 0, values[np.clip(at, 0, None)], np.nan)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawTextHelpFormatter
+    )
+    parser.add_argument("runs", type=Path, help="a folder of runs (a report's runs/)")
+    parser.add_argument("--v0", type=float, required=True, help="the runs' speed")
+    parser.add_argument("--window", type=int, default=10, help="evaluations a point averages")
+    parser.add_argument("--mark", type=int, action="append", default=[], help="a step count")
+    parser.add_argument("--out", type=Path, required=True, help="the PNG to write")
+    args = parser.parse_args(argv)
+    if args.window < 1:
+        parser.error(f"--window={args.window}: expected >= 1")
+
+    runs = [r for r in find_runs(args.runs) if r.v0 == args.v0]
+    runs = [r for r in runs if len(r.evals.get("frames", ())) > 0]
+    if not runs:
+        raise SystemExit(f"{args.runs}: no run at v0 {args.v0:g} with evaluations")
+    methods = sorted({r.method for r in runs})
+    last = max(float(r.evals["frames"][-1]) for r in runs)
+    grid = np.linspace(0, last, 400)
+
+    plt = pyplot()
+    fig, axes = plt.subplots(
+        1, len(methods), figsize=(4.2 * len(methods), 3.4), dpi=120, squeeze=False
+    )
+    for ax, method in zip(axes[0], methods, strict=True):
+        mine = sorted((r for r in runs if r.method == method), key=lambda r: r.seed)
+        curves = []
+        for r in mine:
+            frames = np.asarray(r.evals["frames"], dtype=float)
+            share = trailing_share(np.asarray(r.evals["success_rate"], float), args.window)
+            curves.append(on_grid(frames, share, grid))
+            ax.plot(frames, share, color="C0", alpha=0.25, linewidth=0.8)
+        stack = np.vstack(curves)
+        trained = np.isfinite(stack).any(0)  # a mean where some seed has been evaluated
+        mean = np.full(len(grid), np.nan)
+        mean[trained] = np.nanmean(stack[:, trained], 0)
+        ax.plot(grid, mean, color="k", linewidth=2)
+        for mark in args.mark:
+            ax.axvline(mark, color="C3", linestyle="--", linewidth=1)
+        ax.set(
+            xlabel="env steps (a seed)",
+            ylabel=f"greedy success, last {args.window} evals",
+            ylim=(-0.05, 1.05),
+            title=f"{method}, v0 = {args.v0:g}: {len(mine)} seeds (thin), mean (thick)",
+        )
+        ax.title.set_fontsize(8)
+    fig.tight_layout()
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(args.out)
+    plt.close(fig)
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
