@@ -25,7 +25,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # this checkout's mdac
 
-from mdac.analysis.plots import pyplot  # noqa: E402
+from mdac.analysis.plots import pyplot, save_figure  # noqa: E402
 from mdac.analysis.runs import find_runs  # noqa: E402
 
 
@@ -92,10 +92,7 @@ def main(argv: list[str] | None = None) -> int:
             title=f"{method}, v0 = {args.v0:g}: {len(mine)} seeds (thin), mean (thick)",
         )
         ax.title.set_fontsize(8)
-    fig.tight_layout()
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(args.out)
-    plt.close(fig)
+    save_figure(plt, fig, args.out)
     print(f"wrote {args.out}")
     return 0
 

@@ -67,6 +67,14 @@ def pyplot():
     return plt
 
 
+def save_figure(plt, fig, path: Path) -> None:
+    """A finished figure to ``path`` (its folder made), laid out tight, then closed."""
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
 def _curve_axes(groups: dict, height: float):
     """A figure of the ``_facets`` panels (a row, one maze, shares its y axis) and what to
     draw in each."""
