@@ -191,6 +191,10 @@ FIXTURES = {
     ),
     "multirun/recipe_corridor": ("python train.py -m +experiment=recipe_corridor",),
     "multirun/recipe_maze1": ("python train.py -m +experiment=recipe_maze1",),
+    "multirun/recipe_maze3_long": ("python train.py -m +experiment=recipe_maze3_long",),
+    "multirun/recipe_maze2_preactivation": (
+        "python train.py -m +experiment=recipe_maze2_preactivation",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),

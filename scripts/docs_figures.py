@@ -45,6 +45,10 @@ its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.com
 starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's); ``trial_runs(name, k)``: the
 kept seeds of its trial k, as Runs (scripts/docs_runs.py).
 
+Learning curves: ``greedy_curve(report, method)``, a method's mean greedy success against
+env steps (results/<report>/greedy_curves.json, scripts/greedy_curves.py): ``.at(steps)``,
+``.lowest(after=steps)`` (``.steps``, ``.mean``), ``.seeds``.
+
 Conditions of two reports (the same condition trained two ways): ``compare(first, second,
 metric)``, first - second over their seeds (``.signed``, bootstrap CI) and ``.welch_p``.
 A paper maze's route: ``route(maze)``, ``.length`` (the progress reward's geodesic from the
@@ -379,6 +383,30 @@ def saturation(docs: Path, name: str, method: str, module: str, end: str) -> Sim
     )
 
 
+def greedy_curve(docs: Path, name: str, method: str) -> SimpleNamespace:
+    """A method's mean greedy success against env steps (``scripts/greedy_curves.py``'s
+    results/<name>/greedy_curves.json): ``.at(steps)`` the mean there, ``.lowest(after)``
+    the (steps, mean) of the lowest point past ``after`` steps, ``.seeds``."""
+    path = docs / "results" / name / "greedy_curves.json"
+    if not path.exists():
+        raise FigureError(f"no {path} (python scripts/greedy_curves.py writes it)")
+    curves = json.loads(path.read_text())["methods"]
+    if method not in curves:
+        raise FigureError(f"{path}: no curve of {method} (it has {sorted(curves)})")
+    points = dict(zip(curves[method]["steps"], curves[method]["mean"], strict=True))
+
+    def at(steps: int) -> str:
+        if steps not in points:
+            raise FigureError(f"{path}: no point of {method} at {steps} steps")
+        return formatting.number(points[steps], 2)
+
+    def lowest(after: int = 0) -> SimpleNamespace:
+        steps = min((k for k in points if k > after), key=lambda k: (points[k], k))
+        return SimpleNamespace(steps=steps, mean=formatting.number(points[steps], 2))
+
+    return SimpleNamespace(at=at, lowest=lowest, seeds=curves[method]["seeds"])
+
+
 def search_cost(docs: Path, prefix: str) -> float:
     """The training core-hours of the kept searches named ``prefix...``."""
     names = [p.name for p in sorted((docs / "results" / "search").glob(f"{prefix}*"))]
@@ -439,6 +467,7 @@ def context(docs: Path) -> dict:
         "search": functools.partial(search, docs),
         "search_cost": functools.partial(search_cost, docs),
         "saturation": functools.partial(saturation, docs),
+        "greedy_curve": functools.partial(greedy_curve, docs),
         "trial_runs": functools.partial(trial_runs, docs),
         "route": route,
         "compare": compare,

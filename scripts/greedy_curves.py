@@ -11,12 +11,15 @@ every 10 episodes: the report's "greedy success, last evals" taken at every eval
 instead of only at the end), against the env steps it had trained. A thin line a seed, the
 mean over seeds thick (a seed that stopped early, at its episode budget, counts with its
 last value); ``--mark`` draws a vertical line at a step count (where a shorter budget
-ended).
+ended). Beside the PNG, a JSON of the same name holds each method's mean at every
+``--every`` steps (what docs/recipe.md quotes: ``scripts/docs_figures.py``,
+``greedy_curve``).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -45,6 +48,16 @@ def on_grid(frames: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndar
     return np.where(at >= 0, values[np.clip(at, 0, None)], np.nan)
 
 
+def mean_curve(shares: list[tuple[np.ndarray, np.ndarray]], grid: np.ndarray) -> np.ndarray:
+    """The mean over seeds (``(frames, share)`` each) at each grid step, over the seeds
+    evaluated by then (NaN before any was)."""
+    stack = np.vstack([on_grid(frames, share, grid) for frames, share in shares])
+    seen = np.isfinite(stack).any(0)
+    mean = np.full(len(grid), np.nan)
+    mean[seen] = np.nanmean(stack[:, seen], 0)
+    return mean
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -53,10 +66,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--v0", type=float, required=True, help="the runs' speed")
     parser.add_argument("--window", type=int, default=10, help="evaluations a point averages")
     parser.add_argument("--mark", type=int, action="append", default=[], help="a step count")
+    parser.add_argument("--every", type=int, default=10000, help="steps between JSON points")
     parser.add_argument("--out", type=Path, required=True, help="the PNG to write")
     args = parser.parse_args(argv)
-    if args.window < 1:
-        parser.error(f"--window={args.window}: expected >= 1")
+    if args.window < 1 or args.every < 1:
+        parser.error(f"--window={args.window}, --every={args.every}: expected >= 1")
 
     runs = [r for r in find_runs(args.runs) if r.v0 == args.v0]
     runs = [r for r in runs if len(r.evals.get("frames", ())) > 0]
@@ -65,6 +79,8 @@ def main(argv: list[str] | None = None) -> int:
     methods = sorted({r.method for r in runs})
     last = max(float(r.evals["frames"][-1]) for r in runs)
     grid = np.linspace(0, last, 400)
+    points = np.arange(args.every, last + 1, args.every, dtype=float)
+    means = {}
 
     plt = pyplot()
     fig, axes = plt.subplots(
@@ -72,17 +88,18 @@ def main(argv: list[str] | None = None) -> int:
     )
     for ax, method in zip(axes[0], methods, strict=True):
         mine = sorted((r for r in runs if r.method == method), key=lambda r: r.seed)
-        curves = []
+        shares = []
         for r in mine:
             frames = np.asarray(r.evals["frames"], dtype=float)
             share = trailing_share(np.asarray(r.evals["success_rate"], float), args.window)
-            curves.append(on_grid(frames, share, grid))
+            shares.append((frames, share))
             ax.plot(frames, share, color="C0", alpha=0.25, linewidth=0.8)
-        stack = np.vstack(curves)
-        trained = np.isfinite(stack).any(0)  # a mean where some seed has been evaluated
-        mean = np.full(len(grid), np.nan)
-        mean[trained] = np.nanmean(stack[:, trained], 0)
-        ax.plot(grid, mean, color="k", linewidth=2)
+        ax.plot(grid, mean_curve(shares, grid), color="k", linewidth=2)
+        means[method] = {
+            "seeds": len(mine),
+            "steps": points.astype(int).tolist(),
+            "mean": [round(float(v), 4) for v in mean_curve(shares, points)],
+        }
         for mark in args.mark:
             ax.axvline(mark, color="C3", linestyle="--", linewidth=1)
         ax.set(
@@ -93,7 +110,9 @@ def main(argv: list[str] | None = None) -> int:
         )
         ax.title.set_fontsize(8)
     save_figure(plt, fig, args.out)
-    print(f"wrote {args.out}")
+    figures = {"window": args.window, "v0": args.v0, "methods": means}
+    args.out.with_suffix(".json").write_text(json.dumps(figures, indent=1) + "\n")
+    print(f"wrote {args.out} and {args.out.with_suffix('.json')}")
     return 0
 
 

@@ -103,6 +103,11 @@ def test_the_greedy_curves_draw_each_method_s_seeds_and_name_a_folder_without_th
     runs = str(REPORTS / "recipe_maze3_preactivation" / "runs")
     assert greedy_curves.main([runs, "--v0", "40", "--mark", "80000", "--out", str(out)]) == 0
     assert out.read_bytes().startswith(b"\x89PNG")
+    # ... and its means beside it, the report's final figure at the budget's end
+    means = json.loads(out.with_suffix(".json").read_text())["methods"]
+    assert set(means) == {"ddpg", "double_ddpg", "mdac"} and means["mdac"]["seeds"] == 10
+    assert means["ddpg"]["mean"] == [0.0] * len(means["ddpg"]["steps"])
+    assert means["mdac"]["steps"][:2] == [10000, 20000]
     with pytest.raises(SystemExit, match=r"runs: no run at v0 55 with evaluations"):
         greedy_curves.main([runs, "--v0", "55", "--out", str(out)])
 
