@@ -47,10 +47,12 @@ kept seeds of its trial k, as Runs (scripts/docs_runs.py).
 
 Learning curves: ``greedy_curve(report, method)``, a method's mean greedy success against
 env steps (results/<report>/greedy_curves.json, scripts/greedy_curves.py): ``.at(steps)``,
-``.lowest(after=steps)`` (``.steps``, ``.mean``), ``.seeds``.
+``.lowest(after=steps)`` (``.steps`` with thousands' commas, ``.mean``), ``.seeds``.
 
 Conditions of two reports (the same condition trained two ways): ``compare(first, second,
-metric)``, first - second over their seeds (``.signed``, bootstrap CI) and ``.welch_p``.
+metric)``, first - second over their seeds (``.signed``, bootstrap CI) and ``.welch_p``;
+``.higher`` and ``.lower``: how many seeds of both have the higher, the lower value in the
+first (the same seeds trained on, or trained two ways).
 A paper maze's route: ``route(maze)``, ``.length`` (the progress reward's geodesic from the
 start), ``.lowest_rate``, ``.lowest_speed``, ``.lowest_step``, ``.steps_at_lowest`` (the
 steps it takes at the lowest speed), ``.max_steps``, ``.settings`` (its rewards).
@@ -402,7 +404,7 @@ def greedy_curve(docs: Path, name: str, method: str) -> SimpleNamespace:
 
     def lowest(after: int = 0) -> SimpleNamespace:
         steps = min((k for k in points if k > after), key=lambda k: (points[k], k))
-        return SimpleNamespace(steps=steps, mean=formatting.number(points[steps], 2))
+        return SimpleNamespace(steps=f"{steps:,}", mean=formatting.number(points[steps], 2))
 
     return SimpleNamespace(at=at, lowest=lowest, seeds=curves[method]["seeds"])
 
@@ -420,8 +422,13 @@ def compare(first: Condition, second: Condition, metric: str) -> SimpleNamespace
     ways): first - second over their seeds, bootstrap CI (``.signed``) and Welch's p."""
     a, b = (getattr(c, metric).values for c in (first, second))
     stat = mean_difference(a, b)
+    by_a, by_b = (getattr(c, metric).by_seed for c in (first, second))
+    both = [k for k in by_a if k in by_b and math.isfinite(by_a[k]) and math.isfinite(by_b[k])]
     return SimpleNamespace(
-        signed=formatting.interval(stat, DIGITS[metric], signed=True), welch_p=welch_p([a], [b])
+        signed=formatting.interval(stat, DIGITS[metric], signed=True),
+        welch_p=welch_p([a], [b]),
+        higher=sum(by_a[k] > by_b[k] for k in both),  # seeds in both, first's value higher
+        lower=sum(by_a[k] < by_b[k] for k in both),
     )
 
 
