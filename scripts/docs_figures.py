@@ -41,8 +41,8 @@ Recipe searches: ``search(name)``, a search kept under docs/results/search/<name
 its report's ``study.json`` has it (scripts/tune_report.py): ``.trials``, ``.complete``,
 ``.trials_a_batch``, ``.core_hours``, ``.best_trial``, ``.best_objective``,
 ``.trials_at_best``, ``.validation`` (the best trial's validation block of its summary.json);
-``search_cost(prefix)``: the core-hours of every kept search whose name
-starts with ``prefix`` (``"tune_maze3_"``: the maze-3 recipe's); ``trial_runs(name, k)``: the
+``search_cost(prefix)``: the core-hours of the kept searches named ``prefix<method>``
+(``"tune_maze3_"``: the maze-3 recipe's three); ``trial_runs(name, k)``: the
 kept seeds of its trial k, as Runs (scripts/docs_runs.py).
 
 Learning curves: ``greedy_curve(report, method)``, a method's mean greedy success against
@@ -410,10 +410,15 @@ def greedy_curve(docs: Path, name: str, method: str) -> SimpleNamespace:
 
 
 def search_cost(docs: Path, prefix: str) -> float:
-    """The training core-hours of the kept searches named ``prefix...``."""
-    names = [p.name for p in sorted((docs / "results" / "search").glob(f"{prefix}*"))]
+    """The training core-hours of the kept searches named ``prefix<method>``, one a method
+    (``tune_maze3_``: tune_maze3_mdac, ..., not tune_maze3_switches_mdac)."""
+    from mdac.composition import CONF_DIR
+
+    methods = [p.stem for p in sorted((CONF_DIR / "method").glob("*.yaml"))]
+    folder = docs / "results" / "search"
+    names = [f"{prefix}{m}" for m in methods if (folder / f"{prefix}{m}").is_dir()]
     if not names:
-        raise FigureError(f"no search named {prefix}* under docs/results/search")
+        raise FigureError(f"no search named {prefix}<method> under {folder}")
     return sum(search(docs, name).core_hours for name in names)
 
 

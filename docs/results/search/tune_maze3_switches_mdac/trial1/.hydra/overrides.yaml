@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9539642333039235
+- learner.tau=0.07098936257405905
+- learner.lr_actor=4.160958373607193e-05
+- learner.lr_critic=4.481050663259531e-05
+- noise.sigma_init=0.114152878208228
+- noise.sigma_end=0.0832619845547938
+- noise.anneal_frames=82253
+- reward.arrival=3.4800485929872766
+- worker.preactivation_l2=0.009062263471261952
+- reward.progress.manager=1.5983171284334472
+- reward.progress.steer=0.9229587245058637
+- reward.progress.speed=1.561058352572911

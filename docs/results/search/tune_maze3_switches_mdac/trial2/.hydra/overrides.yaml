@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9112360704575486
+- learner.tau=0.019047678084282035
+- learner.lr_actor=5.805342265678576e-05
+- learner.lr_critic=0.0023251934389025733
+- noise.sigma_init=0.46529382522505025
+- noise.sigma_end=0.04146619399905236
+- noise.anneal_frames=41164
+- reward.arrival=3.0969347577368667
+- worker.preactivation_l2=0.0008171478915115864
+- reward.progress.manager=1.136867897737297
+- reward.progress.steer=0.037579600872710284
+- reward.progress.speed=1.2352709941517541

@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.95814909365863
+- learner.tau=0.017134364197119667
+- learner.lr_actor=0.0023153540586354176
+- learner.lr_critic=0.0006930456675054708
+- noise.sigma_init=0.3516555304016502
+- noise.sigma_end=0.04370319537993415
+- noise.anneal_frames=75811
+- reward.arrival=0.24090188651707933
+- worker.preactivation_l2=0.0021554275565447527
+- reward.progress.manager=1.3412757392363188
+- reward.progress.steer=0.4207651221476818
+- reward.progress.speed=0.2578525953097066

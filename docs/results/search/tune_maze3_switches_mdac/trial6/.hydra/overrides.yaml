@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.992792303378082
+- learner.tau=0.016206567392037196
+- learner.lr_actor=0.0009029182132844189
+- learner.lr_critic=3.5933278154136825e-05
+- noise.sigma_init=0.29796487380348674
+- noise.sigma_end=0.01201965612131689
+- noise.anneal_frames=43691
+- reward.arrival=0.4749108758169762
+- worker.preactivation_l2=0.00043248032905287713
+- reward.progress.manager=0.8285259890293399
+- reward.progress.steer=0.12829499269756872
+- reward.progress.speed=1.3849442387400397

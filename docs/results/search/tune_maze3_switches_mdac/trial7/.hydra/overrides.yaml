@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9538271381496246
+- learner.tau=0.00339452476836283
+- learner.lr_actor=0.0003339007247019186
+- learner.lr_critic=4.623834448501232e-05
+- noise.sigma_init=0.5031625468893255
+- noise.sigma_end=0.09292961975762142
+- noise.anneal_frames=45485
+- reward.arrival=2.6696415198547268
+- worker.preactivation_l2=0.0001834829545620073
+- reward.progress.manager=1.432654408237131
+- reward.progress.steer=0.5788121858944022
+- reward.progress.speed=0.36638272401423366
