@@ -42,26 +42,27 @@ class StoredSteps(NamedTuple):
 Weight = float | torch.Tensor  # a float, or (N, 1): each robot's
 
 
-def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: Weight):
-    """The shared reward plus this module's own term, ``weight`` x geodesic progress; with
-    a weight per robot, the shared reward itself where a robot's weight is 0 (as a float
+def plus_weighted(reward: torch.Tensor, weight: Weight, term) -> torch.Tensor:
+    """``reward`` plus ``weight`` x ``term()``, the one rule of both additions to the stored
+    reward (``module_reward``, ``arrived``): ``term`` is read only where a weight is not 0;
+    with a weight per robot, the reward itself where a robot's weight is 0 (as a float
     weight of 0 leaves it: the same bits)."""
     if isinstance(weight, torch.Tensor):
-        return torch.where(weight != 0, reward + weight * progress, reward)
-    return reward if not weight else reward + weight * progress
+        return torch.where(weight != 0, reward + weight * term(), reward)
+    return reward if not weight else reward + weight * term()
+
+
+def module_reward(reward: torch.Tensor, progress: torch.Tensor | None, weight: Weight):
+    """The shared reward plus this module's own term, ``weight`` x geodesic progress."""
+    return plus_weighted(reward, weight, lambda: progress)
 
 
 def arrived(next_step: TensorDictBase, arrival: Weight) -> torch.Tensor:
     """The shared reward plus ``arrival`` on the steps that reach the target (the env's
     ``success`` flag, read only with a bonus to add); 0 leaves the paper's reward, the same
-    bits, for a robot whose bonus of a per-robot tensor is 0 as well."""
+    bits."""
     reward = next_step.get("reward")
-    if isinstance(arrival, torch.Tensor):
-        bonus = reward + arrival * next_step.get("success").to(reward.dtype)
-        return torch.where(arrival != 0, bonus, reward)
-    if not arrival:
-        return reward
-    return reward + arrival * next_step.get("success").to(reward.dtype)
+    return plus_weighted(reward, arrival, lambda: next_step.get("success").to(reward.dtype))
 
 
 def stored_terminal(next_step: TensorDictBase, time_limit: str) -> torch.Tensor:
