@@ -30,15 +30,7 @@ sys.path.insert(0, str(ROOT))  # this checkout's mdac
 
 from mdac.analysis.plots import pyplot, save_figure  # noqa: E402
 from mdac.analysis.runs import find_runs  # noqa: E402
-
-
-def trailing_share(success: np.ndarray, window: int) -> np.ndarray:
-    """At each evaluation, the mean of it and the ``window - 1`` before it (fewer at the
-    start)."""
-    sums = np.cumsum(np.concatenate([[0.0], success]))
-    i = np.arange(1, len(success) + 1)
-    low = np.maximum(0, i - window)
-    return (sums[i] - sums[low]) / (i - low)
+from mdac.analysis.statistics import moving_average  # noqa: E402
 
 
 def on_grid(frames: np.ndarray, values: np.ndarray, grid: np.ndarray) -> np.ndarray:
@@ -91,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         shares = []
         for r in mine:
             frames = np.asarray(r.evals["frames"], dtype=float)
-            share = trailing_share(np.asarray(r.evals["success_rate"], float), args.window)
+            share = moving_average(np.asarray(r.evals["success_rate"], float), args.window)
             shares.append((frames, share))
             ax.plot(frames, share, color="C0", alpha=0.25, linewidth=0.8)
         ax.plot(grid, mean_curve(shares, grid), color="k", linewidth=2)

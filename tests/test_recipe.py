@@ -112,8 +112,8 @@ def test_the_greedy_curves_draw_each_method_s_seeds_and_name_a_folder_without_th
         greedy_curves.main([runs, "--v0", "55", "--out", str(out)])
 
 
-def test_a_trailing_share_averages_the_evaluations_up_to_each_one():
-    share = greedy_curves.trailing_share(np.array([0.0, 1.0, 1.0, 0.0, 1.0]), window=2)
+def test_a_curve_point_averages_the_evaluations_up_to_it_and_a_stopped_seed_keeps_its_last():
+    share = greedy_curves.moving_average(np.array([0.0, 1.0, 1.0, 0.0, 1.0]), window=2)
     assert share.tolist() == [0.0, 0.5, 1.0, 0.5, 0.5]
     grid = np.array([0.0, 5.0, 10.0, 25.0, 40.0])
     held = greedy_curves.on_grid(np.array([5.0, 20.0]), np.array([0.25, 0.75]), grid)
