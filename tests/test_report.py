@@ -9,12 +9,11 @@ import dataclasses
 import io
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from jobs import EAGER, train_py
 
 from envs.layout import LayoutError, layout_digest, layout_to_dict, load_layout, parse_layout
 from mdac.analysis import metrics
@@ -23,17 +22,15 @@ from mdac.analysis.statistics import mean_ci, mean_difference
 from mdac.record.upgrade import shipped_turns
 
 ROOT = Path(__file__).resolve().parents[1]
-EAGER = ["train.compile_update=false", "train.compile_physics=false", "train.progress=false"]
 FIGURES = ("reward.png", "steps.png", "success.png", "routes.png", "speed.png", "routes_speed.png")
 
 
 @pytest.fixture(scope="module")
 def sweep(tmp_path_factory):
-    """The maze1_methods preset, shrunk: 2 methods x 2 speeds, 2 seeds batched per job."""
+    """The maze1_methods preset, shrunk: 2 methods x 2 speeds, 2 seeds batched per job
+    (``python train.py -m ...``, its Hydra sweep in this process)."""
     out = tmp_path_factory.mktemp("sweep")
-    cmd = [
-        sys.executable,
-        "train.py",
+    train_py(
         "-m",
         "+experiment=maze1_methods",
         "seeds=2",
@@ -42,9 +39,10 @@ def sweep(tmp_path_factory):
         f"hydra.sweep.dir={out}",
         "logger=wandb",
         *EAGER,
-    ]
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr[-3000:]
+    )
+    import wandb
+
+    wandb.teardown()  # what the command's exit does: each job's run file written out
     return out
 
 

@@ -20,7 +20,7 @@ import torch
 import yaml
 from configs import config, resumed
 from hydra.errors import HydraException
-from jobs import EAGER, train_job
+from jobs import EAGER, train_job, train_py
 
 from mdac.evaluate import main as evaluate_main
 from mdac.record.directory import LOCK
@@ -43,17 +43,9 @@ def snapshot(run_dir: Path) -> dict[str, bytes]:
 
 
 def test_a_run_records_its_resolved_world_and_code_version(tmp_path):
-    """A real ``python train.py``, from its command line to the run's files."""
-    cmd = [
-        sys.executable,
-        str(ROOT / "train.py"),
-        f"hydra.run.dir={tmp_path}",
-        *EAGER,
-        "method=ddpg",
-        "train.episodes=2",
-    ]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
+    """``python train.py`` (its ``__main__``, in this process), from its command line to the
+    run's files."""
+    train_py(f"hydra.run.dir={tmp_path}", *EAGER, "method=ddpg", "train.episodes=2")
     config = yaml.safe_load((tmp_path / "config.yaml").read_text())
     assert config["world"]["settings"]["max_turn_deg"] == 5.0  # MAZES.md: 5deg per step
     assert "max_turn_deg: 5.0" in (tmp_path / "config.yaml").read_text()

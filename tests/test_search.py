@@ -6,15 +6,13 @@ from __future__ import annotations
 
 import importlib
 import json
-import logging
-import runpy
 import signal
 import sys
 from pathlib import Path
 
 import pytest
 import yaml
-from jobs import EAGER, rows
+from jobs import EAGER, rows, train_py
 
 from mdac.composition import typed
 
@@ -45,21 +43,6 @@ SEARCH = (
     "network.hidden=choice([8],[16])",
     *EAGER,
 )
-
-
-def train_py(*args: str) -> None:
-    """``python train.py ARGS``, its ``__main__`` in this process: Hydra's own command line,
-    sweeper and launcher around train.py's job (the root logger restored after: Hydra sets
-    up logging for each job)."""
-    root = logging.getLogger()
-    argv, handlers, level = sys.argv, root.handlers[:], root.level
-    sys.argv = ["train.py", *args]
-    try:
-        runpy.run_path(str(ROOT / "train.py"), run_name="__main__")
-    finally:
-        for handler in set(root.handlers) - set(handlers):
-            handler.close()
-        sys.argv, root.handlers[:], root.level = argv, handlers, level
 
 
 def study_of(sweep_dir: Path, name: str | None = None):

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 import torch
 from configs import config, resumed
-from jobs import EAGER, rows, train_job
+from jobs import EAGER, rows, train_job, train_py
 
 from mdac.composition import compose
 from mdac.evaluate import main as evaluate_main
@@ -227,19 +227,10 @@ def test_ddpg_learns_maze1_at_speed_20(tmp_path):
 
 
 def test_multirun_sweep_writes_one_directory_per_job(tmp_path):
-    """A real ``python train.py -m``: Hydra's multirun, one job after another in a process."""
-    cmd = [
-        sys.executable,
-        "train.py",
-        "-m",
-        "seed=0,1",
-        "method=ddpg",
-        "train.episodes=2",
-        *EAGER,
-        f"hydra.sweep.dir={tmp_path}",
-    ]
-    out = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=300)
-    assert out.returncode == 0, out.stderr[-2000:]
+    """``python train.py -m``: Hydra's multirun, one job after another in a process."""
+    train_py(
+        "-m", "seed=0,1", "method=ddpg", "train.episodes=2", *EAGER, f"hydra.sweep.dir={tmp_path}"
+    )
     done = sorted(p.parent.name for p in tmp_path.glob("maze1/ddpg/v0_default/*/summary.json"))
     assert done == ["seed0", "seed1"]
 

@@ -160,13 +160,19 @@ def _within_recorded(config: dict, mapping: str, key: str) -> bool:
     return isinstance(node, dict)
 
 
-def _run_world(cfg, job: Path):
+def _run_world(cfg, job: Path, worlds: dict[str, object]):
     """The world a job trained in, with its turns: its recorded world (runs record it since
     the turn rate became a setting; older runs are read by ``mdac.record.upgrade``), its
     turns those of the shipped layout of the same walls where the record lists none
-    (recorded before layouts carried them)."""
+    (recorded before layouts carried them). ``worlds`` holds the records already rebuilt:
+    a sweep's jobs mostly share one world, and rebuilding one re-validates it (its
+    reachability check is most of a report's reading time)."""
     if cfg.get("world") is not None:
-        layout = world_from_record(OmegaConf.to_container(cfg.world))
+        record = OmegaConf.to_container(cfg.world)
+        key = json.dumps(record, sort_keys=True)
+        if key not in worlds:
+            worlds[key] = world_from_record(record)
+        layout = worlds[key]
     else:
         layout = upgrade.world_of_unrecorded_run(cfg, job)
     if is_level_set(layout):  # each seed's level is its own (find_runs)
@@ -183,6 +189,7 @@ def find_runs(root: str | Path) -> list[RunRecord]:
     # Shallowest first: a run and its copies below (``report/runs/`` of --keep-runs) are one
     # run, identified by what it recorded (its job's config and its seed), not by its path.
     jobs: dict[Path, tuple] = {}  # a job's config and world, read (and validated) once
+    worlds: dict[str, object] = {}  # each distinct recorded world, rebuilt once
     for path in seed_record_dirs(root):
         files = SeedDirectory(path)
         try:
@@ -190,7 +197,12 @@ def find_runs(root: str | Path) -> list[RunRecord]:
             if job not in jobs:
                 recorded = read_config(job / CONFIG)
                 cfg = OmegaConf.create(recorded)
-                jobs[job] = (recorded, cfg, OmegaConf.to_container(cfg), _run_world(cfg, job))
+                jobs[job] = (
+                    recorded,
+                    cfg,
+                    OmegaConf.to_container(cfg),
+                    _run_world(cfg, job, worlds),
+                )
             recorded, cfg, config, layout = jobs[job]
             summary = read_summary(files.summary)
             seed = int(summary["seed"]) if summary and "seed" in summary else int(cfg.seed)
