@@ -36,6 +36,7 @@ SWITCHES = {
     "noise.anneal_frames": ["noise.per_module.steer.anneal_frames=60"],
     "obs.clock": ["obs.clock=true", "learner.time_limit=terminal"],
     "worker.preactivation_l2": ["worker.preactivation_l2=0.5"],
+    "learner.lr_anneal_frames": ["learner.lr_anneal_frames=150", "learner.lr_end_scale=0.2"],
 }
 # The same switches as make_config overrides (no Hydra groups there).
 AS_KEYS = {
@@ -52,6 +53,7 @@ AS_KEYS = {
     "noise.anneal_frames": SWITCHES["noise.anneal_frames"],
     "obs.clock": SWITCHES["obs.clock"],
     "worker.preactivation_l2": SWITCHES["worker.preactivation_l2"],
+    "learner.lr_anneal_frames": SWITCHES["learner.lr_anneal_frames"],
 }
 
 
@@ -131,6 +133,8 @@ def test_the_td3_worker_is_ddpg_with_its_three_tricks_on():
         (["maze.episodes=0"], r"maze.episodes must be >= 1"),
         (["learner.time_limit=end"], r"learner.time_limit='end': expected one of"),
         (["worker.preactivation_l2=-1"], r"worker.preactivation_l2 must be a finite number >= 0"),
+        (["learner.lr_anneal_frames=0"], r"learner.lr_anneal_frames must be >= 1 or null"),
+        (["learner.lr_end_scale=1.5"], r"learner.lr_end_scale must be in \[0, 1\], got 1.5"),
     ],
 )
 def test_bad_combinations_are_refused_before_training_naming_the_keys(overrides, message):
@@ -180,6 +184,50 @@ def weights(agent_state: dict) -> dict:
         m: {k: v for k, v in lrn.items() if k != "buffer"}
         for m, lrn in agent_state["learners"].items()
     }
+
+
+def test_the_learning_rates_fall_linearly_as_episodes_end_then_hold_on_both_paths():
+    scheduled = (
+        "method=mdac",
+        "learner.lr_actor=1e-3",
+        "learner.lr_critic=2e-3",
+        "learner.lr_anneal_frames=1000",
+        "learner.lr_end_scale=0.1",
+    )
+    learner = config(*scheduled).learner
+    assert [learner.lr_scale(f) for f in (1000, 4000)] == [0.1, 0.1]  # the end, exactly
+    assert learner.lr_scale(250) == pytest.approx(0.775) and config().learner.lr_scale(9) == 1
+    # Stacked: a group of a scheduled member and a constant one; each seed's own rates.
+    agent = make_agent([config(*scheduled), config("method=mdac", "seed=1")], 25)
+    agent.anneal(0, 250)
+    agent.anneal(1, 250)
+    K = len(agent.modules)
+    for key, lr in (("lr_actor", 1e-3), ("lr_critic", 2e-3)):
+        rates = agent.values[key]
+        assert torch.equal(rates[:K], torch.full((K,), lr * learner.lr_scale(250)))
+        assert torch.equal(rates[K:], torch.full((K,), 1e-4))  # the paper's, untouched
+    # Reference: every optimiser's rate, as a float
+    reference = make_agent(config(*scheduled, "train.stacked=false"), 25)
+    reference.anneal(0, 250)
+    for lrn in reference.learners.values():
+        assert lrn.actor_optim.param_groups[0]["lr"] == 1e-3 * learner.lr_scale(250)
+        assert lrn.critic_optim.param_groups[0]["lr"] == 2e-3 * learner.lr_scale(250)
+
+
+def test_a_run_whose_rates_have_fallen_to_zero_stops_moving_its_weights(tmp_path):
+    """The scaled rates reach the update: at lr_end_scale=0 a seed's weights after its
+    first episode are its weights for good (its Adam moments still move)."""
+    args = ("method=mdac", "learner.lr_anneal_frames=1", "learner.lr_end_scale=0.0")
+    short = run_job(config(*args, "train.episodes=3"), tmp_path / "short")
+    long = run_job(config(*args, "train.episodes=6"), tmp_path / "long")
+    assert long["updates"]["steer"] > short["updates"]["steer"] > 0
+    a, b = (
+        torch.load(tmp_path / d / "checkpoint.pt", weights_only=False)["agent"]
+        for d in ("short", "long")
+    )
+    torch.testing.assert_close(a["params"], b["params"], rtol=0, atol=0)
+    moments = a["adam"]["exp_avg"]["critic"]
+    assert any(not torch.equal(v, b["adam"]["exp_avg"]["critic"][k]) for k, v in moments.items())
 
 
 def test_td3_trains_a_second_critic_and_delays_the_actor():

@@ -50,6 +50,11 @@ MEMBERS = {
     "arrival bonus": ("seed=7", "reward.arrival=2.0"),
     # the others take the penalty's branch with a weight of 0 (mdac.agents.stacked)
     "pre-activation penalty": ("seed=8", "worker.preactivation_l2=0.5"),
+    "learning-rate schedule": (
+        "seed=9",
+        "learner.lr_anneal_frames=100",
+        "learner.lr_end_scale=0.25",
+    ),
 }
 
 

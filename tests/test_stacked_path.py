@@ -120,7 +120,8 @@ def test_stacked_update_equals_per_module_torchrl_loss(
     """Two seeds stacked vs two reference agents (DDPGLoss, or TD3Loss for worker=td3, +
     torch Adam + SoftUpdate, TorchRL buffers) fed the same transitions, the same batch
     indices and (TD3) the same target-smoothing noise, for 30 rounds; for networks of
-    several depths and activations (the fast path derives from the modules)."""
+    several depths and activations (the fast path derives from the modules); halfway, each
+    seed's learning rates scaled as a schedule does."""
     seeds, net, work = [0, 1], NETWORKS[network], WORKERS[worker]
     learner = LearnerConfig()
     references = []
@@ -147,6 +148,10 @@ def test_stacked_update_equals_per_module_torchrl_loss(
             assert all(torch.equal(a, b) for a, b in zip(start[key], tensors, strict=True)), key
 
     for round_ in range(30):
+        if round_ == 15:  # a learning-rate schedule's step, on both paths
+            for i, ref in enumerate(references):
+                stack.scale_learning_rates(i, 0.5 + 0.25 * i)
+                ref.scale_learning_rates(0, 0.5 + 0.25 * i)
         # Few gated steps early: MDAC's speed worker becomes ready rounds after the others.
         data = [
             transitions(4, 25, 0.05 if round_ < 8 else 0.5, seed=10 * round_ + i)

@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.901920747756831
   lr_actor: 0.0010800273578734814
+  lr_anneal_frames: null
   lr_critic: 0.0016487148559234843
+  lr_end_scale: 0.0
   tau: 0.04626362841475587
 noise:
   anneal_episodes: 1600

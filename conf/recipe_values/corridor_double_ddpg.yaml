@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.9392422304854828
   lr_actor: 0.00033099267466873354
+  lr_anneal_frames: null
   lr_critic: 0.0005780964489736047
+  lr_end_scale: 0.0
   tau: 0.08145196406375589
 noise:
   anneal_episodes: 1600

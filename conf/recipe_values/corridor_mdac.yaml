@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.9329468871451659
   lr_actor: 0.000492723772327414
+  lr_anneal_frames: null
   lr_critic: 0.0005481289140893777
+  lr_end_scale: 0.0
   tau: 0.003821348352727194
 noise:
   anneal_episodes: 1600

@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.9521372828730958
   lr_actor: 0.0004815573400076282
+  lr_anneal_frames: null
   lr_critic: 0.000368882133219771
+  lr_end_scale: 0.0
   tau: 0.02693883019285411
 noise:
   anneal_episodes: 275

@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.9739248913402359
   lr_actor: 0.002718679041378583
+  lr_anneal_frames: null
   lr_critic: 0.0011897025245313022
+  lr_end_scale: 0.0
   tau: 0.0549571618641162
 noise:
   anneal_episodes: 147

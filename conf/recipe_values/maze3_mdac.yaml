@@ -9,7 +9,9 @@ learner:
   adam_eps: 1.0e-08
   gamma: 0.9918678347062992
   lr_actor: 0.0026453916272095607
+  lr_anneal_frames: null
   lr_critic: 0.0008067765048083088
+  lr_end_scale: 0.0
   tau: 0.012429810235032868
 noise:
   anneal_episodes: 491

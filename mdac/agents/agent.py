@@ -21,6 +21,7 @@ from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 
 from mdac.agents.exploration import Exploration
+from mdac.config import LearnerConfig
 from mdac.methods import ACTION_KEYS, Method
 from mdac.record.upgrade import exploration_state
 
@@ -72,7 +73,8 @@ class TrainingAgent(Protocol):
 
 class SeedBookkeeping:
     """What both paths keep per seed: the exploration noise (a schedule, a sigma and a
-    random stream per module and seed) and which seeds still learn (``live``)."""
+    random stream per module and seed), the learner's config (its learning rates'
+    schedule) and which seeds still learn (``live``)."""
 
     def __init__(
         self,
@@ -81,8 +83,12 @@ class SeedBookkeeping:
         robots_per_seed: int,
         noise: dict[str, dict] | list[dict[str, dict]],  # for every seed, or one per seed
         device,
+        learner_configs: list[LearnerConfig],  # one per seed
     ):
         self.method, self.seeds, self.robots = method, list(seeds), robots_per_seed
+        if len(learner_configs) != len(self.seeds):
+            raise ValueError(f"learner: {len(learner_configs)} entries for {len(seeds)} seeds")
+        self.learner_configs = list(learner_configs)
         self.device = torch.device(device)
         action_keys = {m: ACTION_KEYS[m] for m in method.modules}
         self.exploration = Exploration(action_keys, seeds, robots_per_seed, noise, device)
@@ -101,8 +107,16 @@ class SeedBookkeeping:
 
     def anneal(self, i: int, frames: int) -> None:
         """Seed i finished an episode at ``frames`` env steps: its noise decays linearly
-        towards sigma_end."""
+        towards sigma_end, and its learning rates follow their schedule
+        (``LearnerConfig.lr_scale``), both set here and held until its next episode ends."""
         self.exploration.anneal(i, frames)
+        learner = self.learner_configs[i]
+        if learner.lr_anneal_frames is not None:
+            self.scale_learning_rates(i, learner.lr_scale(frames))
+
+    def scale_learning_rates(self, i: int, scale: float) -> None:
+        """Seed i learns from now on at ``scale`` x its lr_actor and lr_critic."""
+        raise NotImplementedError
 
     def upgraded(self, state: dict) -> dict:
         return {**state, "exploration": exploration_state(state["exploration"])}

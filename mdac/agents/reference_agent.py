@@ -134,7 +134,7 @@ class ReferenceAgent(SeedBookkeeping):
     ):
         algorithm = algorithm or AlgorithmConfig()
         nets = make_networks(method, obs_dim, network, algorithm.twin_critics, device)
-        super().__init__(method, [seed], robots_per_seed, noise, device)
+        super().__init__(method, [seed], robots_per_seed, noise, device, [learner])
         self.progress_weights, self.arrival = progress_weights or {}, arrival
         self.time_limit = learner.time_limit
         self.policy = make_policy(method, nets["actor"], self.exploration.modules)
@@ -159,6 +159,16 @@ class ReferenceAgent(SeedBookkeeping):
         if not bool(self.live[0]):
             return {}
         return {m: lrn.update() for m, lrn in self.learners.items() if lrn.ready()}
+
+    def scale_learning_rates(self, i: int, scale: float) -> None:
+        """Every module's optimisers at ``scale`` x the learner's rates (a checkpoint keeps
+        them: an optimiser's state holds its learning rate)."""
+        learner = self.learner_configs[i]
+        for lrn in self.learners.values():
+            rates = ((lrn.actor_optim, learner.lr_actor), (lrn.critic_optim, learner.lr_critic))
+            for optim, lr in rates:
+                for group in optim.param_groups:
+                    group["lr"] = lr * scale
 
     def snapshot(self, i: int, slot: int) -> None:
         """Nothing to copy: with one seed an evaluation runs at once, on the live policy."""

@@ -123,8 +123,8 @@ class StackedAgent(SeedBookkeeping):
         progress_weights: dict[str, float] | list[dict[str, float]] | None = None,
         arrival: float | list[float] = 0.0,
     ):
-        super().__init__(method, seeds, robots_per_seed, noise, device)
-        learners = _per_seed(learner, len(self.seeds), "learner")
+        learners = _per_seed(learner, len(seeds), "learner")
+        super().__init__(method, seeds, robots_per_seed, noise, device, learners)
         for key in ("buffer_size", "batch_size"):
             if len({getattr(c, key) for c in learners}) > 1:
                 raise ValueError(f"learner.{key} differs between the seeds of one stack")
@@ -147,11 +147,13 @@ class StackedAgent(SeedBookkeeping):
         # The networks are these modules: the update and the policy call them with stacked
         # parameters; the modules themselves only lend their code (and initial weights).
         self.update_step = StackedUpdate(nets["actor"][0], nets["critic"][0], self.algorithm)
-        # Each module's learner values, (S*K,) as the update sees the modules (seed-major).
+        # Each module's learner values, (S*K,) as the update sees the modules (seed-major);
+        # the learning rates scaled by each seed's share of them (``scale_learning_rates``).
         self.values = {
             k: v.repeat_interleave(K)
             for k, v in learner_values(learners, algorithms, self.device).items()
         }
+        self.lr_scale = torch.ones(S, dtype=torch.float64)  # host bookkeeping, in double
         self.groups = ("actor", *self.update_step.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
         self.params = {g: by_seed(stack_parameters(nets[g])) for g in self.groups}  # (S, K, .)
@@ -333,6 +335,15 @@ class StackedAgent(SeedBookkeeping):
     def module_updates(self, i: int) -> dict[str, int]:
         return dict(zip(self.modules, self.updates[i].tolist(), strict=True))
 
+    def scale_learning_rates(self, i: int, scale: float) -> None:
+        """Seed i's modules' rates in the update's values: the learner's rate x ``scale``,
+        multiplied in double and rounded once to float32, as a single run's optimiser sees
+        the float (``learner_values``)."""
+        self.lr_scale[i] = scale
+        K, learner = len(self.modules), self.learner_configs[i]
+        for key in ("lr_actor", "lr_critic"):
+            self.values[key][i * K : (i + 1) * K] = getattr(learner, key) * scale
+
     def snapshot(self, i: int, slot: int) -> None:
         """Copy seed i's current actors into evaluation slot ``slot``."""
         for name, dst in self.eval_actor.items():
@@ -356,6 +367,7 @@ class StackedAgent(SeedBookkeeping):
             "memory": self.memory.state_dict(),
             "exploration": self.exploration.state_dict(),
             "streams": {k: v.state_dict() for k, v in self.streams.items()},
+            "lr_scale": self.lr_scale,
         }
 
     def upgraded(self, state: dict) -> dict:
@@ -377,6 +389,8 @@ class StackedAgent(SeedBookkeeping):
         self.exploration.load_state_dict(state["exploration"])
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])
+        for i, scale in enumerate(state["lr_scale"].tolist()):
+            self.scale_learning_rates(i, scale)
 
 
 def _per_seed(value, seeds: int, name: str) -> list:

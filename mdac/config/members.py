@@ -39,6 +39,8 @@ MEMBER_VALUES = (
     "learner.lr_critic",
     "learner.adam_betas",
     "learner.adam_eps",
+    "learner.lr_anneal_frames",  # the rates' schedule: per seed, set as its episodes end
+    "learner.lr_end_scale",
     "noise.sigma_init",  # the noise schedule: per seed and module (mdac.agents.exploration)
     "noise.sigma_end",
     "noise.anneal_episodes",

@@ -80,12 +80,25 @@ class LearnerConfig:
     lr_critic: float = 1e-4  # ... and of every critic
     adam_betas: tuple[float, float] = (0.9, 0.999)  # Adam's moment decay rates
     adam_eps: float = 1e-8  # Adam's denominator term
+    # both learning rates fall linearly over this many of a seed's env steps, set anew as
+    # each episode ends (as the noise anneals); null: constant (the paper)
+    lr_anneal_frames: int | None = None
+    lr_end_scale: float = 0.0  # ... to this share of lr_actor and lr_critic, then held
     # the step that reaches max_steps, as stored: bootstrap (a truncation, as the env reports
     # it) or terminal (the episode's end; with obs.clock the robot sees it coming)
     time_limit: str = "bootstrap"
 
     def __post_init__(self):
         self.adam_betas = tuple(self.adam_betas)
+
+    def lr_scale(self, frames: int) -> float:
+        """The share of its learning rates a seed learns with after ``frames`` env steps:
+        1 without ``lr_anneal_frames``, else falling linearly to ``lr_end_scale`` over them
+        (a float: both update paths multiply the rates by it in double, as one run would)."""
+        if self.lr_anneal_frames is None:
+            return 1.0
+        left = max(0.0, 1.0 - frames / self.lr_anneal_frames)  # the schedule's share still to go
+        return self.lr_end_scale + (1.0 - self.lr_end_scale) * left
 
     def check(self) -> None:
         """Refuse values that would train nothing or diverge, naming ``learner.<key>``."""
@@ -110,6 +123,12 @@ class LearnerConfig:
             )
         if not (math.isfinite(self.adam_eps) and self.adam_eps > 0):
             raise ValueError(f"learner.adam_eps must be a finite number > 0, got {self.adam_eps}")
+        if self.lr_anneal_frames is not None and self.lr_anneal_frames < 1:
+            raise ValueError(
+                f"learner.lr_anneal_frames must be >= 1 or null, got {self.lr_anneal_frames}"
+            )
+        if not 0 <= self.lr_end_scale <= 1:  # also refuses nan
+            raise ValueError(f"learner.lr_end_scale must be in [0, 1], got {self.lr_end_scale}")
         if self.time_limit not in TIME_LIMITS:
             raise ValueError(
                 f"learner.time_limit={self.time_limit!r}: expected one of {list(TIME_LIMITS)}"

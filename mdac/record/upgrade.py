@@ -13,6 +13,8 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
+import torch
+
 from mdac.config import RENAMED_KEYS, ConfigError, RunConfig, config_from_dict, put
 
 # Where the settings of checkpoints written before this schema (one flat record) live now.
@@ -88,7 +90,11 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
     one noise stream dict) in today's (by name): runs trained before 2026-12-14 stay
     loadable. ``names``: today's parameter names per group (``actor``, ``critic``)."""
     if "params" in state:  # today's
-        return {**state, "exploration": exploration_state(state["exploration"])}
+        return {
+            **state,
+            "exploration": exploration_state(state["exploration"]),
+            "lr_scale": learning_rate_scales(state),
+        }
 
     def named(actor: list, critic: list) -> dict:
         return {
@@ -114,7 +120,17 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
             }
         ),
         "streams": {"sample": streams["sample"]},
+        "lr_scale": torch.ones(len(state["episodes"]), dtype=torch.float64),
     }
+
+
+def learning_rate_scales(state: dict) -> torch.Tensor:
+    """A stacked state's per-seed share of its learning rates, (S,) in double: ones for one
+    saved before learner.lr_anneal_frames existed (its rates were constant, and the
+    schedule is the learner's identity, which a resume cannot change)."""
+    if "lr_scale" in state:
+        return state["lr_scale"]
+    return torch.ones(state["updates"].shape[0], dtype=torch.float64)
 
 
 def exploration_state(state: dict) -> dict:
