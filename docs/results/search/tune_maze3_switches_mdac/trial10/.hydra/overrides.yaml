@@ -1,0 +1,14 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9688991565828659
+- learner.tau=0.010061176409589718
+- learner.lr_actor=0.002450690821128014
+- learner.lr_critic=0.0005822394837624673
+- noise.sigma_init=0.39669853399072585
+- noise.sigma_end=0.060639321412792435
+- noise.anneal_frames=21535
+- reward.arrival=1.2062992666981973
+- worker.preactivation_l2=0.0020909665003553918
+- reward.progress.manager=0.5801552144208881
+- reward.progress.steer=1.236030857997683
+- reward.progress.speed=0.8575374018915323
+- resume=true

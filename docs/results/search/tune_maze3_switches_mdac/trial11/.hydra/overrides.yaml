@@ -1,0 +1,14 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9128700361011328
+- learner.tau=0.00394970492858982
+- learner.lr_actor=0.0004140483669913766
+- learner.lr_critic=0.00045589704498217096
+- noise.sigma_init=0.5020276741947052
+- noise.sigma_end=0.06532008198571336
+- noise.anneal_frames=72168
+- reward.arrival=1.7256737417358958
+- worker.preactivation_l2=0.006210022757350515
+- reward.progress.manager=0.7351237400957931
+- reward.progress.steer=0.8717298505312536
+- reward.progress.speed=1.7838467100313442
+- resume=true

@@ -1,0 +1,14 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.955718728806958
+- learner.tau=0.0010970213817508296
+- learner.lr_actor=0.0013645872626165808
+- learner.lr_critic=3.0655768451343726e-05
+- noise.sigma_init=0.5744715757573611
+- noise.sigma_end=0.027000797319216487
+- noise.anneal_frames=78816
+- reward.arrival=3.848754180469753
+- worker.preactivation_l2=0.0003144171936359527
+- reward.progress.manager=1.1523146688356738
+- reward.progress.steer=1.184083862543678
+- reward.progress.speed=1.1445038115817467
+- resume=true

@@ -1,0 +1,14 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9211927551008587
+- learner.tau=0.08044480865895107
+- learner.lr_actor=0.00023516463531657485
+- learner.lr_critic=0.0014788992873407834
+- noise.sigma_init=0.589635492722253
+- noise.sigma_end=0.029743695085513368
+- noise.anneal_frames=85104
+- reward.arrival=1.5860229633879386
+- worker.preactivation_l2=0.005783708472141561
+- reward.progress.manager=1.1625457452717174
+- reward.progress.steer=1.7634707237097056
+- reward.progress.speed=1.3850631801555318
+- resume=true
