@@ -195,6 +195,9 @@ FIXTURES = {
     "multirun/recipe_maze2_preactivation": (
         "python train.py -m +experiment=recipe_maze2_preactivation",
     ),
+    "multirun/recipe_maze3_lr_anneal": (
+        "python train.py -m +experiment=recipe_maze3_lr_anneal hydra.sweeper.params.method=mdac",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),

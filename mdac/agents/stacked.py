@@ -389,7 +389,8 @@ class StackedAgent(SeedBookkeeping):
         self.exploration.load_state_dict(state["exploration"])
         for key, stream in self.streams.items():
             stream.load_state_dict(state["streams"][key])
-        for i, scale in enumerate(state["lr_scale"].tolist()):
+        self.lr_scale.copy_(state["lr_scale"])  # one per seed, as every part above
+        for i, scale in enumerate(self.lr_scale.tolist()):
             self.scale_learning_rates(i, scale)
 
 
