@@ -153,7 +153,9 @@ class StackedAgent(SeedBookkeeping):
             k: v.repeat_interleave(K)
             for k, v in learner_values(learners, algorithms, self.device).items()
         }
-        self.lr_scale = torch.ones(S, dtype=torch.float64)  # host bookkeeping, in double
+        # Each seed's share of its rates, in double (the scale a single run multiplies its
+        # floats by); on the device as every per-seed part of the state, which one cat joins.
+        self.lr_scale = torch.ones(S, dtype=torch.float64, device=self.device)
         self.groups = ("actor", *self.update_step.critic_groups)
         by_seed = lambda ps: {n: p.view(S, K, *p.shape[1:]) for n, p in ps.items()}  # noqa: E731
         self.params = {g: by_seed(stack_parameters(nets[g])) for g in self.groups}  # (S, K, .)

@@ -120,7 +120,9 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
             }
         ),
         "streams": {"sample": streams["sample"]},
-        "lr_scale": torch.ones(len(state["episodes"]), dtype=torch.float64),
+        "lr_scale": torch.ones(
+            len(state["episodes"]), dtype=torch.float64, device=state["actor"][0].device
+        ),
     }
 
 
@@ -130,7 +132,8 @@ def learning_rate_scales(state: dict) -> torch.Tensor:
     schedule is the learner's identity, which a resume cannot change)."""
     if "lr_scale" in state:
         return state["lr_scale"]
-    return torch.ones(state["updates"].shape[0], dtype=torch.float64)
+    updates = state["updates"]
+    return torch.ones(updates.shape[0], dtype=torch.float64, device=updates.device)
 
 
 def exploration_state(state: dict) -> dict:
