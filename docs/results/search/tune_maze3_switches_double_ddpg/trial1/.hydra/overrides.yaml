@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9502450173765259
+- learner.tau=0.013680095279726922
+- learner.lr_actor=0.0021296808772217693
+- learner.lr_critic=4.160958373607193e-05
+- noise.sigma_init=0.1609905097910785
+- noise.sigma_end=0.002021839744032572
+- noise.anneal_frames=86610
+- reward.arrival=3.112627003799402
+- worker.preactivation_l2=0.005495716186411619
+- reward.progress.steer=1.957236684465528
+- reward.progress.speed=1.5983171284334472

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9438405394140286
+- learner.tau=0.03639639356786391
+- learner.lr_actor=5.172138029772683e-05
+- learner.lr_critic=0.0005714303425284605
+- noise.sigma_init=0.20034730118633248
+- noise.sigma_end=0.0944668917049584
+- noise.anneal_frames=61748
+- reward.arrival=1.6586477599620943
+- worker.preactivation_l2=0.0003381514267820292
+- reward.progress.steer=1.5484673788684333
+- reward.progress.speed=0.9123006644330971

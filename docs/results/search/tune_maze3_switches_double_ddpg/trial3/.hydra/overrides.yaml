@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9540012251425216
+- learner.tau=0.0010903843281968525
+- learner.lr_actor=0.0005156942022995812
+- learner.lr_critic=0.0005027044158446543
+- noise.sigma_init=0.5318537978123299
+- noise.sigma_end=0.09437480785146242
+- noise.anneal_frames=74546
+- reward.arrival=1.438031602295144
+- worker.preactivation_l2=0.0007482796037620795
+- reward.progress.steer=1.3952623918545297
+- reward.progress.speed=0.12045094325853967

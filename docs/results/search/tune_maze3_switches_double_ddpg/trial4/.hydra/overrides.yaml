@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9633428379673384
+- learner.tau=0.021941976179005764
+- learner.lr_actor=7.904717922346829e-05
+- learner.lr_critic=5.432176219989315e-05
+- noise.sigma_init=0.32079984564692876
+- noise.sigma_end=0.03637107709426226
+- noise.anneal_frames=65616
+- reward.arrival=1.7544060538492814
+- worker.preactivation_l2=0.009478675948634677
+- reward.progress.steer=0.20408962149605614
+- reward.progress.speed=0.4177535121896694

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9153244041990747
+- learner.tau=0.020240286281332828
+- learner.lr_actor=9.631733548651176e-05
+- learner.lr_critic=0.0002568873983645468
+- noise.sigma_init=0.27109791440112196
+- noise.sigma_end=0.01589695836455197
+- noise.anneal_frames=28830
+- reward.arrival=2.6253183578610937
+- worker.preactivation_l2=0.00018895826938026032
+- reward.progress.steer=0.393164723360107
+- reward.progress.speed=0.7374503413219282

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9779943568355538
+- learner.tau=0.00156387685264278
+- learner.lr_actor=0.0014223650412749113
+- learner.lr_critic=4.670012795544359e-05
+- noise.sigma_init=0.7835216255093771
+- noise.sigma_end=0.04686512016477016
+- noise.anneal_frames=98141
+- reward.arrival=2.419382078980184
+- worker.preactivation_l2=0.0030097273776147323
+- reward.progress.steer=0.07837558450864135
+- reward.progress.speed=0.5656139251528192

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9114186733152511
+- learner.tau=0.003910933172251059
+- learner.lr_actor=5.182946102465359e-05
+- learner.lr_critic=0.00012974409871586293
+- noise.sigma_init=0.38998409616026897
+- noise.sigma_end=0.006414749634878436
+- noise.anneal_frames=75398
+- reward.arrival=2.2664058168263006
+- worker.preactivation_l2=0.0003394524768362832
+- reward.progress.steer=1.0464961069333993
+- reward.progress.speed=0.18788102151688335

@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9216008501565107
+- learner.tau=0.004330769369491783
+- learner.lr_actor=0.000577026245027489
+- learner.lr_critic=4.780774990677344e-05
+- noise.sigma_init=0.5535871291039544
+- noise.sigma_end=0.03487701480176558
+- noise.anneal_frames=25585
+- reward.arrival=1.5975881590801273
+- worker.preactivation_l2=0.0004488965322326223
+- reward.progress.manager=0.5470585623999642
+- reward.progress.steer=0.6092805114804769
+- reward.progress.speed=0.6122840775266019

@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9277393293472292
+- learner.tau=0.0060094394108168555
+- learner.lr_actor=0.0001627474806402523
+- learner.lr_critic=0.0003058897825927071
+- noise.sigma_init=0.5094900694965734
+- noise.sigma_end=0.01695012531482566
+- noise.anneal_frames=47995
+- reward.arrival=0.8586104580280173
+- worker.preactivation_l2=0.0003475392288199476
+- reward.progress.manager=0.6955817033685402
+- reward.progress.steer=0.7028813323686802
+- reward.progress.speed=0.8617239436857671

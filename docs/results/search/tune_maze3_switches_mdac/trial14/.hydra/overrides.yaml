@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9252538213212811
+- learner.tau=0.008052407182474965
+- learner.lr_actor=0.0002540778762613754
+- learner.lr_critic=0.00016741522641351006
+- noise.sigma_init=0.5121016511316375
+- noise.sigma_end=0.06458156001484863
+- noise.anneal_frames=47649
+- reward.arrival=0.9837911991093791
+- worker.preactivation_l2=0.0012477760253312568
+- reward.progress.manager=0.0022804688941282514
+- reward.progress.steer=0.5526395654351961
+- reward.progress.speed=0.10084026467456109

@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_mdac
+- learner.gamma=0.9329458047416221
+- learner.tau=0.0020605427688065417
+- learner.lr_actor=0.0003613235871615147
+- learner.lr_critic=3.4584732296476014e-05
+- noise.sigma_init=0.7514545160829603
+- noise.sigma_end=0.04949332908738169
+- noise.anneal_frames=40712
+- reward.arrival=3.5617465414089535
+- worker.preactivation_l2=0.00036785524747143207
+- reward.progress.manager=1.2064102185266472
+- reward.progress.steer=0.4735770483448649
+- reward.progress.speed=0.5110460610837175
