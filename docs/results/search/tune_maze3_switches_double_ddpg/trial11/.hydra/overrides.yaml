@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9476258162830368
+- learner.tau=0.08168969403760054
+- learner.lr_actor=0.0005822394837624673
+- learner.lr_critic=0.0002112668474844138
+- noise.sigma_init=0.5244752498895471
+- noise.sigma_end=0.0019193198309333526
+- noise.anneal_frames=44126
+- reward.arrival=2.64069414997074
+- worker.preactivation_l2=0.00038032529817004913
+- reward.progress.steer=1.236030857997683
+- reward.progress.speed=0.8575374018915323

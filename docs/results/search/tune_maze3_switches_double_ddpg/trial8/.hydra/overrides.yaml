@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9547149170778371
+- learner.tau=0.07220917699605245
+- learner.lr_actor=0.00013009456689728287
+- learner.lr_critic=0.0006485478361186128
+- noise.sigma_init=0.19225850368307454
+- noise.sigma_end=0.07163272041185656
+- noise.anneal_frames=43152
+- reward.arrival=0.7327654480284673
+- worker.preactivation_l2=0.0014894497971271962
+- reward.progress.steer=0.040215092374987105
+- reward.progress.speed=1.6578800584347262

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.900446070238292
+- learner.tau=0.022679479000211118
+- learner.lr_actor=0.00010402487464129349
+- learner.lr_critic=0.000886154197486846
+- noise.sigma_init=0.7735319815822068
+- noise.sigma_end=0.024875314351995803
+- noise.anneal_frames=66093
+- reward.arrival=2.368167725087356
+- worker.preactivation_l2=0.001394773898807281
+- reward.progress.steer=0.4461632652812366
+- reward.progress.speed=1.90549802303397
