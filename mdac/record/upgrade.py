@@ -89,12 +89,18 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
     """A stacked-path checkpoint of the earlier layout (parameters as lists in module order,
     one noise stream dict) in today's (by name): runs trained before 2026-12-14 stay
     loadable. ``names``: today's parameter names per group (``actor``, ``critic``)."""
-    if "params" in state:  # today's
-        return {
-            **state,
-            "exploration": exploration_state(state["exploration"]),
-            "lr_scale": learning_rate_scales(state),
-        }
+    if "params" not in state:
+        state = _named_layout(state, names)
+    return {
+        **state,
+        "exploration": exploration_state(state["exploration"]),
+        "lr_scale": learning_rate_scales(state),
+    }
+
+
+def _named_layout(state: dict, names: dict[str, dict]) -> dict:
+    """A state of the earlier layout with its parameters by name and its noise streams in
+    an exploration state, as today's keeps them."""
 
     def named(actor: list, critic: list) -> dict:
         return {
@@ -109,20 +115,13 @@ def stacked_state(state: dict, names: dict[str, dict]) -> dict:
         "params": named(state["actor"], state["critic"]),
         "target": named(state["target_actor"], state["target_critic"]),
         "adam": {k: named(v[:n], v[n:]) for k, v in state["adam"].items()},
-        "exploration": exploration_state(
-            {
-                "episodes": state["episodes"],
-                "streams": {
-                    k.removeprefix("noise/"): v
-                    for k, v in streams.items()
-                    if k.startswith("noise/")
-                },
-            }
-        ),
+        "exploration": {
+            "episodes": state["episodes"],
+            "streams": {
+                k.removeprefix("noise/"): v for k, v in streams.items() if k.startswith("noise/")
+            },
+        },
         "streams": {"sample": streams["sample"]},
-        "lr_scale": torch.ones(
-            len(state["episodes"]), dtype=torch.float64, device=state["actor"][0].device
-        ),
     }
 
 
