@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9260149805166805
+- learner.tau=0.035477816303335644
+- learner.lr_actor=0.0011439108525200105
+- learner.lr_critic=0.00035058122357419793
+- noise.sigma_init=0.29125012238291526
+- noise.sigma_end=0.007145778407621846
+- noise.anneal_frames=97577
+- reward.arrival=3.36900773128394
+- worker.preactivation_l2=0.0020594436723560612
+- reward.progress.steer=1.2994317683926633
+- reward.progress.speed=1.5538134274843836
+- resume=true

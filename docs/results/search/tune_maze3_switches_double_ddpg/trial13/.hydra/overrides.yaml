@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9369213198952473
+- learner.tau=0.009957192837509149
+- learner.lr_actor=0.0008019434130064885
+- learner.lr_critic=0.00046742945863449014
+- noise.sigma_init=0.3409093425298567
+- noise.sigma_end=0.09308568383241222
+- noise.anneal_frames=81080
+- reward.arrival=2.7823120894746025
+- worker.preactivation_l2=0.006927376721724276
+- reward.progress.steer=1.9484177117229902
+- reward.progress.speed=1.509294284392311
+- resume=true

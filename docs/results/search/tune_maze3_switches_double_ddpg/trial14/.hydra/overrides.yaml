@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9412578355849031
+- learner.tau=0.014401885193003616
+- learner.lr_actor=0.0006965660351389792
+- learner.lr_critic=0.0003118522061236893
+- noise.sigma_init=0.5004500024033631
+- noise.sigma_end=0.0033347187161823495
+- noise.anneal_frames=69809
+- reward.arrival=2.7153944622245865
+- worker.preactivation_l2=0.008686330557969791
+- reward.progress.steer=1.882003474534369
+- reward.progress.speed=1.225940467483727
+- resume=true

@@ -1,0 +1,13 @@
+- +experiment=tune_maze3_switches_double_ddpg
+- learner.gamma=0.9537329654894412
+- learner.tau=0.007757262684262139
+- learner.lr_actor=0.0006215415279918121
+- learner.lr_critic=5.847833957986023e-05
+- noise.sigma_init=0.19459569364888843
+- noise.sigma_end=0.03385554743746356
+- noise.anneal_frames=87893
+- reward.arrival=2.7020925719238553
+- worker.preactivation_l2=0.002356064396919902
+- reward.progress.steer=1.1675292586435138
+- reward.progress.speed=1.5828616107342544
+- resume=true
