@@ -198,6 +198,12 @@ FIXTURES = {
     "multirun/recipe_maze3_lr_anneal": (
         "python train.py -m +experiment=recipe_maze3_lr_anneal hydra.sweeper.params.method=mdac",
     ),
+    "multirun/recipe_maze3_switches": (
+        "python train.py -m +experiment=recipe_maze3_switches hydra.sweeper.params.method=mdac",
+    ),
+    "multirun/recipe_maze2_lr_anneal": (
+        "python train.py -m +experiment=recipe_maze2_lr_anneal hydra.sweeper.params.method=mdac",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),
