@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9752138786178531
+- learner.tau=0.011423254155608374
+- learner.lr_actor=0.00041040285839180727
+- learner.lr_critic=0.0021296808772217693
+- noise.sigma_init=0.14972524073852087
+- noise.sigma_end=0.008712929970154071
+- noise.anneal_frames=21617
+- reward.arrival=3.330479382191752
+- worker.preactivation_l2=0.003600091192911611
+- reward.progress.steer=1.7400242964936383

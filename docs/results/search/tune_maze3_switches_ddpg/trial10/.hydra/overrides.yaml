@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9643925709956419
+- learner.tau=0.0034674958213764535
+- learner.lr_actor=0.000886154197486846
+- learner.lr_critic=0.002520567574032668
+- noise.sigma_init=0.27412720046397065
+- noise.sigma_end=0.057615733441783695
+- noise.anneal_frames=67363
+- reward.arrival=2.2890076231634935
+- worker.preactivation_l2=0.0002793593845747822
+- reward.progress.steer=1.90549802303397
+- resume=true

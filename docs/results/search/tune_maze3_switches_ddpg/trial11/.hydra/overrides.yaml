@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9424769109686746
+- learner.tau=0.0492966429113595
+- learner.lr_actor=0.0007517610238948644
+- learner.lr_critic=0.00011803074719251266
+- noise.sigma_init=0.669658473791734
+- noise.sigma_end=0.039650574084698464
+- noise.anneal_frames=90489
+- reward.arrival=2.325091490543435
+- worker.preactivation_l2=0.005800570688908555
+- reward.progress.steer=1.3850631801555318
+- resume=true

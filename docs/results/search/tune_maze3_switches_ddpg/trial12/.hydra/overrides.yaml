@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9641065527331799
+- learner.tau=0.03979068843623333
+- learner.lr_actor=0.0005813643611061087
+- learner.lr_critic=0.0004557882320312575
+- noise.sigma_init=0.1380438044607907
+- noise.sigma_end=0.046664657491094094
+- noise.anneal_frames=20445
+- reward.arrival=3.0249589158307217
+- worker.preactivation_l2=0.0020211708373205945
+- reward.progress.steer=1.7554585330274441

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9564883421481483
+- learner.tau=0.010033251549914579
+- learner.lr_actor=0.0003699984850963712
+- learner.lr_critic=0.0003419731577931134
+- noise.sigma_init=0.46307245299312094
+- noise.sigma_end=0.018054088003891414
+- noise.anneal_frames=22274
+- reward.arrival=3.210621787871606
+- worker.preactivation_l2=0.006198880349529972
+- reward.progress.steer=1.3138375017682058

@@ -1,0 +1,241 @@
+seed: 100
+seeds: 3
+speed: 40.0
+device: cpu
+threads: 1
+experiment: tune_maze3_switches_ddpg
+resume: false
+maze:
+  name: maze3
+  layout: maze3
+  episodes: 3000
+  noise_anneal_episodes: 2400
+  settings: {}
+  family: null
+  levels: null
+  family_parameters: {}
+method:
+  name: ddpg
+  modules:
+  - steer
+  gate: none
+train:
+  episodes: 3000
+  frames: 100000
+  num_envs: 1
+  updates_per_step: 1
+  compile_physics: true
+  stacked: true
+  fused_update: null
+  compile_update: true
+  progress: false
+learner:
+  buffer_size: 100000
+  batch_size: 128
+  gamma: 0.9564883421481483
+  tau: 0.010033251549914579
+  lr_actor: 0.0003699984850963712
+  lr_critic: 0.0003419731577931134
+  adam_betas:
+  - 0.9
+  - 0.999
+  adam_eps: 1.0e-08
+  time_limit: terminal
+worker:
+  name: td3
+  twin_critics: true
+  policy_noise: 0.2
+  noise_clip: 0.5
+  policy_delay: 2
+  preactivation_l2: 0.006198880349529972
+reward:
+  name: per_module
+  progress:
+    manager: 0.0
+    steer: 1.3138375017682058
+    speed: 0.0
+  arrival: 3.210621787871606
+obs:
+  target: false
+  clock: true
+network:
+  hidden:
+  - 100
+  - 20
+  activation: relu
+noise:
+  sigma_init: 0.46307245299312094
+  sigma_end: 0.018054088003891414
+  anneal_episodes: 2400
+  anneal_frames: 22274
+  per_module:
+    manager:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+    steer:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+    speed:
+      sigma_init: null
+      sigma_end: null
+      anneal_episodes: null
+      anneal_frames: null
+eval:
+  interval: 10
+  episodes: 1
+validation:
+  levels: 0
+  mazes:
+  - maze3
+  speed_weight: 0.0
+checkpoint:
+  interval: 50
+logger:
+  backend: csv
+  project: mdac
+  mode: offline
+  group: null
+world:
+  name: maze3
+  walls:
+  - - - 20.0
+      - 20.0
+    - - 150.0
+      - 20.0
+    - - 150.0
+      - 30.0
+    - - 170.0
+      - 30.0
+    - - 170.0
+      - 20.0
+    - - 460.0
+      - 20.0
+    - - 460.0
+      - 180.0
+    - - 150.0
+      - 180.0
+    - - 150.0
+      - 170.0
+    - - 130.0
+      - 170.0
+    - - 130.0
+      - 180.0
+    - - 60.0
+      - 180.0
+    - - 60.0
+      - 260.0
+    - - 200.0
+      - 260.0
+    - - 200.0
+      - 270.0
+    - - 220.0
+      - 270.0
+    - - 220.0
+      - 260.0
+    - - 460.0
+      - 260.0
+    - - 460.0
+      - 300.0
+    - - 340.0
+      - 300.0
+    - - 340.0
+      - 290.0
+    - - 320.0
+      - 290.0
+    - - 320.0
+      - 300.0
+    - - 20.0
+      - 300.0
+    - - 20.0
+      - 140.0
+    - - 250.0
+      - 140.0
+    - - 250.0
+      - 150.0
+    - - 270.0
+      - 150.0
+    - - 270.0
+      - 140.0
+    - - 420.0
+      - 140.0
+    - - 420.0
+      - 60.0
+    - - 320.0
+      - 60.0
+    - - 320.0
+      - 50.0
+    - - 300.0
+      - 50.0
+    - - 300.0
+      - 60.0
+    - - 20.0
+      - 60.0
+    - - 20.0
+      - 20.0
+  start:
+  - 40.0
+  - 40.0
+  - 0.0
+  target:
+  - 420.0
+  - 260.0
+  - 460.0
+  - 300.0
+  settings:
+    step_reward: 0.0002
+    collision_reward: -4.0
+    success_divisor: 800.0
+    max_steps: 800
+    v0: 40.0
+    pose_in_obs: true
+    max_turn_deg: 5.0
+  world_size: 500.0
+  turns:
+    corners:
+    - - 420.0
+      - 60.0
+    - - 420.0
+      - 140.0
+    - - 60.0
+      - 180.0
+    - - 60.0
+      - 260.0
+    tightest:
+    - - 420.0
+      - 60.0
+    - - 420.0
+      - 140.0
+    - - 60.0
+      - 180.0
+    - - 60.0
+      - 260.0
+  source: /work/sw3/envs/layouts/maze3.yaml
+  digest: dd7a17968caf240f
+code:
+  commit: c9ca2afaafc752485a9d5d821f70ede4fcc351b5
+  dirty: false
+history:
+- commit: c9ca2afaafc752485a9d5d821f70ede4fcc351b5
+  dirty: false
+  started:
+    episodes:
+    - 0
+    - 0
+    - 0
+    frames:
+    - 0
+    - 0
+    - 0
+  ended:
+    episodes:
+    - 788
+    - 859
+    - 808
+    frames:
+    - 100000
+    - 100000
+    - 100000

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9471421317655238
+- learner.tau=0.013862298051987588
+- learner.lr_actor=0.0012189097445287254
+- learner.lr_critic=0.0022569395293911532
+- noise.sigma_init=0.33249279579564406
+- noise.sigma_end=0.04243374290808142
+- noise.anneal_frames=54059
+- reward.arrival=3.9182501043468605
+- worker.preactivation_l2=0.008277112951123435
+- reward.progress.steer=1.3169517133519268

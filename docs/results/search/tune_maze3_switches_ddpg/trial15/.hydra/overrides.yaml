@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9639655964762586
+- learner.tau=0.019514828926774596
+- learner.lr_actor=0.0007995479059790655
+- learner.lr_critic=0.0005185964312463604
+- noise.sigma_init=0.3562703091535165
+- noise.sigma_end=0.06989679785737278
+- noise.anneal_frames=59923
+- reward.arrival=3.589873142250454
+- worker.preactivation_l2=0.0093131328586577
+- reward.progress.steer=1.164599210578746

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9929687425121125
+- learner.tau=0.03965675081771011
+- learner.lr_actor=0.0002512349060531042
+- learner.lr_critic=0.0010918918070359166
+- noise.sigma_init=0.18279209810825325
+- noise.sigma_end=0.06399210213275239
+- noise.anneal_frames=31468
+- reward.arrival=3.7786756681983356
+- worker.preactivation_l2=0.001105851072569646
+- reward.progress.steer=0.8293238799810472

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9251327831499396
+- learner.tau=0.03535634629148812
+- learner.lr_actor=0.0002451443674534755
+- learner.lr_critic=0.0004111394517854704
+- noise.sigma_init=0.1131528603054486
+- noise.sigma_end=0.06176354970758771
+- noise.anneal_frames=68968
+- reward.arrival=2.4677359874990277
+- worker.preactivation_l2=0.007717846862118065
+- reward.progress.steer=1.3636405982069668

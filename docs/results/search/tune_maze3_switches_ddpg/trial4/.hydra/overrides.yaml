@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9341532505545097
+- learner.tau=0.007482796037620797
+- learner.lr_actor=0.0007453901450694715
+- learner.lr_critic=3.9588787255266586e-05
+- noise.sigma_init=0.5667367008119675
+- noise.sigma_end=0.06706378696181595
+- noise.anneal_frames=36830
+- reward.arrival=0.5157051906194132
+- worker.preactivation_l2=0.0004274218324036844
+- reward.progress.steer=0.7274215418852452

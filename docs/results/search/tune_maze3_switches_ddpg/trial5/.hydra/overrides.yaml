@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9541686931896985
+- learner.tau=0.007537078298264382
+- learner.lr_actor=0.0028436027845904007
+- learner.lr_critic=4.799664447789444e-05
+- noise.sigma_init=0.2462137292663843
+- noise.sigma_end=0.016130951788499628
+- noise.anneal_frames=72249
+- reward.arrival=1.0131664101591284
+- worker.preactivation_l2=0.000856291327881824
+- reward.progress.steer=0.4888511840032055

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9151021104463244
+- learner.tau=0.001662456469364364
+- learner.lr_actor=0.0006162833485885782
+- learner.lr_critic=5.668748081407799e-05
+- noise.sigma_init=0.23760765317603746
+- noise.sigma_end=0.036872517066096414
+- noise.anneal_frames=85680
+- reward.arrival=0.3884051031722451
+- worker.preactivation_l2=0.004741216804249708
+- reward.progress.steer=0.19219681578792613

@@ -1,0 +1,11 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9927636491762726
+- learner.tau=0.008655704137361813
+- learner.lr_actor=0.002695525415821816
+- learner.lr_critic=0.0004861970217611154
+- noise.sigma_init=0.6174845055788112
+- noise.sigma_end=0.003918779225432068
+- noise.anneal_frames=42624
+- reward.arrival=0.4807862448526756
+- worker.preactivation_l2=0.0003910933172251061
+- reward.progress.steer=0.2374554379084881

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9302084020424277
+- learner.tau=0.006737922153052583
+- learner.lr_actor=4.0310320152332134e-05
+- learner.lr_critic=0.0007278895651105735
+- noise.sigma_init=0.49662101794460267
+- noise.sigma_end=0.026538949093944542
+- noise.anneal_frames=61860
+- reward.arrival=0.3757620430337667
+- worker.preactivation_l2=0.0014187079131473244
+- reward.progress.steer=1.8585923951524281
+- resume=true

@@ -1,0 +1,12 @@
+- +experiment=tune_maze3_switches_ddpg
+- learner.gamma=0.9302640504828757
+- learner.tau=0.021618261203953774
+- learner.lr_actor=5.50448863686021e-05
+- learner.lr_critic=0.0008124107528147291
+- noise.sigma_init=0.3025842650630408
+- noise.sigma_end=0.018319136200711683
+- noise.anneal_frames=66921
+- reward.arrival=0.08043018474997421
+- worker.preactivation_l2=0.00454862420872194
+- reward.progress.steer=0.009390952385094131
+- resume=true
