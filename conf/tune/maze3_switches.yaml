@@ -1,12 +1,13 @@
 # @package _global_
 # A search on maze 3 with the recipe's switches (docs/tuning.md): the world, seeds and
 # objective of conf/tune/maze3.yaml, the switches +experiment=recipe_maze3_preactivation
-# turned on by hand (the clock, the stored time limit) fixed on, and their values (the
-# arrival bonus, the pre-activation penalty, the noise's anneal in steps) searched beside
-# the learner's. Its trials train as the recipe's results do, at most 3000 episodes or
+# turned on by hand fixed on (conf/tune/switches.yaml: the clock, the stored time limit),
+# and their values (the arrival bonus, the pre-activation penalty, the noise's anneal in
+# steps) searched beside the learner's. Its trials train as the recipe's results do, at most 3000 episodes or
 # 100,000 env steps a seed: the first search's 40,000-step trials ended before the noise
 # their best value annealed had (docs/recipe.md, "Why the greedy policies time out").
 defaults:
+  - /tune/switches
   - override /maze: maze3
 
 speed: 40           # the paper's v0 on maze 3, every method
@@ -17,10 +18,6 @@ train:
   frames: 100000
 validation:
   mazes: [maze3]
-obs:
-  clock: true       # the episode's elapsed share of its 800 steps in the observation
-learner:
-  time_limit: terminal
 
 hydra:
   sweeper:
