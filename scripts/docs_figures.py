@@ -225,10 +225,12 @@ class DifferenceStat(Stat):
 
 
 class LevelRow:
-    """A row of generalization.json's ``table`` or ``differences`` (``contrast``)."""
+    """A row of generalization.json's ``table`` or ``differences`` (``contrast``); an arm's
+    row from ``Report.row`` carries its seeds' figures too (generalization.json's ``rows``),
+    so that ``compare`` takes it as it takes a Condition."""
 
-    def __init__(self, raw: dict):
-        self.raw, self.levels = raw, str(raw["levels"])
+    def __init__(self, raw: dict, per_seed: list[dict] = ()):
+        self.raw, self.levels, self.per_seed = raw, str(raw["levels"]), list(per_seed)
         self.on_levels = self.levels not in ZERO_SHOT  # trained on levels (or pooled over N)
         self.arm, self.seeds = raw.get("arm"), raw.get("seeds")
         self.first, self.second = raw.get("first"), raw.get("second")
@@ -240,7 +242,9 @@ class LevelRow:
     def __getattr__(self, key: str) -> Stat:
         if not isinstance(self.raw.get(key), dict):
             raise AttributeError(key)
-        return Stat(self.raw[key], DIGITS[key], levels=True)
+        values = [r[key] for r in self.per_seed]  # an arm's row: its seeds' figures
+        seeds = [r["seed"] for r in self.per_seed]
+        return Stat(self.raw[key], DIGITS[key], values, seeds, levels=True)
 
 
 class Report:
@@ -321,7 +325,11 @@ class Report:
 
     def row(self, arm: str, levels) -> LevelRow:
         found = [r for r in self.rows if (r.arm, r.levels) == (arm, str(levels))]
-        return _one(found, f"rows {arm} at N = {levels}")
+        row = _one(found, f"rows {arm} at N = {levels}")
+        seeds = [
+            r for r in self.levels["rows"] if (r["arm"], str(r["levels"])) == (arm, row.levels)
+        ]
+        return LevelRow(row.raw, seeds)
 
     def contrast(self, first: str, second: str, levels) -> LevelRow:
         found = [
@@ -424,7 +432,8 @@ def search_cost(docs: Path, prefix: str) -> float:
 
 def compare(first: Condition, second: Condition, metric: str) -> SimpleNamespace:
     """``metric`` of two conditions of different reports (the same condition trained two
-    ways): first - second over their seeds, bootstrap CI (``.signed``) and Welch's p."""
+    ways), or two arms' rows of generalization reports (``Report.row``): first - second over
+    their seeds, bootstrap CI (``.signed``) and Welch's p."""
     a, b = (getattr(c, metric).values for c in (first, second))
     stat = mean_difference(a, b)
     by_a, by_b = (getattr(c, metric).by_seed for c in (first, second))

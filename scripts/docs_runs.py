@@ -5,9 +5,10 @@ how its last episodes ended. ``Report.run`` and ``Report.runs`` (scripts/docs_fi
 give them.
 
 A Run: ``.seed``; ``.successes`` and ``.greedy_successes`` (Episodes: the training episodes
-that reached the target, the greedy evaluations that did); ``.noise_end`` (the last episode
-with exploration noise) and ``.successes_after_noise``; ``.seconds`` (the job's training
-time, summary.json); ``.final_greedy_success`` (its final greedy episode arrived);
+that reached the target, the greedy evaluations that did); ``.first_success_steps`` (the env
+steps it had trained at its first arrival); ``.noise_end`` (the last episode with
+exploration noise) and ``.successes_after_noise``; ``.seconds`` (the job's training time,
+summary.json); ``.final_greedy_success`` (its final greedy episode arrived);
 ``.final_successes`` and ``.final_collisions`` (in its last 100 episodes, the report's
 "final"), ``.earlier_successes`` (in the 100 before); ``.greedy_rate_from(episode)``;
 how its final greedy episode ended: ``.final_greedy_timed_out`` (at the world's max_steps,
@@ -16,9 +17,9 @@ route to the target still ahead of where it stopped, by the progress reward's ow
 ``envs.physics.MazePhysics.geodesic_fraction``); ``.final_speed`` (the mean speed of its last
 100 training episodes), ``.final_noise`` (its last episode's noise scale), ``.played``
 (the episodes it trained), ``.config`` (the config its config.yaml records). Runs,
-a list of them: ``.successes`` pooled, ``.success_rate("final" | "earlier")`` (the mean
-over seeds of those training success rates),
-``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
+a list of them: ``.successes`` pooled, ``.arrived()`` (the seeds of which one did),
+``.success_rate("final" | "earlier")`` (the mean over seeds of those training success
+rates), ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
 evaluations: success.png's curve). Episodes: ``.count``, ``.first``, ``.final``,
 ``.after(e)``, ``.before(e)``, ``.between(a, b)`` (bounds excluded).
 """
@@ -131,6 +132,16 @@ class Run:
         return Episodes(e for e, s in zip(table["episode"], table[key], strict=True) if s > 0)
 
     successes = property(lambda self: self._reached(self.episodes, "success"))
+
+    @property
+    def first_success_steps(self) -> int:
+        """The env steps it had trained when its first training episode reached the target
+        (episodes.csv's frames at that episode's end): whether a seed found the route while
+        it still explored, against the noise's anneal in steps."""
+        first = self.successes.first
+        table = self.episodes
+        return int(table["frames"][table["episode"].index(first)])
+
     greedy_successes = property(lambda self: self._reached(self.evals, "success_rate"))
     noise_end = property(lambda self: self._reached(self.episodes, "noise_scale").final)
     successes_after_noise = property(lambda self: self.successes.after(self.noise_end))
@@ -148,6 +159,10 @@ class Runs(list):
     """Several seeds' Runs."""
 
     successes = property(lambda self: Episodes(e for run in self for e in run.successes))
+
+    def arrived(self) -> Runs:
+        """The seeds of which a training episode reached the target."""
+        return Runs(run for run in self if run.successes.count)
 
     def __add__(self, other) -> Runs:
         return Runs([*self, *other])

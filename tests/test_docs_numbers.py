@@ -262,3 +262,17 @@ def test_a_bold_difference_is_robust_to_the_resampling_seed_and_one_that_is_not_
     assert paper.mean_speed.robustly == "**+17.9 [7.2, 29.2]**"
     assert paper.final_success.robustly == "-0.29 [-0.54, -0.01] (not robust)"
     assert paper.successes.robustly == "-57 [-224, 119]"  # its interval holds 0: plain
+
+
+def test_two_arms_of_a_levels_report_compare_as_the_report_contrasts_them(render_docs):
+    """compare() over two arms' rows (their seeds' figures) gives the interval and Welch p
+    the report's own contrast of them holds: one statistic, whichever report it spans."""
+    corridor = render_docs.docs_figures.context(ROOT / "docs")["recipe_corridor"]
+    mdac, double = "mdac + per_module reward", "double_ddpg + per_module reward"
+    compared = render_docs.docs_figures.compare(
+        corridor.row(mdac, "infinite"), corridor.row(double, "infinite"), "test_success"
+    )
+    contrast = corridor.contrast(mdac, double, "infinite")
+    assert compared.signed == contrast.test_success.signed
+    assert compared.welch_p == pytest.approx(contrast.welch_p)
+    assert len(corridor.row(mdac, "infinite").test_success.values) == 10
