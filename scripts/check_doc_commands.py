@@ -204,6 +204,10 @@ FIXTURES = {
     "multirun/recipe_maze2_lr_anneal": (
         "python train.py -m +experiment=recipe_maze2_lr_anneal hydra.sweeper.params.method=mdac",
     ),
+    "multirun/recipe_maze2_lr_anneal_fresh": (
+        "python train.py -m +experiment=recipe_maze2_lr_anneal_fresh "
+        "hydra.sweeper.params.method=mdac",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),
