@@ -208,6 +208,13 @@ FIXTURES = {
         "python train.py -m +experiment=recipe_maze2_lr_anneal_fresh "
         "hydra.sweeper.params.method=mdac",
     ),
+    "multirun/recipe_maze3_switches_lr_anneal_long": (
+        "python train.py -m +experiment=recipe_maze3_switches_lr_anneal_long "
+        "hydra.sweeper.params.method=mdac",
+    ),
+    "multirun/recipe_corridor_lr_anneal": (
+        "python train.py -m +experiment=recipe_corridor_lr_anneal",
+    ),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),
