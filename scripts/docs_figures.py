@@ -412,7 +412,9 @@ def greedy_curve(docs: Path, name: str, method: str) -> SimpleNamespace:
 
     def lowest(after: int = 0) -> SimpleNamespace:
         steps = min((k for k in points if k > after), key=lambda k: (points[k], k))
-        return SimpleNamespace(steps=f"{steps:,}", mean=formatting.number(points[steps], 2))
+        return SimpleNamespace(
+            steps=formatting.steps(steps), mean=formatting.number(points[steps], 2)
+        )
 
     return SimpleNamespace(at=at, lowest=lowest, seeds=curves[method]["seeds"])
 

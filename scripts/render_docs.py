@@ -16,10 +16,11 @@ scripts/docs_figures.py (each committed report by its folder's name, the corrido
 figures, ...: that module's docstring lists them) and ends in text formatted by the
 report's own formatter, ``mdac.analysis.formatting``: a Stat's ``.cell``, ``.ci``, ``.mean``
 or ``.signed``, a count, or a number through the filters ``fixed(digits)``,
-``signed(digits)`` (+0.27), ``p(digits=3)``; ``word({0: "no"})`` writes a count the prose
-spells out. A bare float is refused: it has no digits yet. A figure the results hold only
-by computation (a count over seeds, a test's p, a run's episodes) is a named property or
-function of docs_figures.py or docs_runs.py, never a number typed here. For example
+``signed(digits)`` (+0.27), ``p(digits=3)``, ``steps`` (27,474); ``word({0: "no"})``
+writes a count the prose spells out. A bare float is refused: it has no digits yet. A
+figure the results hold only by computation (a count over seeds, a test's p, a run's
+episodes) is a named property or function of docs_figures.py or docs_runs.py, never a
+number typed here. For example
 
     {{ maze1_speeds("ddpg", 20).sustained_episode.n }}                        9
     {{ maze1_methods("mdac", 60).sustained_episode.ci }}                      544 [374, 710]
@@ -88,6 +89,7 @@ ENV.filters.update(
     fixed=lambda x, digits: formatting.number(x, digits),
     signed=lambda x, digits: formatting.number(x, digits, signed=True),
     p=formatting.p_value,
+    steps=formatting.steps,
     word=lambda count, words: words.get(count, count),
 )
 

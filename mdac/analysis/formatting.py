@@ -30,6 +30,11 @@ def number(value, digits: int, signed: bool = False) -> str:
     return f"{value:{'+' if signed else ''}.{digits}f}"
 
 
+def steps(count) -> str:
+    """A count of env steps with thousands' commas (27,474), as the docs' prose writes them."""
+    return f"{int(count):,}"
+
+
 def p_value(p, digits: int = 3) -> str:
     """A test's p (0.071), DASH where no test was possible."""
     return number(p, digits)
