@@ -20,8 +20,10 @@ route to the target still ahead of where it stopped, by the progress reward's ow
 a list of them: ``.successes`` pooled, ``.arrived()`` (the seeds of which one did),
 ``.success_rate("final" | "earlier")`` (the mean over seeds of those training success
 rates), ``.greedy_peak(window)`` (the highest mean over seeds of the last ``window`` greedy
-evaluations: success.png's curve). Episodes: ``.count``, ``.first``, ``.final``,
-``.after(e)``, ``.before(e)``, ``.between(a, b)`` (bounds excluded).
+evaluations: success.png's curve), ``.test_failures()`` (the held-out test levels of a levels
+report that its seeds did not finish: how many, run out of time or at a wall, at what
+speed; a Run's ``.test_levels`` and ``.test_failures()`` are its own). Episodes: ``.count``,
+``.first``, ``.final``, ``.after(e)``, ``.before(e)``, ``.between(a, b)`` (bounds excluded).
 """
 
 from __future__ import annotations
@@ -31,12 +33,13 @@ import functools
 import json
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import torch
 
 from mdac.analysis.metrics import LAST
-from mdac.record.directory import CONFIG, GREEDY
+from mdac.record.directory import CONFIG, GREEDY, LEVELS_EVAL
 from mdac.record.files import recorded_config
 
 
@@ -142,6 +145,22 @@ class Run:
         table = self.episodes
         return int(table["frames"][table["episode"].index(first)])
 
+    @property
+    def test_levels(self) -> list[dict]:
+        """Its final policy's greedy episode on each held-out test level (a levels report's
+        levels_eval.json, which the report writes beside the kept CSVs)."""
+        return json.loads((self.folder / LEVELS_EVAL).read_text())["test"]["per_level"]
+
+    def test_failures(self) -> list[dict]:
+        """The test levels it did not finish, each with ``timed_out``: it ran to max_steps
+        (else a collision ended it: an episode ends only at the target, a wall or the limit)."""
+        limit = self.summary["world"]["settings"]["max_steps"]
+        return [
+            {**level, "timed_out": level["steps"] >= limit}
+            for level in self.test_levels
+            if not level["success"]
+        ]
+
     greedy_successes = property(lambda self: self._reached(self.evals, "success_rate"))
     noise_end = property(lambda self: self._reached(self.episodes, "noise_scale").final)
     successes_after_noise = property(lambda self: self.successes.after(self.noise_end))
@@ -176,6 +195,24 @@ class Runs(list):
     def final_greedy_timeouts(self) -> Runs:
         """The seeds whose final greedy episode ran out of time (``final_greedy_timed_out``)."""
         return Runs(run for run in self if run.final_greedy_timed_out)
+
+    def test_failures(self) -> SimpleNamespace:
+        """The seeds' unfinished test levels together: how many (``count``), how many ran out
+        of time and how many hit a wall, their mean speed against that of the finished ones,
+        and the share of them that the ``worst`` two seeds make."""
+        failed = [run.test_failures() for run in self]
+        every = [f for fs in failed for f in fs]
+        finished = [lv for run in self for lv in run.test_levels if lv["success"]]
+        timed_out = sum(f["timed_out"] for f in every)
+        worst = sorted((len(fs) for fs in failed), reverse=True)[:2]
+        return SimpleNamespace(
+            count=len(every),
+            timed_out=timed_out,
+            collided=len(every) - timed_out,
+            speed=float(np.mean([f["mean_speed"] for f in every])),
+            finished_speed=float(np.mean([lv["mean_speed"] for lv in finished])),
+            worst=sum(worst) / len(every),
+        )
 
     def mean(self, figure: str) -> float:
         """The mean over seeds of a Run's figure (``"final_greedy_speed"``, ...)."""

@@ -276,3 +276,23 @@ def test_two_arms_of_a_levels_report_compare_as_the_report_contrasts_them(render
     assert compared.signed == contrast.test_success.signed
     assert compared.welch_p == pytest.approx(contrast.welch_p)
     assert len(corridor.row(mdac, "infinite").test_success.values) == 10
+
+
+def test_an_unfinished_test_level_is_a_time_out_only_at_the_world_s_step_limit(
+    render_docs, tmp_path
+):
+    """A levels report's kept seed: a level it left unfinished at max_steps ran out of time,
+    one it left earlier ended at a wall; the speeds are those of the failed and the finished."""
+    docs_runs = sys.modules["docs_runs"]
+    folder = tmp_path / "seed3"
+    folder.mkdir()
+    (folder / "summary.json").write_text(json.dumps({"world": {"settings": {"max_steps": 50}}}))
+    levels = [
+        {"level": 1, "success": True, "steps": 20, "mean_speed": 40.0},
+        {"level": 2, "success": False, "steps": 50, "mean_speed": 16.0},  # the limit
+        {"level": 3, "success": False, "steps": 49, "mean_speed": 30.0},  # a wall, one before
+    ]
+    (folder / "levels_eval.json").write_text(json.dumps({"test": {"per_level": levels}}))
+    failed = docs_runs.Runs([docs_runs.Run(folder)]).test_failures()
+    assert (failed.count, failed.timed_out, failed.collided) == (2, 1, 1)
+    assert (failed.speed, failed.finished_speed, failed.worst) == (23.0, 40.0, 1.0)
