@@ -9,6 +9,8 @@
         --seeds 16 --speed 20 --threads 1 --frames 6000 --skip-full [--busy]  # against SB3
     python scripts/bench_train.py --mazes maze1 --methods mdac ddpg --paths fused+compiled \
         --seeds --speed 20 --threads 1 --frames 6000 --skip-full --floor  # the Collector alone
+    python scripts/bench_train.py --mazes maze1 --methods mdac ddpg --paths fused+compiled \
+        --seeds --speed 20 --threads 1 --frames 6000 --skip-full --floor --parts  # and per part
 
 Prints frames/s of ddpg, double_ddpg and mdac (1 robot, one gradient step per module per
 env step, batch 16) on each update path; of seed-batched runs at S seeds (aggregate over
@@ -25,12 +27,14 @@ from __future__ import annotations
 
 import argparse
 import atexit
+import contextlib
 import platform
 import subprocess
 import sys
 import tempfile
 import time
 
+import numpy as np
 import torch
 
 from mdac.config import RunConfig, make_config
@@ -134,6 +138,60 @@ def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None
     return frames / wall
 
 
+@contextlib.contextmanager
+def timed_parts(times: dict[str, list[float]]):
+    """Wall time of each part of a training step, appended to ``times`` per call: the
+    compiled policy (``OneCallPolicy.forward``), the env's step (``MazeEnv._step``, the
+    physics and its TensorDict), the store and update and the record of finished episodes
+    (``TrainingRun``); ``"step"`` is the time between two records, a whole step. Patched on
+    the classes for the ``with`` only: instrumentation for this script, not a hook the
+    library offers."""
+    from envs.maze_env import MazeEnv
+    from mdac.agents.policy import OneCallPolicy
+    from mdac.training.run import TrainingRun
+
+    parts = {
+        "policy": (OneCallPolicy, "forward"),
+        "env step": (MazeEnv, "_step"),
+        "store+update": (TrainingRun, "store_and_update"),
+        "record": (TrainingRun, "record_episodes"),
+    }
+    originals = {name: getattr(cls, attr) for name, (cls, attr) in parts.items()}
+
+    def timer(name, fn):
+        def call(*args, **kwargs):
+            start = time.perf_counter()
+            out = fn(*args, **kwargs)
+            times.setdefault(name, []).append(time.perf_counter() - start)
+            if name == "record":
+                times.setdefault("stamps", []).append(start)
+            return out
+
+        return call
+
+    for name, (cls, attr) in parts.items():
+        setattr(cls, attr, timer(name, originals[name]))
+    try:
+        yield
+    finally:
+        for name, (cls, attr) in parts.items():
+            setattr(cls, attr, originals[name])
+    stamps = times.pop("stamps", [])
+    times["step"] = list(np.diff(stamps))
+
+
+def step_parts(base: tuple[str, ...], frames: int) -> dict[str, float]:
+    """The median of each part of a step (``timed_parts``), in microseconds, over the last
+    three quarters of a run of ``frames`` env steps (the first quarter pays the compiles);
+    ``"other"`` is the step less its parts: the Collector's own bookkeeping."""
+    times: dict[str, list[float]] = {}
+    with timed_parts(times):
+        run(make_config(*base, f"train.frames={frames}"))
+    medians = {k: 1e6 * float(np.median(v[len(v) // 4 :])) for k, v in times.items() if v}
+    medians["other"] = medians["step"] - sum(v for k, v in medians.items() if k != "step")
+    return medians
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -174,6 +232,11 @@ def main() -> None:
         action="store_true",
         help="also the Collector and env alone (constant action, no learning) per method",
     )
+    parser.add_argument(
+        "--parts",
+        action="store_true",
+        help="also where a step goes: the median time of each part (default path)",
+    )
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -205,6 +268,18 @@ def main() -> None:
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
+            if args.parts:
+                base = (
+                    f"maze.layout={maze}",
+                    f"maze.name={maze}",
+                    f"method={method}",
+                    *((f"speed={args.speed:g}",) if args.speed else ()),
+                    *TIMED,
+                    *PATHS[FAST],
+                )
+                parts = step_parts(base, args.frames)
+                shown = ", ".join(f"{k} {v:.0f}" for k, v in parts.items())
+                print(f"{maze:6} {method:12} {'us per step':15} {shown}", flush=True)
             if args.floor:
                 f = collector_floor_fps(maze, method, args.frames, args.speed)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""

@@ -215,6 +215,7 @@ FIXTURES = {
     "multirun/recipe_corridor_lr_anneal": (
         "python train.py -m +experiment=recipe_corridor_lr_anneal",
     ),
+    "multirun/recipe_corridor_long": ("python train.py -m +experiment=recipe_corridor_long",),
     "multirun/recipe_maze3_clock": (
         "python train.py -m +experiment=recipe_maze3_clock hydra.sweeper.params.method=mdac",
     ),
