@@ -138,6 +138,18 @@ def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None
     return frames / wall
 
 
+def one_robot(maze: str, method: str, path: str, speed: float | None) -> tuple[str, ...]:
+    """The overrides of one robot's timed run of ``method`` on ``maze`` on update ``path``."""
+    return (
+        f"maze.layout={maze}",
+        f"maze.name={maze}",
+        f"method={method}",
+        *((f"speed={speed:g}",) if speed else ()),
+        *TIMED,
+        *PATHS[path],
+    )
+
+
 @contextlib.contextmanager
 def timed_parts(times: dict[str, list[float]]):
     """Wall time of each part of a training step, appended to ``times`` per call: the
@@ -257,27 +269,12 @@ def main() -> None:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
             for path in args.paths:
-                base = (
-                    f"maze.layout={maze}",
-                    f"maze.name={maze}",
-                    f"method={method}",
-                    *((f"speed={args.speed:g}",) if args.speed else ()),
-                    *TIMED,
-                    *PATHS[path],
-                )
+                base = one_robot(maze, method, path, args.speed)
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
             if args.parts:
-                base = (
-                    f"maze.layout={maze}",
-                    f"maze.name={maze}",
-                    f"method={method}",
-                    *((f"speed={args.speed:g}",) if args.speed else ()),
-                    *TIMED,
-                    *PATHS[FAST],
-                )
-                parts = step_parts(base, args.frames)
+                parts = step_parts(one_robot(maze, method, FAST, args.speed), args.frames)
                 shown = ", ".join(f"{k} {v:.0f}" for k, v in parts.items())
                 print(f"{maze:6} {method:12} {'us per step':15} {shown}", flush=True)
             if args.floor:
