@@ -55,6 +55,16 @@ TIMED = (
 FAST = "fused+compiled"
 
 
+def one_robot(maze: str, method: str, speed: float | None) -> tuple[str, ...]:
+    """The overrides of one robot of ``method`` on ``maze`` (at ``speed``, else the maze's)."""
+    return (
+        f"maze.layout={maze}",
+        f"maze.name={maze}",
+        f"method={method}",
+        *((f"speed={speed:g}",) if speed else ()),
+    )
+
+
 def run(settings: RunConfig) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         return run_job(settings, tmp)
@@ -112,12 +122,7 @@ def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None
 
     from mdac.training.builders import make_collector, make_env
 
-    settings = make_config(
-        f"maze.layout={maze}",
-        f"maze.name={maze}",
-        f"method={method}",
-        *((f"speed={speed:g}",) if speed else ()),
-    )
+    settings = make_config(*one_robot(maze, method, speed))
     env = make_env(settings)
     keys = list(env.action_spec.keys())
     zeros = env.action_spec.zero()
@@ -136,18 +141,6 @@ def collector_floor_fps(maze: str, method: str, frames: int, speed: float | None
     wall = time.perf_counter() - start
     collector.shutdown()
     return frames / wall
-
-
-def one_robot(maze: str, method: str, path: str, speed: float | None) -> tuple[str, ...]:
-    """The overrides of one robot's timed run of ``method`` on ``maze`` on update ``path``."""
-    return (
-        f"maze.layout={maze}",
-        f"maze.name={maze}",
-        f"method={method}",
-        *((f"speed={speed:g}",) if speed else ()),
-        *TIMED,
-        *PATHS[path],
-    )
 
 
 @contextlib.contextmanager
@@ -269,12 +262,14 @@ def main() -> None:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
             for path in args.paths:
-                base = one_robot(maze, method, path, args.speed)
+                base = (*one_robot(maze, method, args.speed), *TIMED, *PATHS[path])
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
             if args.parts:
-                parts = step_parts(one_robot(maze, method, FAST, args.speed), args.frames)
+                parts = step_parts(
+                    (*one_robot(maze, method, args.speed), *TIMED, *PATHS[FAST]), args.frames
+                )
                 shown = ", ".join(f"{k} {v:.0f}" for k, v in parts.items())
                 print(f"{maze:6} {method:12} {'us per step':15} {shown}", flush=True)
             if args.floor:
