@@ -85,7 +85,7 @@ def test_the_sustained_metric_is_declared_with_its_exact_definition():
 def test_every_committed_report_carries_the_sustained_column_and_its_definition():
     reports = [p.parent for p in ROOT.glob("docs/results*/*/results.json")]
     # the paper's, the 6deg world's, extensions, reward_check, levels, the recipes' runs
-    assert len(reports) == 29
+    assert len(reports) == 30
     definition = metrics.definitions()["sustained_episode"]
     for folder in reports:
         text = (folder / "results.md").read_text()
