@@ -261,15 +261,14 @@ def main() -> None:
         if peer:
             print(f"{maze:6} {'sb3 DDPG':12} {'(peer)':15} {peer:9.1f}", flush=True)
         for method in args.methods:
+            robot = one_robot(maze, method, args.speed)
             for path in args.paths:
-                base = (*one_robot(maze, method, args.speed), *TIMED, *PATHS[path])
+                base = (*robot, *TIMED, *PATHS[path])
                 single[maze, method, path] = f = fps(base, args.frames, args.warmup)
                 ratio = f"{f / peer:.2f}x sb3" if peer else ""
                 print(f"{maze:6} {method:12} {path:15} {f:9.1f}  {ratio}", flush=True)
             if args.parts:
-                parts = step_parts(
-                    (*one_robot(maze, method, args.speed), *TIMED, *PATHS[FAST]), args.frames
-                )
+                parts = step_parts((*robot, *TIMED, *PATHS[FAST]), args.frames)
                 shown = ", ".join(f"{k} {v:.0f}" for k, v in parts.items())
                 print(f"{maze:6} {method:12} {'us per step':15} {shown}", flush=True)
             if args.floor:

@@ -145,15 +145,19 @@ class Run:
         table = self.episodes
         return int(table["frames"][table["episode"].index(first)])
 
-    @property
+    @functools.cached_property
     def test_levels(self) -> list[dict]:
         """Its final policy's greedy episode on each held-out test level (a levels report's
-        levels_eval.json, which the report writes beside the kept CSVs)."""
+        levels_eval.json, which the report writes beside the kept CSVs); read once and kept,
+        since ``test_failures`` and each of the docs' figures over the failures use it."""
         return json.loads((self.folder / LEVELS_EVAL).read_text())["test"]["per_level"]
 
     def test_failures(self) -> list[dict]:
         """The test levels it did not finish, each with ``timed_out``: it ran to max_steps
-        (else a collision ended it: an episode ends only at the target, a wall or the limit)."""
+        (else a collision ended it: an episode ends only at the target, a wall or the limit).
+        A collision on the limit's own step counts as a time-out here: unlike the final
+        greedy episode (``final_greedy_timed_out``), a test level's record keeps no last
+        positions to tell the two apart."""
         limit = self.summary["world"]["settings"]["max_steps"]
         return [
             {**level, "timed_out": level["steps"] >= limit}
