@@ -189,7 +189,11 @@ class StackedAgent(SeedBookkeeping):
         if compile_update:
             self._store_and_step = CompiledOrEager(
                 functools.partial(
-                    store_and_step, self.update_step, self.memory.slices, self.config.batch_size
+                    store_and_step,
+                    self.update_step,
+                    self._stored_fields,
+                    self.memory.slices,
+                    self.config.batch_size,
                 )
             )
         # The update sees every module of every seed as one (S*K, ...) stack: views, built
@@ -235,23 +239,20 @@ class StackedAgent(SeedBookkeeping):
 
     def _stored(self, steps: TensorDictBase) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
         """``steps`` as the memory's fields (S, E, ...) and which module stores which (S, K, E)."""
-        S, E, K = len(self.seeds), self.robots, len(self.modules)
-        nxt = steps.get("next")
-        mine = stored_steps(
-            self.method, steps, self.progress_weights, self.arrival, self.config.time_limit
+        return self._stored_fields(steps, self.live)
+
+    @property
+    def _stored_fields(self):
+        """``stored_fields`` with this stack's method, weights and shape bound: a function of
+        a step and the live seeds alone, to call eagerly or inside the compiled update."""
+        return functools.partial(
+            stored_fields,
+            self.method,
+            self.progress_weights,
+            self.arrival,
+            self.config.time_limit,
+            self.robots,
         )
-        fields = {
-            "observation": steps.get("observation").view(S, E, -1),
-            "action": torch.cat([mine[m].action for m in self.modules], -1).view(S, E, K),
-            "reward": torch.cat([mine[m].reward for m in self.modules], -1).view(S, E, K),
-            "next_observation": nxt.get("observation").view(S, E, -1),
-            "terminated": mine[self.modules[0]].terminated.view(S, E, 1),  # every module's
-        }
-        mask = self.live.view(S, 1, 1).expand(S, K, E).clone()
-        for k, m in enumerate(self.modules):
-            if mine[m].keep is not None:
-                mask[:, k] &= mine[m].keep.view(S, E)
-        return fields, mask
 
     def update(self) -> Losses:
         """One gradient step of every module (of every live seed) whose memory holds a batch."""
@@ -276,15 +277,13 @@ class StackedAgent(SeedBookkeeping):
         which spares a step its separate store, sample and readiness calls."""
         if not self._compile:
             return super().store_and_update(steps, updates)
-        fields, mask = self._stored(steps)
         uniform, smoothing = self._draws()
         f, memory = self._flat, self.memory
         loss_actor, loss_value, ready, memory.cursor, memory.size = self._store_and_step(
             memory.rows,
             memory.cursor,
             memory.size,
-            fields,
-            mask,
+            steps,
             uniform,
             smoothing,
             f["live"],
@@ -294,7 +293,7 @@ class StackedAgent(SeedBookkeeping):
             self.live,
             self.values,
         )
-        losses = self._losses(loss_actor, loss_value, ready) if bool(ready.any()) else {}
+        losses = self._per_module(loss_actor, loss_value) if bool(ready.any()) else {}
         for _ in range(updates - 1):
             losses = self.update()
         return losses
@@ -318,15 +317,10 @@ class StackedAgent(SeedBookkeeping):
             batch,
             self.values,
         )
-        return self._losses(loss_actor, loss_value, active)
+        return self._per_module(*learned_losses(loss_actor, loss_value, active))
 
-    def _losses(self, loss_actor, loss_value, active: torch.Tensor) -> Losses:
-        """Per module its (S,) actor and value losses, NaN where it did not learn."""
-        S, K = active.shape
-        nan = torch.full_like(loss_actor, float("nan"))
-        on = active.reshape(-1)
-        actor = torch.where(on, loss_actor, nan).view(S, K)
-        value = torch.where(on, loss_value, nan).view(S, K)
+    def _per_module(self, actor: torch.Tensor, value: torch.Tensor) -> Losses:
+        """Per module its (S,) actor and value losses, of (S, K) ``learned_losses``."""
         return {
             m: {"loss_actor": actor[:, k], "loss_value": value[:, k]}
             for k, m in enumerate(self.modules)
@@ -424,15 +418,45 @@ def _map(groups: dict[str, Params], fn) -> dict[str, Params]:
     return {g: {n: fn(p) for n, p in ps.items()} for g, ps in groups.items()}
 
 
+def stored_fields(
+    method: Method,
+    progress_weights: dict[str, Weight],
+    arrival: Weight,
+    time_limit: str,
+    robots: int,
+    steps: TensorDictBase,
+    seeds_live: torch.Tensor,
+) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
+    """A step of S seeds x ``robots`` (``steps``: flat, seed after seed) as the stacked
+    memory's fields (S, E, ...), each module's own action and reward side by side (S, E, K),
+    and which module of which seed stores which robot's transition (S, K, E): what
+    ``stored_steps`` says each module keeps, for the ``seeds_live`` (S,) seeds."""
+    S, E, K = seeds_live.shape[0], robots, len(method.modules)
+    nxt = steps.get("next")
+    mine = stored_steps(method, steps, progress_weights, arrival, time_limit)
+    fields = {
+        "observation": steps.get("observation").view(S, E, -1),
+        "action": torch.cat([mine[m].action for m in method.modules], -1).view(S, E, K),
+        "reward": torch.cat([mine[m].reward for m in method.modules], -1).view(S, E, K),
+        "next_observation": nxt.get("observation").view(S, E, -1),
+        "terminated": mine[method.modules[0]].terminated.view(S, E, 1),  # every module's
+    }
+    mask = seeds_live.view(S, 1, 1).expand(S, K, E).clone()
+    for k, m in enumerate(method.modules):
+        if mine[m].keep is not None:
+            mask[:, k] &= mine[m].keep.view(S, E)
+    return fields, mask
+
+
 def store_and_step(
     update: StackedUpdate,
+    stored,
     slices: dict[str, slice],
     batch_size: int,
     rows: torch.Tensor,
     cursor: torch.Tensor,
     size: torch.Tensor,
-    fields: dict[str, torch.Tensor],
-    mask: torch.Tensor,
+    step: TensorDictBase,
     uniform: torch.Tensor,
     smoothing: torch.Tensor | None,
     live: dict[str, Params],
@@ -442,16 +466,30 @@ def store_and_step(
     seeds_live: torch.Tensor,
     values: dict[str, torch.Tensor],
 ):
-    """A step's store and update as one function of tensors (to compile as one): the memory
+    """A step's store and update as one function (to compile as one): what each module
+    stores of ``step`` (``stored``: ``stored_fields`` bound to the stack), the memory
     ``write``, then one ``StackedUpdate.step`` of every module whose memory holds a batch (a
     module that does not is masked out of the step, which leaves it bitwise as it was).
-    Returns the losses, which modules learned (S, K), and the memories' cursor and size."""
+    Returns the (S, K) losses (``learned_losses``), which modules learned (S, K), and the
+    memories' cursor and size."""
+    fields, mask = stored(step, seeds_live)
     cursor, size = write(rows, cursor, size, fields, mask)
     ready, batch = ready_batches(rows, size, slices, batch_size, seeds_live, uniform, smoothing)
     loss_actor, loss_value = update.step(
         live, target, adam, steps, ready.reshape(-1), batch, values
     )
-    return loss_actor, loss_value, ready, cursor, size
+    return *learned_losses(loss_actor, loss_value, ready), ready, cursor, size
+
+
+def learned_losses(
+    loss_actor: torch.Tensor, loss_value: torch.Tensor, active: torch.Tensor
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """The (S*K,) losses of a step as (S, K), NaN for a module that did not learn (not
+    ``active``)."""
+    S, K = active.shape
+    nan = torch.full_like(loss_actor, float("nan"))
+    on = active.reshape(-1)
+    return torch.where(on, loss_actor, nan).view(S, K), torch.where(on, loss_value, nan).view(S, K)
 
 
 def ready_batches(

@@ -154,13 +154,19 @@ def make_collector(env, policy, frames_per_batch: int) -> Collector:
     """TorchRL's single-process collector over ``env`` as training steps it: an endless
     stream of batches of ``frames_per_batch`` frames (one env step of every robot), the
     policy trusted and its transforms not registered, no trajectory ids (the loop tracks
-    episodes itself: ``mdac.training.tracker``)."""
+    episodes itself: ``mdac.training.tracker``). Each batch is the collector's own buffer,
+    not a copy (``return_same_td``): the loop reads a step before it asks for the next and
+    keeps no tensor of it (the memories copy what they store), which spares a clone of
+    every key a step. The policy, the env and the batches share the env's device, named,
+    so that no step casts its data to a device it is already on."""
     return Collector(
         env,
         policy,
+        device=env.device,
         frames_per_batch=frames_per_batch,
         total_frames=-1,
         trust_policy=True,
         auto_register_policy_transforms=False,
         track_traj_ids=False,
+        return_same_td=True,
     )

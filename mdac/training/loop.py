@@ -60,7 +60,9 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
                 carried = None
                 try:  # the loop: one env step of every robot, then store, learn, record
                     for data in collector if not run.finished() else ():
-                        steps = data.reshape(-1)  # seed after seed, robot after robot
+                        steps = data.squeeze(
+                            -1
+                        )  # (N, 1) -> (N,): seed after seed, robot after robot
                         losses = run.store_and_update(steps)
                         run.record_episodes(steps, losses)  # a job whose seeds are all done ends
                         if run.finished():
