@@ -129,9 +129,16 @@ SKIPPED = {
     "for tree in /tmp/mdac-before": (
         "the performance measurement's recipe: minutes of benchmarks on two checkouts"
     ),
+    "git worktree add --detach /tmp/mdac-base": (
+        "the side-by-side measurement's recipe: a checkout of the commit compared with"
+    ),
 }
 # Commands the quick part checks and --all does not run, each with its reason.
 NOT_RUN = {
+    "python scripts/bench_pair.py --base /tmp/mdac-base": (
+        "needs the second checkout the command before it makes, and two free cores for "
+        "minutes; its options are parsed here"
+    ),
     "python train.py -m +experiment=maze3_methods hydra/launcher=submitit_slurm": (
         "needs a SLURM cluster; hydra/launcher=submitit_local runs the same path "
         "(tests/test_launchers.py)"

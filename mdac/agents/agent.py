@@ -44,7 +44,8 @@ class TrainingAgent(Protocol):
         """One gradient step of every module whose memory holds a batch."""
 
     def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
-        """``store``, then ``updates`` times ``update`` (how the loop calls them)."""
+        """``store``, then ``updates`` times ``update`` (how the loop calls them); ``steps``
+        flat or as the Collector yields them, (N, 1)."""
 
     def noise_scale(self, i: int, module: str = "steer") -> float: ...
 
@@ -96,7 +97,7 @@ class SeedBookkeeping:
 
     def store_and_update(self, steps: TensorDictBase, updates: int = 1) -> Losses:
         """``store`` the step, then ``updates`` gradient steps (the last one's losses)."""
-        self.store(steps)
+        self.store(steps.reshape(-1))
         losses = {}
         for _ in range(updates):
             losses = self.update()

@@ -430,7 +430,11 @@ def stored_fields(
     """A step of S seeds x ``robots`` (``steps``: flat, seed after seed) as the stacked
     memory's fields (S, E, ...), each module's own action and reward side by side (S, E, K),
     and which module of which seed stores which robot's transition (S, K, E): what
-    ``stored_steps`` says each module keeps, for the ``seeds_live`` (S,) seeds."""
+    ``stored_steps`` says each module keeps, for the ``seeds_live`` (S,) seeds. ``steps``
+    may also come as the Collector yields them, (N, 1): flattened here, inside the compiled
+    update, where it costs nothing (eagerly a TensorDict reshape is ~50 us a step)."""
+    if steps.batch_dims > 1:
+        steps = steps.reshape(-1)
     S, E, K = seeds_live.shape[0], robots, len(method.modules)
     nxt = steps.get("next")
     mine = stored_steps(method, steps, progress_weights, arrival, time_limit)

@@ -59,10 +59,10 @@ def train(jobs: list[Job], compact_at: float | None = None) -> list[dict]:
                 collector = start_stack(run, stack, carried)
                 carried = None
                 try:  # the loop: one env step of every robot, then store, learn, record
-                    for data in collector if not run.finished() else ():
-                        steps = data.squeeze(
-                            -1
-                        )  # (N, 1) -> (N,): seed after seed, robot after robot
+                    # steps: (N, 1), seed after seed, robot after robot. Not flattened here:
+                    # each part flattens what it reads (a reshape of the whole TensorDict
+                    # would cost a step ~50 us)
+                    for steps in collector if not run.finished() else ():
                         losses = run.store_and_update(steps)
                         run.record_episodes(steps, losses)  # a job whose seeds are all done ends
                         if run.finished():

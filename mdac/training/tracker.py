@@ -26,7 +26,8 @@ class EpisodeTracker:
         self.acted.copy_(state["acted"])
 
     def add(self, steps: TensorDictBase) -> list[dict]:
-        """``steps``: one env step of every robot, flat ``[n_robots]``."""
+        """``steps``: one env step of every robot, flat ``[n_robots]`` or as the Collector
+        yields it, ``[n_robots, 1]``."""
         nxt = steps.get("next")
         self.ret += nxt.get("reward").reshape(-1).double()
         self.steps += 1
