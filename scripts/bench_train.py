@@ -197,6 +197,57 @@ def step_parts(base: tuple[str, ...], frames: int) -> dict[str, float]:
     return medians
 
 
+def update_arithmetic(method: str, seeds: int, speed: float | None) -> tuple[float, float]:
+    """What one store-and-update of ``seeds`` stacked seeds of ``method`` on maze1 computes
+    (eager, once every module's memory holds a batch): its FLOPs (``FlopCounterMode``), and
+    how long its matrix products alone take on this machine, each replayed 200 times on
+    random operands of its shapes. No step of that many seeds can be shorter than the
+    second figure, however little else it does."""
+    from torch.utils._python_dispatch import TorchDispatchMode
+    from torch.utils.flop_counter import FlopCounterMode
+
+    from mdac.agents.stacked import StackedAgent
+
+    products = (torch.ops.aten.bmm.default, torch.ops.aten.mm.default)
+    shapes: list[tuple] = []
+
+    class Products(TorchDispatchMode):
+        def __torch_dispatch__(self, func, types, args=(), kwargs=None):
+            if func in products:
+                shapes.append((func, tuple(tuple(a.shape) for a in args[:2])))
+            return func(*args, **(kwargs or {}))
+
+    counted, store_and_update, calls = {}, StackedAgent.store_and_update, [0]
+
+    def counting(self, steps, updates=1):  # instrumentation for this script only
+        calls[0] += 1
+        if calls[0] != 300 or not bool((self.memory.size >= self.config.batch_size).all()):
+            return store_and_update(self, steps, updates)
+        with FlopCounterMode(display=False) as flops, Products():
+            out = store_and_update(self, steps, updates)
+        counted["flops"] = flops.get_total_flops()
+        return out
+
+    StackedAgent.store_and_update = counting
+    try:
+        eager = ("train.stacked=true", *EAGER, f"seeds={seeds}", "train.frames=301")
+        run(make_config(*one_robot("maze1", method, speed), *TIMED, *eager))
+    finally:
+        StackedAgent.store_and_update = store_and_update
+    if "flops" not in counted:
+        raise RuntimeError(f"{method}, {seeds} seeds: a memory held no batch at step 300")
+    seconds = 0.0
+    for func, (a, b) in shapes:
+        x, y = torch.randn(a), torch.randn(b)
+        for _ in range(20):
+            func(x, y)
+        start = time.perf_counter()
+        for _ in range(200):
+            func(x, y)
+        seconds += (time.perf_counter() - start) / 200
+    return counted["flops"], seconds
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawTextHelpFormatter
@@ -242,6 +293,11 @@ def main() -> None:
         action="store_true",
         help="also where a step goes: the median time of each part (default path)",
     )
+    parser.add_argument(
+        "--arithmetic",
+        action="store_true",
+        help="also each seed-batched update's FLOPs and its matrix products' own time",
+    )
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -284,6 +340,15 @@ def main() -> None:
             one = single.get(("maze1", method, FAST))
             ratio = f"{f / one:.2f}x single-seed {method}" if one else ""
             print(f"{'maze1':6} {method:12} {f'S={seeds} seeds':15} {f:9.1f}  {ratio}", flush=True)
+            if args.arithmetic:
+                flops, seconds = update_arithmetic(method, seeds, args.speed)
+                print(
+                    f"{'maze1':6} {method:12} {f'S={seeds} update':15} {flops / 1e6:.1f} MFLOP, "
+                    f"its products alone {1e6 * seconds:.0f} us "
+                    f"({flops / seconds / 1e9:.1f} GFLOP/s): at most "
+                    f"{seeds / seconds:.0f} frames/s",
+                    flush=True,
+                )
 
     if not args.skip_full:
         print("# full maze1 runs: 1000 episodes, the default config (eval every 10 episodes)")
